@@ -1,0 +1,75 @@
+"""Robot control with motor primitives: Dynamic Movement Primitives and Elementary Dynamic Actions.
+
+Import is cheap: the subpackages (and with them MuJoCo, Pinocchio and matplotlib) are loaded on
+first use.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from ._version import __version__
+from .errors import (
+    ControllerError,
+    FileFormatError,
+    InvalidParameterError,
+    PrimitivesError,
+    ShapeError,
+    SimulationDiverged,
+    SingularityError,
+    UnknownNameError,
+)
+
+__all__ = [
+    "__version__",
+    "robots",
+    "dmp",
+    "eda",
+    "control",
+    "paper",
+    "Action",
+    "Superposition",
+    "Trajectory",
+    "SampledTrajectory",
+    "Constant",
+    "Simulation",
+    "Record",
+    "PrimitivesError",
+    "InvalidParameterError",
+    "ShapeError",
+    "UnknownNameError",
+    "SingularityError",
+    "SimulationDiverged",
+    "ControllerError",
+    "FileFormatError",
+]
+
+_SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting"}
+_LAZY = {
+    "Action": "actions",
+    "Superposition": "actions",
+    "Trajectory": "trajectory",
+    "SampledTrajectory": "trajectory",
+    "Constant": "trajectory",
+    "Simulation": "simulation",
+    "Record": "simulation",
+}
+
+if TYPE_CHECKING:  # pragma: no cover
+    from . import control, dmp, eda, paper, robots
+    from .actions import Action, Superposition
+    from .simulation import Record, Simulation
+    from .trajectory import Constant, SampledTrajectory, Trajectory
+
+
+def __getattr__(name: str) -> Any:
+    if name in _SUBMODULES:
+        return importlib.import_module(f".{name}", __name__)
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'primitives' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

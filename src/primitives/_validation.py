@@ -1,0 +1,172 @@
+"""Validation helpers used at every public boundary: shapes, finiteness, ranges, SPD gains.
+
+Every helper takes the argument's name so that messages say which argument is wrong, what was
+expected and what came in.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import InvalidParameterError, ShapeError
+
+__all__ = [
+    "as_vector",
+    "as_matrix",
+    "as_gain",
+    "as_times",
+    "positive",
+    "nonnegative",
+    "readonly",
+]
+
+
+def readonly(a: np.ndarray) -> np.ndarray:
+    """Return ``a`` with its write flag cleared (the caller owns a copy)."""
+    a.setflags(write=False)
+    return a
+
+
+def _as_float_array(x: npt.ArrayLike, name: str) -> np.ndarray:
+    try:
+        a = np.array(x, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError(f"{name} must be numeric; got {x!r}") from exc
+    return a
+
+
+def _check_finite(a: np.ndarray, name: str) -> None:
+    if not np.all(np.isfinite(a)):
+        bad = np.argwhere(~np.isfinite(a))
+        where = tuple(int(i) for i in bad[0]) if a.ndim else ()
+        raise InvalidParameterError(
+            f"{name} must be finite; found {a[where] if a.ndim else a} at index {where}"
+        )
+
+
+def as_vector(x: npt.ArrayLike, name: str, n: int | None = None, *, broadcast: bool = False
+              ) -> np.ndarray:
+    """Return ``x`` as a finite float vector of shape ``(n,)``.
+
+    Parameters
+    ----------
+    x : array_like
+        The value.
+    name : str
+        The argument name, for messages.
+    n : int, optional
+        The required length; any length when None.
+    broadcast : bool
+        Accept a scalar and repeat it ``n`` times.
+
+    Raises
+    ------
+    ShapeError, InvalidParameterError
+    """
+    a = _as_float_array(x, name)
+    if a.ndim == 0 and broadcast and n is not None:
+        a = np.full(n, float(a))
+    if a.ndim != 1 or (n is not None and a.shape[0] != n):
+        want = f"({n},)" if n is not None else "(n,)"
+        raise ShapeError(f"{name} must have shape {want}; got shape {a.shape}")
+    _check_finite(a, name)
+    return a
+
+
+def as_matrix(x: npt.ArrayLike, name: str, shape: tuple[int | None, ...]) -> np.ndarray:
+    """Return ``x`` as a finite float array of the given shape (None matches any length)."""
+    a = _as_float_array(x, name)
+    if a.ndim != len(shape) or any(s is not None and s != d for s, d in zip(shape, a.shape)):
+        want = "(" + ", ".join("n" if s is None else str(s) for s in shape) + ")"
+        raise ShapeError(f"{name} must have shape {want}; got shape {a.shape}")
+    _check_finite(a, name)
+    return a
+
+
+def as_gain(x: npt.ArrayLike, name: str, n: int, *, definite: bool = False) -> np.ndarray:
+    """Return a gain as a symmetric positive (semi-)definite ``(n, n)`` matrix.
+
+    Parameters
+    ----------
+    x : float or array_like, shape (n,) or (n, n)
+        A scalar (times the identity), a diagonal, or a full matrix.
+    name : str
+        The argument name, for messages.
+    n : int
+        The dimension.
+    definite : bool
+        Require positive definite (otherwise semi-definite is accepted).
+
+    Raises
+    ------
+    ShapeError
+        The shape is neither scalar, ``(n,)`` nor ``(n, n)``.
+    InvalidParameterError
+        Not finite, not symmetric, or an eigenvalue is negative (or zero with ``definite``).
+    """
+    a = _as_float_array(x, name)
+    if a.ndim == 0:
+        a = np.eye(n) * float(a)
+    elif a.ndim == 1 and a.shape[0] == n:
+        a = np.diag(a)
+    elif a.shape != (n, n):
+        raise ShapeError(f"{name} must be a scalar, shape ({n},) or ({n}, {n}); got shape {a.shape}")
+    _check_finite(a, name)
+    scale = max(1.0, float(np.abs(a).max()))
+    if not np.allclose(a, a.T, rtol=0.0, atol=1e-12 * scale):
+        raise InvalidParameterError(f"{name} must be symmetric; got {a.tolist()}")
+    a = 0.5 * (a + a.T)
+    smallest = float(np.linalg.eigvalsh(a).min())
+    if smallest < -1e-12 * scale or (definite and smallest <= 0.0):
+        kind = "positive definite" if definite else "positive semi-definite"
+        raise InvalidParameterError(
+            f"{name} must be symmetric {kind}; smallest eigenvalue is {smallest:.6g}"
+        )
+    return a
+
+
+def positive(x: object, name: str, *, allow_zero: bool = False) -> float:
+    """Return ``x`` as a finite positive float (or non-negative with ``allow_zero``)."""
+    if isinstance(x, bool) or not isinstance(x, numbers.Real | np.ndarray):
+        raise InvalidParameterError(f"{name} must be a real number; got {x!r}")
+    try:
+        v = float(x)  # type: ignore[arg-type]
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError(f"{name} must be a real number; got {x!r}") from exc
+    if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
+        want = "non-negative" if allow_zero else "positive"
+        raise InvalidParameterError(f"{name} must be finite and {want}; got {v!r}")
+    return v
+
+
+def nonnegative(x: object, name: str) -> float:
+    """Return ``x`` as a finite non-negative float."""
+    return positive(x, name, allow_zero=True)
+
+
+def as_times(t: npt.ArrayLike, name: str = "t", *, min_len: int = 1,
+             strictly_increasing: bool = True) -> np.ndarray:
+    """Return time stamps as a finite 1-D float array, checked to increase.
+
+    Raises
+    ------
+    ShapeError, InvalidParameterError
+    """
+    a = _as_float_array(t, name)
+    if a.ndim != 1:
+        raise ShapeError(f"{name} must be a 1-D array of time stamps; got shape {a.shape}")
+    if a.shape[0] < min_len:
+        raise InvalidParameterError(f"{name} needs at least {min_len} samples; got {a.shape[0]}")
+    _check_finite(a, name)
+    if strictly_increasing and a.shape[0] > 1:
+        d = np.diff(a)
+        if np.any(d <= 0):
+            i = int(np.argmax(d <= 0))
+            raise InvalidParameterError(
+                f"{name} must be strictly increasing; {name}[{i + 1}] = {a[i + 1]!r} "
+                f"follows {name}[{i}] = {a[i]!r}"
+            )
+    return a

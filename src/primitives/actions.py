@@ -1,0 +1,296 @@
+"""Actions map the robot's state and the time to joint torques, and add up: ``Z1 + Z2``.
+
+An :class:`Action` is anything that produces a torque command: an impedance, an inverse-dynamics
+controller, a PD loop. Actions are closed under ``+`` (superposition at the torque level) and
+multiplication by a scalar (a weight); ``-Z`` is ``-1.0 * Z``.
+
+For a simulation run an action is *bound* to a robot and the run's tick grid
+(:meth:`Action.bind`). The bound object holds what the run needs (virtual trajectories sampled
+once on the tick grid, pre-allocated buffers), so the primitive itself stays an immutable value.
+A sum binds its terms and adds all task-space forces that act on the same frame before one
+``J^T`` product.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validation import as_vector
+from .errors import InvalidParameterError
+from .robots.protocol import Robot
+
+__all__ = [
+    "Action",
+    "TaskSpaceAction",
+    "BoundAction",
+    "BoundTaskAction",
+    "Superposition",
+    "FunctionAction",
+    "as_action",
+]
+
+
+class BoundAction(abc.ABC):
+    """An action prepared for one run: ``torque(k, t)`` at tick ``k`` of the run's grid.
+
+    ``signals`` maps names to this tick's values of whatever the action reports (an energy, a
+    modulation factor, a desired trajectory); the simulation records them every tick. A bound
+    action creates all its keys when it is bound (with placeholder values) and updates the
+    values in place every tick.
+    """
+
+    signals: dict[str, float | np.ndarray]
+
+    @abc.abstractmethod
+    def torque(self, k: int, t: float) -> np.ndarray:
+        """Joint torques at tick ``k`` (time ``t`` [s]), shape (n,); the robot is updated."""
+
+
+class BoundTaskAction(BoundAction):
+    """A bound task-space action: a force on one frame, mapped by ``J^T`` (possibly shared)."""
+
+    frame: str
+    robot: Robot
+
+    @abc.abstractmethod
+    def force(self, k: int, t: float) -> np.ndarray:
+        """Generalized force on ``frame``, shape (6,): force [N], then moment [N m], world axes."""
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        """``J^T force``."""
+        return self.robot.jacobian(self.frame).T @ self.force(k, t)
+
+
+class Action(abc.ABC):
+    """Maps a robot state (and time) to joint torques; closed under ``+`` and scalar ``*``."""
+
+    @abc.abstractmethod
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Joint torques, shape (n,) [N m], for the robot's current (updated) state at ``t`` [s]."""
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Prepare for a run on the tick grid ``times``; the default calls :meth:`torque`."""
+        return _EachTick(self, robot)
+
+    def __call__(self, robot: Robot, t: float) -> np.ndarray:
+        """Same as :meth:`torque`: an action is a controller ``tau = Z(robot, t)``."""
+        return self.torque(robot, t)
+
+    def __add__(self, other: object) -> Superposition:
+        if not isinstance(other, Action):
+            return NotImplemented
+        return Superposition.of(self, other)
+
+    def __radd__(self, other: object) -> Action:
+        if isinstance(other, int | float) and other == 0:  # lets sum([z1, z2]) start from 0
+            return self
+        return NotImplemented
+
+    def __rmul__(self, weight: object) -> Superposition:
+        if isinstance(weight, bool) or not isinstance(
+            weight, int | float | np.integer | np.floating
+        ):
+            return NotImplemented
+        if not np.isfinite(float(weight)):
+            raise InvalidParameterError(f"weight must be finite; got {weight!r}")
+        return Superposition((self,), (float(weight),))
+
+    __mul__ = __rmul__
+
+    def __neg__(self) -> Superposition:
+        return -1.0 * self
+
+    def __sub__(self, other: object) -> Superposition:
+        if not isinstance(other, Action):
+            return NotImplemented
+        return self + (-1.0 * other)
+
+
+class TaskSpaceAction(Action):
+    """An action defined by a generalized force on one frame: ``tau = J(q)^T F``.
+
+    Subclasses implement :meth:`force`; the attribute ``frame`` names the frame.
+    """
+
+    frame: str
+
+    @abc.abstractmethod
+    def force(self, robot: Robot, t: float) -> np.ndarray:
+        """Generalized force on ``frame``, shape (6,): force [N] then moment [N m], world axes."""
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """``J^T F``."""
+        return robot.jacobian(self.frame).T @ self.force(robot, t)
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundTaskAction:
+        """Default binding: call :meth:`force` each tick."""
+        return _EachTickTask(self, robot)
+
+
+class _EachTick(BoundAction):
+    def __init__(self, action: Action, robot: Robot) -> None:
+        self.action, self.robot, self.signals = action, robot, {}
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        return self.action.torque(self.robot, t)
+
+
+class _EachTickTask(BoundTaskAction):
+    def __init__(self, action: TaskSpaceAction, robot: Robot) -> None:
+        self.action, self.robot, self.frame, self.signals = action, robot, action.frame, {}
+
+    def force(self, k: int, t: float) -> np.ndarray:
+        return self.action.force(self.robot, t)
+
+
+@dataclass(frozen=True, eq=False)
+class Superposition(Action):
+    """A weighted sum of actions: ``tau = sum_i w_i tau_i`` (the paper's Z = sum Z_i).
+
+    Build it with ``+``, ``*`` or ``sum([...])``; nested sums are flattened. It can be iterated
+    and indexed. The empty sum is the zero action.
+
+    Parameters
+    ----------
+    terms : tuple of Action
+        The summands.
+    weights : tuple of float, optional
+        One weight per term; ones by default.
+    """
+
+    terms: tuple[Action, ...] = ()
+    weights: tuple[float, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        terms = tuple(self.terms)
+        for i, term in enumerate(terms):
+            if not isinstance(term, Action):
+                raise InvalidParameterError(f"terms[{i}] must be an Action; got {type(term).__name__}")
+        weights = tuple(float(w) for w in self.weights) or (1.0,) * len(terms)
+        if len(weights) != len(terms):
+            raise InvalidParameterError(
+                f"weights must have one entry per term ({len(terms)}); got {len(weights)}"
+            )
+        object.__setattr__(self, "terms", terms)
+        object.__setattr__(self, "weights", weights)
+
+    @classmethod
+    def of(cls, *items: Action) -> Superposition:
+        """Sum of the items, flattening nested sums."""
+        terms: list[Action] = []
+        weights: list[float] = []
+        for item in items:
+            if isinstance(item, Superposition):
+                terms += item.terms
+                weights += item.weights
+            else:
+                terms.append(item)
+                weights.append(1.0)
+        return cls(tuple(terms), tuple(weights))
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Sum of the weighted torques of the terms."""
+        tau = np.zeros(robot.dof)
+        for w, term in zip(self.weights, self.terms):
+            tau += w * term.torque(robot, t)
+        return tau
+
+    def __rmul__(self, weight: object) -> Superposition:
+        scaled = Action.__rmul__(self, weight)
+        if scaled is NotImplemented:
+            return NotImplemented
+        w = scaled.weights[0]
+        return Superposition(self.terms, tuple(w * x for x in self.weights))
+
+    __mul__ = __rmul__
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Bind every term; task-space terms on one frame share one ``J^T`` product."""
+        return _BoundSum([t.bind(robot, times) for t in self.terms], self.weights, robot)
+
+    def __iter__(self) -> Iterator[Action]:
+        return iter(self.terms)
+
+    def __len__(self) -> int:
+        return len(self.terms)
+
+    def __getitem__(self, i: int) -> Action:
+        return self.terms[i]
+
+    def __repr__(self) -> str:
+        if not self.terms:
+            return "Superposition()"
+        return " + ".join(
+            repr(t) if w == 1.0 else f"{w:g} * ({t!r})" for w, t in zip(self.weights, self.terms)
+        )
+
+
+class _BoundSum(BoundAction):
+    def __init__(self, bound: list[BoundAction], weights: tuple[float, ...], robot: Robot) -> None:
+        self.robot = robot
+        self.joint = [(w, b) for w, b in zip(weights, bound) if not isinstance(b, BoundTaskAction)]
+        groups: dict[str, list[tuple[float, BoundTaskAction]]] = {}
+        for w, b in zip(weights, bound):
+            if isinstance(b, BoundTaskAction):
+                groups.setdefault(b.frame, []).append((w, b))
+        self.groups = list(groups.items())
+        self.bound = bound
+        self._tau = np.zeros(robot.dof)
+        self._force = np.zeros(6)
+        self.signals = {}
+        self._merge_signals()
+
+    def _merge_signals(self) -> None:
+        # Terms own their signal dicts and update them in place; the sum shows their union,
+        # suffixing a repeated name with the term's index.
+        self._sources: list[tuple[str, Mapping[str, object], str]] = []
+        seen: set[str] = set()
+        for i, b in enumerate(self.bound):
+            for name in b.signals:
+                key = name if name not in seen else f"{name}_{i}"
+                seen.add(key)
+                self._sources.append((key, b.signals, name))
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        tau = self._tau
+        tau[:] = 0.0
+        for w, b in self.joint:
+            tau += w * b.torque(k, t)
+        for frame, members in self.groups:
+            f = self._force
+            f[:] = 0.0
+            for w, b in members:
+                f += w * b.force(k, t)
+            tau += self.robot.jacobian(frame).T @ f
+        for key, src, name in self._sources:
+            self.signals[key] = src[name]  # type: ignore[assignment]
+        return tau.copy()
+
+
+@dataclass(frozen=True, eq=False)
+class FunctionAction(Action):
+    """Wrap a function ``f(robot, t) -> tau`` as an action (so it adds up with others)."""
+
+    function: Callable[[Robot, float], np.ndarray]
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Call the function and check its output."""
+        return as_vector(self.function(robot, t), "controller output", robot.dof)
+
+    def __repr__(self) -> str:
+        return f"FunctionAction({getattr(self.function, '__name__', repr(self.function))})"
+
+
+def as_action(controller: object) -> Action:
+    """Accept an :class:`Action` or a plain callable ``f(robot, t) -> tau``."""
+    if isinstance(controller, Action):
+        return controller
+    if callable(controller):
+        return FunctionAction(controller)  # type: ignore[arg-type]
+    raise InvalidParameterError(
+        f"controller must be an Action or a callable f(robot, t) -> tau; got {type(controller).__name__}"
+    )
