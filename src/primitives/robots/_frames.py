@@ -29,6 +29,16 @@ class StateCache:
         self.values.clear()
 
 
+    def set_unchecked(self, q: np.ndarray, dq: np.ndarray) -> None:
+        """Copy a state known to be valid (from the simulator) without validating it."""
+        q = q.copy()
+        dq = dq.copy()
+        q.setflags(write=False)
+        dq.setflags(write=False)
+        self.q, self.dq = q, dq
+        self.values.clear()
+
+
 def check_frame(frame: str, frames: dict[str, int]) -> int:
     """Index of ``frame``, or an error listing the frames that exist."""
     try:
