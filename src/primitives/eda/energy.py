@@ -1,0 +1,138 @@
+r"""Energy-limited impedance: stiffness and damping modulated to bound the robot's energy.
+
+The paper's modulation (Lachner et al.; paper Eq. of the modulated task-space impedance): with
+the kinetic energy ``T = 1/2 dq^T M(q) dq`` and the elastic energy ``U = 1/2 dx^T K dx`` of the
+displacement ``dx = x0 - x``,
+
+.. math:: \lambda = \begin{cases} 1 & T + U \le L_{max} \\
+          \max(0, (L_{max} - T) / U) & \text{otherwise} \end{cases}
+
+and the impedance acts with ``lambda K`` and ``lambda B``. The total energy
+``T + lambda U`` is then at most ``L_max`` whenever ``T`` alone is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import positive
+from ..actions import Action, BoundAction, BoundTaskAction
+from ..errors import InvalidParameterError
+from ..robots.protocol import Robot
+from .impedance import JointImpedance, TaskImpedance, check_dof, check_frame
+
+__all__ = ["EnergyLimited", "energy_modulation"]
+
+
+def energy_modulation(kinetic: float, potential: float, max_energy: float) -> float:
+    """Return the modulation factor ``lambda`` in [0, 1] from ``T``, ``U`` and ``L_max`` [J]."""
+    if kinetic + potential <= max_energy:
+        return 1.0
+    return max(0.0, (max_energy - kinetic) / potential)
+
+
+_SIGNALS = ("lambda", "energy", "kinetic", "potential")
+
+
+@dataclass(frozen=True, eq=False)
+class EnergyLimited(Action):
+    """An impedance whose stiffness and damping are scaled by ``lambda`` to bound the energy.
+
+    Signals, every tick: ``"lambda"`` (the factor), ``"kinetic"`` (``T`` [J]),
+    ``"potential"`` (the unscaled elastic energy ``U`` [J]) and ``"energy"`` (``T + lambda U``
+    [J], the total energy the limit bounds).
+
+    Parameters
+    ----------
+    impedance : TaskImpedance or JointImpedance
+        The impedance to modulate; its damping is the base damping.
+    max_energy : float
+        ``L_max`` [J] > 0.
+    """
+
+    impedance: TaskImpedance | JointImpedance
+    max_energy: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.impedance, TaskImpedance | JointImpedance):
+            raise InvalidParameterError(
+                "impedance must be a TaskImpedance or a JointImpedance; "
+                f"got {type(self.impedance).__name__}")
+        object.__setattr__(self, "max_energy", positive(self.max_energy, "max_energy"))
+
+    def evaluate(self, robot: Robot, t: float) -> tuple[np.ndarray, dict[str, float]]:
+        """Joint torques [N m], shape (n,), and the signals, at the robot's state and ``t``."""
+        z = self.impedance
+        if isinstance(z, TaskImpedance):
+            dx, dv = z.displacement(robot, t)
+        else:
+            check_dof(robot, z.virtual.n_dims, "virtual")
+            dx, dv = z.virtual.position(t) - robot.q, z.virtual.velocity(t) - robot.dq
+        Kdx = z.stiffness @ dx
+        U = 0.5 * float(dx @ Kdx)
+        T = 0.5 * float(robot.dq @ robot.mass_matrix() @ robot.dq)
+        lam = energy_modulation(T, U, self.max_energy)
+        f = lam * (Kdx + z.damping @ dv)
+        tau = robot.jacobian(z.frame)[:3].T @ f if isinstance(z, TaskImpedance) else f
+        return tau, {"lambda": lam, "energy": T + lam * U, "kinetic": T, "potential": U}
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Joint torques [N m], shape (n,)."""
+        return self.evaluate(robot, t)[0]
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Sample the virtual trajectory; a task-space impedance stays a task-space term."""
+        z = self.impedance
+        if isinstance(z, TaskImpedance):
+            check_frame(robot, z.frame)
+            return _BoundEnergyTask(self, robot, times)
+        check_dof(robot, z.virtual.n_dims, "virtual")
+        return _BoundEnergyJoint(self, robot, times)
+
+    def __repr__(self) -> str:
+        return f"EnergyLimited({self.impedance!r}, max_energy={self.max_energy:g})"
+
+
+class _EnergyBase:
+    def _setup(self, e: EnergyLimited, robot: Robot, times: np.ndarray) -> None:
+        z = e.impedance
+        s = z.virtual.sample(times)
+        self.robot, self.L = robot, e.max_energy
+        self.K, self.B = np.array(z.stiffness), np.array(z.damping)
+        self.x0, self.v0 = s.positions, s.velocities
+        self.signals = dict.fromkeys(_SIGNALS, 0.0)
+        self.signals["lambda"] = 1.0
+
+    def _modulated(self, k: int, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        r = self.robot
+        dx = self.x0[k] - x
+        Kdx = self.K @ dx
+        U = 0.5 * float(dx @ Kdx)
+        dq = r.dq
+        T = 0.5 * float(dq @ (r.mass_matrix() @ dq))
+        lam = energy_modulation(T, U, self.L)
+        s = self.signals
+        s["lambda"], s["energy"], s["kinetic"], s["potential"] = lam, T + lam * U, T, U
+        return lam * (Kdx + self.B @ (self.v0[k] - v))
+
+
+class _BoundEnergyTask(_EnergyBase, BoundTaskAction):
+    def __init__(self, e: EnergyLimited, robot: Robot, times: np.ndarray) -> None:
+        self._setup(e, robot, times)
+        self.frame = e.impedance.frame
+        self._out = np.zeros(6)
+
+    def force(self, k: int, t: float) -> np.ndarray:
+        r, f = self.robot, self.frame
+        self._out[:3] = self._modulated(k, r.frame_position(f), r.jacobian(f)[:3] @ r.dq)
+        return self._out
+
+
+class _BoundEnergyJoint(_EnergyBase, BoundAction):
+    def __init__(self, e: EnergyLimited, robot: Robot, times: np.ndarray) -> None:
+        self._setup(e, robot, times)
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        return self._modulated(k, self.robot.q, self.robot.dq)

@@ -1,0 +1,489 @@
+"""Mechanical impedances: maps from the robot's state and time to joint torques, that add up.
+
+Every impedance is an :class:`~primitives.actions.Action`, so ``Z1 + Z2`` superimposes at the
+torque level, ``c * Z`` scales and ``tau = Z(robot, t)`` is a controller. Task-space terms
+(:class:`TaskImpedance`, :class:`RotationalImpedance`, :class:`Repeller`) return a force on one
+frame; a sum adds all forces on a frame before a single ``J^T`` product.
+
+Sign convention: the displacement is *virtual minus actual*, ``q0 - q`` (paper Eq. of
+mechanical impedance), so positive stiffness pulls the robot towards the virtual trajectory.
+
+For a run, each impedance is bound to the run's tick grid (:meth:`bind`): its virtual
+trajectory is evaluated once on the grid, and the constant part of the spring-damper force,
+``K x0(t_k) + B dx0(t_k)``, is precomputed, so a tick is a few small matrix-vector products.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .._validation import as_gain, as_vector, positive, readonly
+from ..actions import Action, BoundAction, BoundTaskAction, TaskSpaceAction
+from ..errors import InvalidParameterError, ShapeError, UnknownNameError
+from ..robots.protocol import Robot
+from ..trajectory import Trajectory, as_trajectory
+from .orientation import OrientationTrajectory, as_orientation_trajectory, rotvec_from_rotation
+
+__all__ = [
+    "JointImpedance",
+    "TaskImpedance",
+    "RotationalImpedance",
+    "JointDamping",
+    "Repeller",
+    "GravityCompensation",
+    "TorqueLimit",
+]
+
+
+# --- helpers ------------------------------------------------------------------------------
+def check_frame(robot: Robot, frame: str) -> None:
+    """Raise :class:`UnknownNameError` listing the robot's frames if ``frame`` is not one."""
+    if frame not in robot.frames:
+        raise UnknownNameError("frame", frame, robot.frames)
+
+
+def check_dof(robot: Robot, n: int, what: str) -> None:
+    """Raise :class:`ShapeError` if a joint-space quantity does not match the robot's dof."""
+    if n != robot.dof:
+        raise ShapeError(f"{what} has {n} dimensions; the robot has {robot.dof} joints")
+
+
+def _lazy_gain(x: npt.ArrayLike, name: str) -> np.ndarray:
+    """Validate a gain whose dimension is known only at bind time (scalar kept as 0-d)."""
+    a = np.asarray(x, dtype=float) if not isinstance(x, np.ndarray) else x.astype(float)
+    if a.ndim == 0:
+        return readonly(np.array(positive(float(a), name, allow_zero=True)))
+    return readonly(as_gain(a, name, a.shape[0]))
+
+
+def _expand_gain(g: np.ndarray, name: str, n: int) -> np.ndarray:
+    if g.ndim == 0:
+        return float(g) * np.eye(n)
+    if g.shape != (n, n):
+        raise ShapeError(f"{name} must be a scalar, shape ({n},) or ({n}, {n}) for this robot; "
+                         f"got shape {g.shape}")
+    return np.array(g)
+
+
+def _fmt_gain(g: np.ndarray) -> str:
+    if g.ndim == 0:
+        return f"{float(g):g}"
+    d = np.diag(g)
+    if np.array_equal(g, np.diag(d)):
+        return f"{d[0]:g}" if np.all(d == d[0]) else np.array2string(d, precision=4, separator=", ")
+    return np.array2string(g, precision=4, separator=", ").replace("\n", "")
+
+
+def _linear_velocity(robot: Robot, frame: str) -> np.ndarray:
+    return robot.jacobian(frame)[:3] @ robot.dq
+
+
+# --- joint space ------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class JointImpedance(Action):
+    r"""First-order joint-space impedance (paper Eq. of the joint-space impedance controller).
+
+    .. math:: \tau = K (q_0(t) - q) + B (\dot q_0(t) - \dot q)
+
+    Parameters
+    ----------
+    stiffness : float or array_like, shape (n,) or (n, n), [N m/rad]
+        ``K``, symmetric positive semi-definite (scalar: times the identity; vector: diagonal).
+    damping : float or array_like, shape (n,) or (n, n), [N m s/rad]
+        ``B``, symmetric positive semi-definite.
+    virtual : Trajectory or array_like, shape (n,)
+        The virtual joint trajectory ``q0`` [rad] (an array is a constant posture).
+
+    Raises
+    ------
+    ShapeError, InvalidParameterError
+        A gain of the wrong size, not symmetric or with a negative eigenvalue, a non-finite value.
+    """
+
+    stiffness: np.ndarray
+    damping: np.ndarray
+    virtual: Trajectory
+
+    def __post_init__(self) -> None:
+        tr = as_trajectory(self.virtual, "virtual")
+        n = tr.n_dims
+        object.__setattr__(self, "virtual", tr)
+        object.__setattr__(self, "stiffness", readonly(as_gain(self.stiffness, "stiffness", n)))
+        object.__setattr__(self, "damping", readonly(as_gain(self.damping, "damping", n)))
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Joint torques [N m], shape (n,), at the robot's current state and time ``t`` [s]."""
+        check_dof(robot, self.virtual.n_dims, "virtual")
+        return (self.stiffness @ (self.virtual.position(t) - robot.q)
+                + self.damping @ (self.virtual.velocity(t) - robot.dq))
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Sample the virtual trajectory on the tick grid."""
+        check_dof(robot, self.virtual.n_dims, "virtual")
+        return _BoundJointImpedance(self, robot, times)
+
+    def __repr__(self) -> str:
+        return (f"JointImpedance(stiffness={_fmt_gain(self.stiffness)}, "
+                f"damping={_fmt_gain(self.damping)}, virtual={self.virtual!r})")
+
+
+def _grid_force(K: np.ndarray, B: np.ndarray, virtual: Trajectory, times: np.ndarray
+                ) -> np.ndarray:
+    """``K x0(t_k) + B dx0(t_k)`` on the grid, shape (m, n): the part of the force known ahead."""
+    s = virtual.sample(times)
+    return readonly(s.positions @ K.T + s.velocities @ B.T)
+
+
+class _BoundJointImpedance(BoundAction):
+    def __init__(self, z: JointImpedance, robot: Robot, times: np.ndarray) -> None:
+        self.robot, self.signals = robot, {}
+        self.K, self.B = np.array(z.stiffness), np.array(z.damping)
+        self.f0 = _grid_force(self.K, self.B, z.virtual, times)
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        r = self.robot
+        return self.f0[k] - self.K @ r.q - self.B @ r.dq
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class JointDamping(Action):
+    """Joint damping, the ``K = 0`` joint impedance used for redundancy: ``tau = -B dq``.
+
+    Parameters
+    ----------
+    damping : float or array_like, shape (n,) or (n, n), [N m s/rad]
+        ``B``, symmetric positive semi-definite; a scalar fits any robot.
+    """
+
+    damping: np.ndarray
+
+    def __init__(self, damping: npt.ArrayLike) -> None:
+        object.__setattr__(self, "damping", _lazy_gain(damping, "damping"))
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """``-B dq`` [N m], shape (n,)."""
+        return -(_expand_gain(self.damping, "damping", robot.dof) @ robot.dq)
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Expand the gain to the robot's dof once."""
+        return _BoundJointDamping(-_expand_gain(self.damping, "damping", robot.dof), robot)
+
+    def __repr__(self) -> str:
+        return f"JointDamping({_fmt_gain(self.damping)})"
+
+
+class _BoundJointDamping(BoundAction):
+    def __init__(self, minus_B: np.ndarray, robot: Robot) -> None:
+        self.minus_B, self.robot, self.signals = minus_B, robot, {}
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        return self.minus_B @ self.robot.dq
+
+
+@dataclass(frozen=True, eq=False)
+class GravityCompensation(Action):
+    """Gravity compensation from the robot model: ``tau = G(q)``."""
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """``G(q)`` [N m], shape (n,)."""
+        return robot.gravity()
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Read ``G(q)`` from the robot's cache each tick."""
+        return _BoundGravity(robot)
+
+    def __repr__(self) -> str:
+        return "GravityCompensation()"
+
+
+class _BoundGravity(BoundAction):
+    def __init__(self, robot: Robot) -> None:
+        self.robot, self.signals = robot, {}
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        return self.robot.gravity()
+
+
+# --- task space -------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class TaskImpedance(TaskSpaceAction):
+    r"""First-order translational task-space impedance (paper Eq. of the task-space controller).
+
+    .. math:: \tau = J_v(q)^T \left[K (p_0(t) - p) + B (\dot p_0(t) - J_v(q) \dot q)\right]
+
+    ``J_v`` is the linear (top) half of the frame's world-aligned Jacobian. No inverse of ``J``
+    appears, so the torque is finite at and through kinematic singularities.
+
+    Parameters
+    ----------
+    stiffness : float or array_like, shape (3,) or (3, 3), [N/m]
+        ``K`` in world axes, symmetric positive semi-definite.
+    damping : float or array_like, shape (3,) or (3, 3), [N s/m]
+        ``B`` in world axes, symmetric positive semi-definite.
+    virtual : Trajectory or array_like, shape (3,)
+        The virtual position ``p0`` [m] of the frame origin, world coordinates.
+    frame : str
+        The frame the impedance acts on (``"ee"`` by default).
+    """
+
+    stiffness: np.ndarray
+    damping: np.ndarray
+    virtual: Trajectory
+    frame: str = "ee"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "virtual", as_trajectory(self.virtual, "virtual", 3))
+        object.__setattr__(self, "stiffness", readonly(as_gain(self.stiffness, "stiffness", 3)))
+        object.__setattr__(self, "damping", readonly(as_gain(self.damping, "damping", 3)))
+        if not isinstance(self.frame, str):
+            raise InvalidParameterError(f"frame must be a frame name; got {self.frame!r}")
+
+    def displacement(self, robot: Robot, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """``p0 - p`` [m] and ``dp0 - dp`` [m/s], shape (3,) each."""
+        check_frame(robot, self.frame)
+        return (self.virtual.position(t) - robot.frame_position(self.frame),
+                self.virtual.velocity(t) - _linear_velocity(robot, self.frame))
+
+    def force(self, robot: Robot, t: float) -> np.ndarray:
+        """Force [N] (and zero moment) on the frame, shape (6,), world axes."""
+        dp, dv = self.displacement(robot, t)
+        return np.concatenate([self.stiffness @ dp + self.damping @ dv, np.zeros(3)])
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundTaskAction:
+        """Precompute ``K p0 + B dp0`` on the tick grid."""
+        check_frame(robot, self.frame)
+        return _BoundTaskImpedance(self, robot, times)
+
+    def __repr__(self) -> str:
+        return (f"TaskImpedance(stiffness={_fmt_gain(self.stiffness)}, "
+                f"damping={_fmt_gain(self.damping)}, virtual={self.virtual!r}, "
+                f"frame={self.frame!r})")
+
+
+class _BoundTaskImpedance(BoundTaskAction):
+    def __init__(self, z: TaskImpedance, robot: Robot, times: np.ndarray) -> None:
+        self.robot, self.frame, self.signals = robot, z.frame, {}
+        self.K, self.B = np.array(z.stiffness), np.array(z.damping)
+        self.f0 = _grid_force(self.K, self.B, z.virtual, times)
+        self._out = np.zeros(6)
+
+    def force(self, k: int, t: float) -> np.ndarray:
+        r, f = self.robot, self.frame
+        # the returned buffer is overwritten next tick; sums copy it into their own
+        self._out[:3] = (self.f0[k] - self.K @ r.frame_position(f)
+                         - self.B @ (r.jacobian(f)[:3] @ r.dq))
+        return self._out
+
+
+@dataclass(frozen=True, eq=False)
+class RotationalImpedance(TaskSpaceAction):
+    r"""Rotational task-space impedance with the orientation error on SO(3).
+
+    .. math:: m = K\, \log(R_0(t) R^T)^\vee + B (\omega_0(t) - J_\omega(q) \dot q),
+              \qquad \tau = J_\omega^T m
+
+    The error ``log(R0 R^T)`` is the world-axis rotation vector that takes the frame's current
+    orientation ``R`` to the virtual one ``R0`` (angle in [0, pi], no Euler angles, no gimbal
+    lock). With an isotropic stiffness the moment is the gradient of the potential
+    ``k theta^2 / 2`` and the spring is passive.
+
+    Parameters
+    ----------
+    stiffness : float or array_like, shape (3,) or (3, 3), [N m/rad]
+        ``K`` in world axes, symmetric positive semi-definite.
+    damping : float or array_like, shape (3,) or (3, 3), [N m s/rad]
+        ``B`` on the angular velocity, world axes.
+    virtual_orientation : OrientationTrajectory or array_like, shape (3, 3)
+        The virtual orientation ``R0`` (frame to world): a rotation matrix, a
+        :class:`~primitives.eda.FixedOrientation` or an
+        :class:`~primitives.eda.OrientationSubmovement`.
+    frame : str
+        The frame the impedance acts on.
+    """
+
+    stiffness: np.ndarray
+    damping: np.ndarray
+    virtual_orientation: OrientationTrajectory
+    frame: str = "ee"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "virtual_orientation", as_orientation_trajectory(
+            self.virtual_orientation, "virtual_orientation"))
+        object.__setattr__(self, "stiffness", readonly(as_gain(self.stiffness, "stiffness", 3)))
+        object.__setattr__(self, "damping", readonly(as_gain(self.damping, "damping", 3)))
+
+    def force(self, robot: Robot, t: float) -> np.ndarray:
+        """Zero force and the moment [N m] on the frame, shape (6,), world axes."""
+        check_frame(robot, self.frame)
+        R0 = self.virtual_orientation.rotation(t)
+        w0 = self.virtual_orientation.angular_velocity(t)
+        e = rotvec_from_rotation(R0 @ robot.frame_rotation(self.frame).T)
+        w = robot.jacobian(self.frame)[3:] @ robot.dq
+        return np.concatenate([np.zeros(3), self.stiffness @ e + self.damping @ (w0 - w)])
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundTaskAction:
+        """Evaluate the virtual orientation on the tick grid."""
+        check_frame(robot, self.frame)
+        return _BoundRotationalImpedance(self, robot, times)
+
+    def __repr__(self) -> str:
+        return (f"RotationalImpedance(stiffness={_fmt_gain(self.stiffness)}, "
+                f"damping={_fmt_gain(self.damping)}, "
+                f"virtual_orientation={self.virtual_orientation!r}, frame={self.frame!r})")
+
+
+class _BoundRotationalImpedance(BoundTaskAction):
+    def __init__(self, z: RotationalImpedance, robot: Robot, times: np.ndarray) -> None:
+        self.robot, self.frame, self.signals = robot, z.frame, {}
+        self.K, self.B = np.array(z.stiffness), np.array(z.damping)
+        R0, w0 = z.virtual_orientation._evaluate(np.asarray(times, dtype=float))
+        self.R0, self.Bw0 = readonly(R0), readonly(w0 @ self.B.T)
+        self._out = np.zeros(6)
+
+    def force(self, k: int, t: float) -> np.ndarray:
+        r, f = self.robot, self.frame
+        e = rotvec_from_rotation(self.R0[k] @ r.frame_rotation(f).T)
+        self._out[3:] = self.K @ e + self.Bw0[k] - self.B @ (r.jacobian(f)[3:] @ r.dq)
+        return self._out
+
+
+@dataclass(frozen=True, eq=False)
+class Repeller(TaskSpaceAction):
+    r"""A point repeller, the paper's potential barrier around an obstacle ``o``.
+
+    .. math:: F = -k\, \frac{o - p}{(\lVert o - p \rVert^2 + \epsilon^2)^{n/2}}
+
+    With ``epsilon = 0`` this is the paper's ``-k (o - p)/||o - p||^n``. The regularisation
+    ``epsilon`` keeps it finite everywhere: the force vanishes at the obstacle point itself
+    (where the direction is undefined) and its magnitude is at most
+    ``k epsilon^(1-n) (n-1)^((n-1)/2) / n^(n/2)``, reached at distance ``epsilon / sqrt(n-1)``
+    (for ``n > 1``). At distance ``d`` the relative change from the paper's force is about
+    ``n epsilon^2 / (2 d^2)``: 8e-5 at ``d = 0.2 m`` with the default.
+
+    Parameters
+    ----------
+    obstacle : array_like, shape (3,), or Trajectory
+        Obstacle point ``o`` [m] (a trajectory for a moving obstacle).
+    k : float
+        Gain ``k`` > 0 [N m^(n-1)].
+    n : float
+        Exponent ``n`` > 0 (the paper uses a positive integer; 6 in example 4).
+    frame : str
+        The frame that is repelled.
+    epsilon : float
+        Regularisation length [m], >= 0 (1 mm by default).
+    """
+
+    obstacle: Trajectory
+    k: float
+    n: float
+    frame: str = "ee"
+    epsilon: float = 1e-3
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "obstacle", as_trajectory(self.obstacle, "obstacle", 3))
+        object.__setattr__(self, "k", positive(self.k, "k"))
+        object.__setattr__(self, "n", positive(self.n, "n"))
+        object.__setattr__(self, "epsilon", positive(self.epsilon, "epsilon", allow_zero=True))
+
+    def _force(self, o: np.ndarray, p: np.ndarray) -> np.ndarray:
+        d = p - o
+        r2 = float(d @ d) + self.epsilon**2
+        return (self.k * r2 ** (-0.5 * self.n)) * d if r2 > 0.0 else np.zeros(3)
+
+    def force(self, robot: Robot, t: float) -> np.ndarray:
+        """Repulsive force [N] on the frame (zero moment), shape (6,), world axes."""
+        check_frame(robot, self.frame)
+        f = self._force(self.obstacle.position(t), robot.frame_position(self.frame))
+        return np.concatenate([f, np.zeros(3)])
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundTaskAction:
+        """Sample the obstacle position on the tick grid."""
+        check_frame(robot, self.frame)
+        return _BoundRepeller(self, robot, times)
+
+    def __repr__(self) -> str:
+        o = self.obstacle
+        where = (np.array2string(o.value, precision=4, separator=", ")
+                 if hasattr(o, "value") else repr(o))
+        return f"Repeller({where}, k={self.k:g}, n={self.n:g}, frame={self.frame!r})"
+
+
+class _BoundRepeller(BoundTaskAction):
+    def __init__(self, z: Repeller, robot: Robot, times: np.ndarray) -> None:
+        self.robot, self.frame, self.signals = robot, z.frame, {}
+        self.z = z
+        self.o = readonly(z.obstacle.sample(times).positions)
+        self._out = np.zeros(6)
+
+    def force(self, k: int, t: float) -> np.ndarray:
+        self._out[:3] = self.z._force(self.o[k], self.robot.frame_position(self.frame))
+        return self._out
+
+
+# --- actuator limits ----------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class TorqueLimit(Action):
+    """Saturate an action's torque to actuator limits: ``clip(tau, -limits, limits)``.
+
+    Reports the signal ``"saturated"`` (True on a tick where any joint was clipped), besides the
+    wrapped action's own signals.
+
+    Parameters
+    ----------
+    action : Action
+        The wrapped action (typically a sum).
+    limits : float or array_like, shape (n,), [N m], optional
+        Symmetric limits, positive; the robot's ``torque_limits`` when None.
+    """
+
+    action: Action
+    limits: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.action, Action):
+            raise InvalidParameterError(
+                f"action must be an Action; got {type(self.action).__name__}")
+        if self.limits is not None:
+            lim = np.asarray(self.limits, dtype=float)
+            if np.any(np.isnan(lim)) or np.any(lim <= 0.0):
+                raise InvalidParameterError(f"limits must be positive; got {lim.tolist()}")
+            object.__setattr__(self, "limits", readonly(np.array(lim)))
+
+    def _limits(self, robot: Robot) -> np.ndarray:
+        if self.limits is None:
+            return np.asarray(robot.torque_limits, dtype=float)
+        if self.limits.ndim == 0:
+            return np.full(robot.dof, float(self.limits))
+        return as_vector(self.limits, "limits", robot.dof)
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Return the wrapped action's torque, clipped [N m], shape (n,)."""
+        lim = self._limits(robot)
+        return np.clip(self.action.torque(robot, t), -lim, lim)
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Bind the wrapped action and read the limits once."""
+        return _BoundTorqueLimit(self.action.bind(robot, times), self._limits(robot))
+
+    def __repr__(self) -> str:
+        lim = "robot" if self.limits is None else np.array2string(self.limits, separator=", ")
+        return f"TorqueLimit({self.action!r}, limits={lim})"
+
+
+class _BoundTorqueLimit(BoundAction):
+    def __init__(self, inner: BoundAction, limits: np.ndarray) -> None:
+        self.inner, self.hi, self.lo = inner, limits, -limits
+        self.signals = dict(inner.signals)
+        self.signals["saturated"] = False
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        tau = self.inner.torque(k, t)
+        out = np.clip(tau, self.lo, self.hi)
+        s = self.signals
+        s.update(self.inner.signals)
+        s["saturated"] = bool((out != tau).any())
+        return out

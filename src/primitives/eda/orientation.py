@@ -1,0 +1,186 @@
+"""Virtual orientations: rotations as functions of time, and the SO(3) exponential and logarithm.
+
+Rotations are ``(3, 3)`` matrices (frame to world). Angular velocities are in world axes, so
+that they compare directly with the angular rows of the robot's world-aligned Jacobian.
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .._validation import as_matrix, as_vector, positive, readonly
+from ..errors import InvalidParameterError
+from .submovement import Profile, as_profile
+
+__all__ = [
+    "rotation_from_rotvec",
+    "rotvec_from_rotation",
+    "as_rotation",
+    "OrientationTrajectory",
+    "FixedOrientation",
+    "OrientationSubmovement",
+    "as_orientation_trajectory",
+]
+
+
+def _hat(w: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def rotation_from_rotvec(rotvec: npt.ArrayLike) -> np.ndarray:
+    """Return the SO(3) exponential: rotation by ``|rotvec|`` [rad] about it, shape (3, 3)."""
+    w = np.asarray(rotvec, dtype=float)
+    theta = float(np.sqrt(w @ w))
+    W = _hat(w)
+    if theta < 1e-8:  # Taylor expansion to second order
+        return np.eye(3) + W + 0.5 * (W @ W)
+    return np.eye(3) + (np.sin(theta) / theta) * W + ((1.0 - np.cos(theta)) / theta**2) * (W @ W)
+
+
+def rotvec_from_rotation(R: np.ndarray) -> np.ndarray:
+    """Return the SO(3) logarithm, the rotation vector ``theta * axis`` with ``theta`` in [0, pi].
+
+    Accurate near the identity and near a half turn (where ``sin theta`` vanishes and the axis
+    is read from the symmetric part instead).
+    """
+    cos = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    v = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])  # sin(th) axis
+    sin = float(np.sqrt(v @ v))
+    theta = float(np.arctan2(sin, cos))
+    if theta < 1e-6:
+        return v * (1.0 + theta * theta / 6.0)
+    if theta < np.pi - 1e-4:
+        return v * (theta / sin)
+    # Near pi: R + I = 2 cos^2(th/2) I + ... ; use the column of the symmetric part with the
+    # largest diagonal, then fix the sign of the axis with the antisymmetric part.
+    S = 0.5 * (R + R.T) - cos * np.eye(3)  # = (1 - cos) a a^T
+    i = int(np.argmax(np.diag(S)))
+    axis = S[:, i] / np.sqrt(max(S[i, i], 1e-300))
+    axis /= np.linalg.norm(axis)
+    if axis @ v < 0.0:
+        axis = -axis
+    return theta * axis
+
+
+def as_rotation(R: npt.ArrayLike, name: str) -> np.ndarray:
+    """Check a rotation matrix (orthonormal, determinant +1) and return it as a float array."""
+    a = as_matrix(R, name, (3, 3))
+    if not np.allclose(a @ a.T, np.eye(3), atol=1e-6) or np.linalg.det(a) < 0.0:
+        raise InvalidParameterError(f"{name} must be a rotation matrix (orthonormal, det +1)")
+    return a
+
+
+class OrientationTrajectory(abc.ABC):
+    """A rotation as a function of time, with its world-axis angular velocity."""
+
+    @abc.abstractmethod
+    def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rotations, shape (m, 3, 3), and angular velocities [rad/s], shape (m, 3), at ``t``."""
+
+    def _call(self, t: npt.ArrayLike, which: int) -> np.ndarray:
+        ta = np.asarray(t, dtype=float)
+        if ta.ndim > 1 or not np.all(np.isfinite(ta)):
+            raise InvalidParameterError("t must be a finite scalar or 1-D array of times")
+        out = self._evaluate(np.atleast_1d(ta))[which]
+        return out[0] if ta.ndim == 0 else out
+
+    def rotation(self, t: npt.ArrayLike) -> np.ndarray:
+        """Rotation at ``t`` [s]: shape (3, 3), or (m, 3, 3) for ``m`` times."""
+        return self._call(t, 0)
+
+    def angular_velocity(self, t: npt.ArrayLike) -> np.ndarray:
+        """Angular velocity in world axes [rad/s]: shape (3,), or (m, 3)."""
+        return self._call(t, 1)
+
+
+@dataclass(frozen=True, eq=False)
+class FixedOrientation(OrientationTrajectory):
+    """A constant orientation.
+
+    Parameters
+    ----------
+    rotation_matrix : array_like, shape (3, 3)
+        The rotation (frame to world).
+    """
+
+    rotation_matrix: np.ndarray
+
+    def __post_init__(self) -> None:
+        R = as_rotation(self.rotation_matrix, "rotation_matrix")
+        object.__setattr__(self, "rotation_matrix", readonly(np.array(R)))
+
+    def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        m = t.shape[0]
+        return np.broadcast_to(self.rotation_matrix, (m, 3, 3)).copy(), np.zeros((m, 3))
+
+    def __repr__(self) -> str:
+        rv = rotvec_from_rotation(self.rotation_matrix)
+        return f"FixedOrientation(rotvec={np.array2string(rv, precision=4, separator=', ')})"
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class OrientationSubmovement(OrientationTrajectory):
+    r"""A rotational submovement: geodesic interpolation (slerp) timed by a submovement profile.
+
+    .. math:: R_0(t) = R_s \exp(s(u)\, [r]_\times), \qquad r = \log(R_s^T R_g),
+              \qquad \omega_0 = \dot s\, R_s r
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (3, 3)
+        Rotations before ``t0`` and after ``t0 + duration``.
+    duration : float
+        Duration [s] > 0.
+    t0 : float
+        Start time [s].
+    profile : str or Profile
+        Time scaling, as for :class:`~primitives.eda.Submovement` (minimum jerk by default).
+    """
+
+    start: np.ndarray
+    goal: np.ndarray
+    duration: float
+    t0: float
+    profile: Profile
+
+    def __init__(self, start: npt.ArrayLike, goal: npt.ArrayLike, duration: float,
+                 t0: float = 0.0, profile: str | Profile = "minimum_jerk") -> None:
+        object.__setattr__(self, "start", readonly(np.array(as_rotation(start, "start"))))
+        object.__setattr__(self, "goal", readonly(np.array(as_rotation(goal, "goal"))))
+        object.__setattr__(self, "duration", positive(duration, "duration"))
+        object.__setattr__(self, "t0", float(as_vector([t0], "t0")[0]))
+        object.__setattr__(self, "profile", as_profile(profile))
+
+    @property
+    def rotvec(self) -> np.ndarray:
+        """Rotation vector ``r = log(R_s^T R_g)`` in the start frame, shape (3,)."""
+        return rotvec_from_rotation(self.start.T @ self.goal)
+
+    def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = self.rotvec
+        u = np.clip((t - self.t0) / self.duration, 0.0, 1.0)
+        s = self.profile.evaluate(u, 0)
+        ds = self.profile.evaluate(u, 1) / self.duration
+        ds[(t <= self.t0) | (t >= self.t0 + self.duration)] = 0.0
+        Rs = np.empty((t.shape[0], 3, 3))
+        for i, si in enumerate(s):  # once per run (bind), not per tick
+            Rs[i] = self.start @ rotation_from_rotvec(si * r)
+        Rs[t >= self.t0 + self.duration] = self.goal
+        return Rs, np.multiply.outer(ds, self.start @ r)
+
+    def __repr__(self) -> str:
+        r = np.array2string(self.rotvec, precision=4, separator=", ")
+        return (f"OrientationSubmovement(rotvec={r}, duration={self.duration:g}, "
+                f"t0={self.t0:g}, profile={self.profile!r})")
+
+
+def as_orientation_trajectory(x: OrientationTrajectory | npt.ArrayLike, name: str
+                              ) -> OrientationTrajectory:
+    """Accept an orientation trajectory or a constant rotation matrix."""
+    if isinstance(x, OrientationTrajectory):
+        return x
+    return FixedOrientation(as_rotation(x, name))

@@ -1,0 +1,281 @@
+r"""Submovements: smooth point-to-point movements with a unimodal speed profile of finite support.
+
+A submovement from ``start`` to ``goal`` that starts at ``t0`` and lasts ``D`` is
+
+.. math:: x_0(t) = x_s + (x_g - x_s)\, s(u), \qquad u = \mathrm{clip}((t - t_0)/D, 0, 1),
+
+where the *profile* :math:`s : [0, 1] \to [0, 1]` rises from 0 to 1 and its derivative (the
+normalised speed, the paper's :math:`\hat\sigma` up to its amplitude) is zero outside
+:math:`(0, 1)` and has a single peak. Before ``t0`` the position is held at ``start``, after
+``t0 + D`` exactly at ``goal``.
+
+Profiles
+--------
+``"minimum_jerk"``
+    :math:`s = 10u^3 - 15u^4 + 6u^5` (Flash and Hogan; the paper's Eq. of :math:`f_{MJT}`).
+``"minimum_snap"``
+    :math:`s = 35u^4 - 84u^5 + 70u^6 - 20u^7`: a narrower symmetric bell, continuous jerk.
+``"skewed"``
+    the beta profile :class:`BetaProfile` ``(2, 4)``: speed :math:`\propto u^2 (1 - u)^4`,
+    peaking early at :math:`u = 1/3` (the asymmetric bell of fast human reaches).
+
+Any :class:`Profile` instance may be passed; :class:`BetaProfile` ``(a, b)`` gives the family
+with speed :math:`\propto u^a (1 - u)^b` (minimum jerk is ``(2, 2)``, minimum snap ``(3, 3)``).
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy import special
+
+from .._validation import as_vector, positive, readonly
+from ..errors import InvalidParameterError, ShapeError, UnknownNameError
+from ..trajectory import Trajectory
+
+__all__ = [
+    "Profile",
+    "MinimumJerk",
+    "MinimumSnap",
+    "BetaProfile",
+    "PROFILES",
+    "as_profile",
+    "Submovement",
+]
+
+
+class Profile(abc.ABC):
+    """A normalised submovement shape ``s(u)`` on ``[0, 1]`` with ``s(0) = 0`` and ``s(1) = 1``.
+
+    Subclasses implement :meth:`evaluate` for ``u`` in ``[0, 1]``; ``s'`` must vanish at both
+    ends and have a single maximum inside.
+    """
+
+    name: str = "profile"
+
+    @abc.abstractmethod
+    def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
+        """Return the derivative of order 0, 1 or 2 of ``s(u)`` at ``u`` in [0, 1]."""
+
+    @property
+    def peak(self) -> float:
+        """Phase ``u`` of the speed peak (numerically, on a fine grid)."""
+        u = np.linspace(0.0, 1.0, 10001)
+        return float(u[np.argmax(self.evaluate(u, 1))])
+
+    def __repr__(self) -> str:
+        return self.name
+
+
+class _Polynomial(Profile):
+    coefficients: tuple[float, ...]  # s(u) = sum c_i u^i
+
+    def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
+        c = np.polynomial.polynomial.polyder(self.coefficients, order) if order else (
+            self.coefficients)
+        return np.polynomial.polynomial.polyval(u, c)
+
+
+class MinimumJerk(_Polynomial):
+    """Minimum-jerk profile :math:`10u^3 - 15u^4 + 6u^5` (symmetric, peak speed 1.875)."""
+
+    name = "minimum_jerk"
+    coefficients = (0.0, 0.0, 0.0, 10.0, -15.0, 6.0)
+
+    def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
+        """Return ``s``, ``s'`` or ``s''`` at ``u`` in [0, 1]."""
+        # Horner forms, written out: these are the hot path of every paper example.
+        if order == 0:
+            return u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+        if order == 1:
+            return 30.0 * u * u * (1.0 - u) ** 2
+        return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
+
+
+class MinimumSnap(_Polynomial):
+    """Minimum-snap profile :math:`35u^4 - 84u^5 + 70u^6 - 20u^7` (symmetric, peak speed 2.1875)."""
+
+    name = "minimum_snap"
+    coefficients = (0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class BetaProfile(Profile):
+    r"""Speed proportional to :math:`u^a (1 - u)^b`; position the regularised incomplete beta.
+
+    .. math:: s(u) = I_u(a + 1, b + 1), \qquad s'(u) = u^a (1 - u)^b / B(a + 1, b + 1)
+
+    The speed peaks at :math:`u = a / (a + b)`; ``a > b`` skews it late, ``a < b`` early.
+
+    Parameters
+    ----------
+    a, b : float
+        Exponents, at least 1 (so that the acceleration is finite and zero-speed ends hold).
+    """
+
+    a: float
+    b: float
+
+    def __post_init__(self) -> None:
+        for name in ("a", "b"):
+            v = positive(getattr(self, name), name)
+            if v < 1.0:
+                raise InvalidParameterError(f"{name} must be at least 1; got {v!r}")
+            object.__setattr__(self, name, v)
+
+    @property
+    def name(self) -> str:  # type: ignore[override]
+        """Readable name."""
+        return f"BetaProfile({self.a:g}, {self.b:g})"
+
+    def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
+        """Return the derivative of order 0, 1 or 2 of ``s`` at ``u`` in [0, 1]."""
+        a, b = self.a, self.b
+        if order == 0:
+            return special.betainc(a + 1.0, b + 1.0, u)
+        norm = 1.0 / special.beta(a + 1.0, b + 1.0)
+        if order == 1:
+            return norm * u**a * (1.0 - u) ** b
+        # d/du [u^a (1-u)^b] = u^(a-1) (1-u)^(b-1) (a (1-u) - b u); exponents >= 0 since a, b >= 1
+        return norm * u ** (a - 1.0) * (1.0 - u) ** (b - 1.0) * (a * (1.0 - u) - b * u)
+
+    @property
+    def peak(self) -> float:
+        """Phase of the speed peak, ``a / (a + b)``."""
+        return self.a / (self.a + self.b)
+
+
+PROFILES: dict[str, Profile] = {
+    "minimum_jerk": MinimumJerk(),
+    "minimum_snap": MinimumSnap(),
+    "skewed": BetaProfile(2.0, 4.0),
+}
+
+
+def as_profile(profile: str | Profile) -> Profile:
+    """Accept a profile name (see :data:`PROFILES`) or a :class:`Profile` instance."""
+    if isinstance(profile, Profile):
+        return profile
+    if isinstance(profile, str):
+        try:
+            return PROFILES[profile]
+        except KeyError:
+            raise UnknownNameError("profile", profile, PROFILES) from None
+    raise InvalidParameterError(
+        f"profile must be a name {sorted(PROFILES)} or a Profile; got {type(profile).__name__}"
+    )
+
+
+def _fmt(a: np.ndarray) -> str:
+    return np.array2string(a, precision=4, separator=", ", suppress_small=True)
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class Submovement(Trajectory):
+    """A submovement: a smooth movement from ``start`` to ``goal`` in ``duration`` seconds.
+
+    Parameters
+    ----------
+    start : float or array_like, shape (n,)
+        Position before ``t0``. A scalar is repeated to the goal's shape, so a later submovement
+        of a sum is written ``Submovement(start=0, goal=displacement, ...)``.
+    goal : array_like, shape (n,), optional
+        Position from ``t0 + duration`` on. Give either ``goal`` or ``displacement``.
+    duration : float
+        Duration ``D`` [s], positive.
+    t0 : float
+        Start time [s].
+    profile : str or Profile
+        ``"minimum_jerk"`` (default), ``"minimum_snap"``, ``"skewed"`` or a :class:`Profile`.
+    displacement : array_like, shape (n,), optional
+        ``goal - start``, instead of ``goal``.
+
+    Raises
+    ------
+    InvalidParameterError
+        Non-positive duration, a value that is not finite, neither or both of ``goal`` and
+        ``displacement``.
+    ShapeError
+        ``start`` and ``goal`` of different shapes.
+
+    Examples
+    --------
+    >>> sub = Submovement(start=[0, 0], goal=[1, 1], duration=1.0, t0=0.3)
+    >>> sub.position(1.3).tolist()
+    [1.0, 1.0]
+    """
+
+    start: np.ndarray
+    goal: np.ndarray
+    duration: float
+    t0: float
+    profile: Profile
+
+    def __init__(
+        self,
+        start: npt.ArrayLike,
+        goal: npt.ArrayLike | None = None,
+        duration: float | None = None,
+        t0: float = 0.0,
+        profile: str | Profile = "minimum_jerk",
+        *,
+        displacement: npt.ArrayLike | None = None,
+    ) -> None:
+        if (goal is None) == (displacement is None):
+            raise InvalidParameterError("give exactly one of goal and displacement")
+        if duration is None:
+            raise InvalidParameterError("duration is required")
+        end = np.atleast_1d(np.asarray(goal if goal is not None else displacement, dtype=float))
+        end = as_vector(end, "goal" if goal is not None else "displacement")
+        s = np.asarray(start, dtype=float)
+        if s.ndim == 0:
+            s = as_vector(s, "start", end.shape[0], broadcast=True)
+        else:
+            s = as_vector(s, "start")
+            if s.shape != end.shape:
+                raise ShapeError(
+                    f"start and goal must have the same shape; got {s.shape} and {end.shape}"
+                )
+        g = end if goal is not None else s + end
+        if not np.isfinite(t0):
+            raise InvalidParameterError(f"t0 must be finite; got {t0!r}")
+        object.__setattr__(self, "start", readonly(s))
+        object.__setattr__(self, "goal", readonly(np.array(g)))
+        object.__setattr__(self, "duration", positive(duration, "duration"))
+        object.__setattr__(self, "t0", float(t0))
+        object.__setattr__(self, "profile", as_profile(profile))
+
+    @property
+    def n_dims(self) -> int:
+        """Number of dimensions ``n``."""
+        return int(self.goal.shape[0])
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """``goal - start``, shape (n,)."""
+        return self.goal - self.start
+
+    @property
+    def t_end(self) -> float:
+        """End time ``t0 + duration`` [s]."""
+        return self.t0 + self.duration
+
+    def _evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
+        D = self.duration
+        u = np.clip((t - self.t0) / D, 0.0, 1.0)
+        s = self.profile.evaluate(u, order)
+        if order == 0:
+            out = self.start + np.multiply.outer(s, self.goal - self.start)
+            # Exactly at the goal once finished (start + (goal - start) * 1 may round off).
+            out[t >= self.t_end] = self.goal
+            return out
+        s = s / D**order
+        s[(t <= self.t0) | (t >= self.t_end)] = 0.0  # finite support, also for user profiles
+        return np.multiply.outer(s, self.goal - self.start)
+
+    def __repr__(self) -> str:
+        return (f"Submovement(start={_fmt(self.start)}, goal={_fmt(self.goal)}, "
+                f"duration={self.duration:g}, t0={self.t0:g}, profile={self.profile!r})")
