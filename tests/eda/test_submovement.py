@@ -93,7 +93,8 @@ def test_a_submovement_is_an_immutable_value() -> None:
         sub.goal[0] = 3.0
     with pytest.raises(AttributeError):
         sub.duration = 2.0  # type: ignore[misc]
-    assert "Submovement(start=[0., 0.], goal=[1., 1.], duration=1" in repr(sub)
+    assert repr(sub) == ("Submovement(start=[0, 0], goal=[1, 1], duration=1, t0=0, "
+                         "profile=minimum_jerk)")
 
 
 @pytest.mark.parametrize("duration", [0.0, -1.0, np.nan, np.inf])

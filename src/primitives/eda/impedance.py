@@ -25,6 +25,7 @@ from ..actions import Action, BoundAction, BoundTaskAction, TaskSpaceAction
 from ..errors import InvalidParameterError, ShapeError, UnknownNameError
 from ..robots.protocol import Robot
 from ..trajectory import Trajectory, as_trajectory
+from ._format import fmt as _fmt
 from .orientation import OrientationTrajectory, as_orientation_trajectory, rotvec_from_rotation
 
 __all__ = [
@@ -73,8 +74,8 @@ def _fmt_gain(g: np.ndarray) -> str:
         return f"{float(g):g}"
     d = np.diag(g)
     if np.array_equal(g, np.diag(d)):
-        return f"{d[0]:g}" if np.all(d == d[0]) else np.array2string(d, precision=4, separator=", ")
-    return np.array2string(g, precision=4, separator=", ").replace("\n", "")
+        return f"{d[0]:g}" if np.all(d == d[0]) else _fmt(d)
+    return _fmt(g)
 
 
 def _linear_velocity(robot: Robot, frame: str) -> np.ndarray:
@@ -407,7 +408,7 @@ class Repeller(TaskSpaceAction):
 
     def __repr__(self) -> str:
         o = self.obstacle
-        where = (np.array2string(o.value, precision=4, separator=", ")
+        where = (_fmt(o.value)
                  if hasattr(o, "value") else repr(o))
         return f"Repeller({where}, k={self.k:g}, n={self.n:g}, frame={self.frame!r})"
 
@@ -470,7 +471,7 @@ class TorqueLimit(Action):
         return _BoundTorqueLimit(self.action.bind(robot, times), self._limits(robot))
 
     def __repr__(self) -> str:
-        lim = "robot" if self.limits is None else np.array2string(self.limits, separator=", ")
+        lim = "robot" if self.limits is None else _fmt(self.limits)
         return f"TorqueLimit({self.action!r}, limits={lim})"
 
 

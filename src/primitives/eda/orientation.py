@@ -14,6 +14,7 @@ import numpy.typing as npt
 
 from .._validation import as_matrix, as_vector, positive, readonly
 from ..errors import InvalidParameterError
+from ._format import fmt as _fmt
 from .submovement import Profile, as_profile
 
 __all__ = [
@@ -119,7 +120,7 @@ class FixedOrientation(OrientationTrajectory):
 
     def __repr__(self) -> str:
         rv = rotvec_from_rotation(self.rotation_matrix)
-        return f"FixedOrientation(rotvec={np.array2string(rv, precision=4, separator=', ')})"
+        return f"FixedOrientation(rotvec={_fmt(rv)})"
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -173,7 +174,7 @@ class OrientationSubmovement(OrientationTrajectory):
         return Rs, np.multiply.outer(ds, self.start @ r)
 
     def __repr__(self) -> str:
-        r = np.array2string(self.rotvec, precision=4, separator=", ")
+        r = _fmt(self.rotvec)
         return (f"OrientationSubmovement(rotvec={r}, duration={self.duration:g}, "
                 f"t0={self.t0:g}, profile={self.profile!r})")
 

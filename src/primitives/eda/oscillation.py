@@ -16,12 +16,10 @@ import numpy.typing as npt
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
+from ._format import fmt as _fmt
 
 __all__ = ["Oscillation", "FourierSeries"]
 
-
-def _fmt(a: np.ndarray) -> str:
-    return np.array2string(a, precision=4, separator=", ", suppress_small=True)
 
 
 def _broadcast(values: dict[str, npt.ArrayLike]) -> dict[str, np.ndarray]:

@@ -35,6 +35,7 @@ from scipy import special
 from .._validation import as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError, UnknownNameError
 from ..trajectory import Trajectory
+from ._format import fmt as _fmt
 
 __all__ = [
     "Profile",
@@ -168,9 +169,6 @@ def as_profile(profile: str | Profile) -> Profile:
         f"profile must be a name {sorted(PROFILES)} or a Profile; got {type(profile).__name__}"
     )
 
-
-def _fmt(a: np.ndarray) -> str:
-    return np.array2string(a, precision=4, separator=", ", suppress_small=True)
 
 
 @dataclass(frozen=True, eq=False, init=False)
