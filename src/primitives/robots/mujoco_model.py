@@ -243,5 +243,17 @@ class MujocoModel:
         mujoco.mj_kinematics(self._m, d)
         return (d.site_xpos[i] if i >= 0 else d.xpos[-1 - i]).copy()
 
+    def frame_jacobian_at(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
+        """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n) (does not change the state)."""
+        i = check_frame(frame, self._frames)
+        m, d = self._m, self._scratch
+        d.qpos[:] = as_vector(q, "q", self._n)
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)  # mj_jac reads cdof and subtree_com
+        p, body = (d.site_xpos[i], int(m.site_bodyid[i])) if i >= 0 else (d.xpos[-1 - i], -1 - i)
+        J = np.zeros((6, self._n))
+        mujoco.mj_jac(m, d, J[:3], J[3:], p, body)
+        return J
+
     def __repr__(self) -> str:
         return f"MujocoModel(dof={self._n}, frames={len(self._frames)})"
