@@ -13,7 +13,7 @@ import numpy as np
 
 from .errors import FileFormatError
 
-__all__ = ["atomic_savez", "load_npz"]
+__all__ = ["atomic_savez", "atomic_write_text", "load_npz"]
 
 
 def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
@@ -94,3 +94,19 @@ def load_npz(path: str | os.PathLike[str], kind: str, version: int
             f"reads version {version}"
         )
     return arrays, header.get("meta", {})
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
+    """Write ``text`` to ``path`` atomically (temporary file in the same folder, then rename)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validation import as_vector
 from .errors import InvalidParameterError
 from .robots.protocol import Robot
 
@@ -278,8 +277,8 @@ class FunctionAction(Action):
     function: Callable[[Robot, float], np.ndarray]
 
     def torque(self, robot: Robot, t: float) -> np.ndarray:
-        """Call the function and check its output."""
-        return as_vector(self.function(robot, t), "controller output", robot.dof)
+        """Call the function (the simulation checks the shape and finiteness of the output)."""
+        return np.asarray(self.function(robot, t), dtype=float)
 
     def __repr__(self) -> str:
         return f"FunctionAction({getattr(self.function, '__name__', repr(self.function))})"

@@ -1,0 +1,165 @@
+"""The ``primitives`` command: ``primitives list`` and ``primitives reproduce``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="primitives",
+        description="Robot control with motor primitives: reproduce the comparison of DMPs and "
+                    "EDAs (Nah, Lachner and Hogan).")
+    from ._version import __version__
+
+    p.add_argument("--version", action="version", version=f"primitives {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub.add_parser("list", help="list the paper's examples and their variants")
+    r = sub.add_parser("reproduce", help="run examples; write data, figures and a summary")
+    r.add_argument("names", nargs="*", metavar="NAME",
+                   help="examples to run (all when none is named); NAME or NAME:VARIANT")
+    r.add_argument("--out", default="results", type=Path, help="output folder (default: results)")
+    r.add_argument("--no-figures", action="store_true", help="write data and summaries only")
+    r.add_argument("--video", action="store_true",
+                   help="also render a short MP4 per planar run (needs EGL or OSMesa)")
+    r.add_argument("--quiet", action="store_true", help="print only the summary table")
+    return p
+
+
+def _list() -> int:
+    from .paper import EXAMPLES
+
+    for ex in EXAMPLES.values():
+        print(f"{ex.name}  —  {ex.title}")
+        for v, d in zip(ex.variants, ex.descriptions):
+            print(f"    {v:15s} {d}")
+    return 0
+
+
+def _selection(names: list[str]) -> list[tuple[str, list[str]]]:
+    from .paper import EXAMPLES, example
+
+    if not names:
+        return [(n, list(e.variants)) for n, e in EXAMPLES.items()]
+    chosen: dict[str, list[str]] = {}
+    for item in names:
+        name, _, variant = item.partition(":")
+        ex = example(name)  # raises UnknownNameError listing the names
+        if variant and variant not in ex.variants:
+            from .errors import UnknownNameError
+
+            raise UnknownNameError(f"variant of {name!r}", variant, ex.variants)
+        chosen.setdefault(name, [])
+        for v in [variant] if variant else ex.variants:
+            if v not in chosen[name]:
+                chosen[name].append(v)
+    return list(chosen.items())
+
+
+def _fmt(x: Any, unit: str = "") -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "–"
+    if isinstance(x, float):
+        return f"{x:.4g}{unit}"
+    return str(x)
+
+
+def summary_markdown(rows: list[dict[str, Any]]) -> str:
+    """The summary table as Markdown."""
+    head = ("| example | variant | max tracking error | final error | time to goal (1 cm) "
+            "| peak energy | min lambda | stopped |\n|---|---|---|---|---|---|---|---|\n")
+    lines = []
+    for r in rows:
+        unit = " rad" if r["space"] == "joint" else " m"
+        stopped = r["stopped"] or ""
+        lines.append(
+            f"| {r['example']} | {r['variant']} | {_fmt(r['max_tracking_error'], unit)} "
+            f"| {_fmt(r['final_error'], unit)} | {_fmt(r['time_to_goal'], ' s')} "
+            f"| {_fmt(r['peak_energy'], ' J')} | {_fmt(r['min_lambda'])} "
+            f"| {stopped.split(':')[0] if stopped else 'no'} |")
+    return head + "\n".join(lines) + "\n"
+
+
+def _write_summary(out: Path, rows: list[dict[str, Any]], interrupted: bool) -> None:
+    from ._io import atomic_write_text
+
+    doc = {"runs": rows, "complete": not interrupted}
+    atomic_write_text(out / "summary.json", json.dumps(doc, indent=2))
+    md = "# primitives reproduce: summary\n\n" + summary_markdown(rows)
+    if interrupted:
+        md += "\nInterrupted: only the runs above finished.\n"
+    atomic_write_text(out / "summary.md", md)
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from . import paper
+    from ._io import atomic_savez
+    from .errors import UnknownNameError
+
+    try:
+        selection = _selection(args.names)
+    except UnknownNameError as exc:
+        print(f"primitives: {exc}", file=sys.stderr)
+        return 2
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    rows: list[dict[str, Any]] = []
+    interrupted = False
+    started = time.perf_counter()
+    try:
+        for name, variants in selection:
+            folder = out / name
+            folder.mkdir(exist_ok=True)
+            runs = []
+            for variant in variants:
+                t0 = time.perf_counter()
+                result = paper.run(name, variant)
+                atomic_savez(folder / f"{variant}.npz", "primitives.PaperRun", 1, result.arrays(),
+                             {"example": name, "variant": variant,
+                              "stopped": result.record.stopped})
+                runs.append(result)
+                rows.append(result.metrics())
+                if not args.quiet:
+                    note = f"  (stopped: {result.record.stopped})" if result.record.stopped else ""
+                    print(f"{name:20s} {variant:15s} {time.perf_counter() - t0:6.2f} s{note}",
+                          flush=True)
+            if not args.no_figures:
+                from .plotting import example_figure, save_figure
+
+                save_figure(example_figure(paper.example(name), runs), folder / "figure.png")
+                if args.video:
+                    from .plotting import render_videos
+
+                    for msg in render_videos(runs, folder):
+                        print(msg)
+    except KeyboardInterrupt:
+        interrupted = True
+        print("\ninterrupted: keeping the runs that finished", file=sys.stderr)
+    _write_summary(out, rows, interrupted)
+    print()
+    print(summary_markdown(rows))
+    print(f"{len(rows)} runs in {time.perf_counter() - started:.1f} s; results in {out}/")
+    return 130 if interrupted else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``primitives`` console script."""
+    args = _parser().parse_args(argv)
+    if args.command == "list":
+        return _list()
+    if args.command == "reproduce":
+        return _reproduce(args)
+    _parser().print_help()
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

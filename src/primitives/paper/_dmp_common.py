@@ -1,0 +1,1 @@
+"""DMP parts shared by the examples (filled in as the DMP and control pieces land)."""
