@@ -4,8 +4,12 @@ The authors used a KUKA iiwa14, which example-robot-data does not ship; we use t
 (gravity on). Start: a comfortable posture at rest, the "ready" pose turned by 45 degrees about
 the base. Goal position: the start mirrored through the XZ plane (y negated); goal orientation:
 the start orientation turned 90 degrees about its own x axis. The movement starts at 2 s and
-lasts 2 s; 6 s in all. EDA: translational Kp = 1600, Bp = 800; rotational stiffness 80 on the
-SO(3) error with damping 8 on the angular velocity; joint damping 20; gravity compensation.
+lasts 2 s; 8 s in all (the heavily damped translational impedance settles slowly). EDA: translational Kp = 1600, Bp = 800; rotational stiffness 80 on the
+SO(3) error with damping 8 on the angular velocity; joint damping 20, except 2 on the last joint;
+gravity compensation. (Damping is explicit in the torque command, so 1 ms steps are stable only
+while B < 2 M_jj / dt: about 13 N m s/rad for the Panda's light last link, of which the
+rotational damping already takes its share. The iiwa's wrist is heavier; 20 there chatters
+against the actuator limit.)
 DMP: a position DMP and a quaternion DMP on one canonical system, tracked by resolved-rate
 control with inverse dynamics.
 """
@@ -19,7 +23,7 @@ from ._common import task_run
 from ._registry import PaperRun
 
 Q_START = np.array([np.pi / 4, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4])
-T0, D, DURATION = 2.0, 2.0, 6.0
+T0, D, DURATION = 2.0, 2.0, 8.0
 
 
 def panda() -> robots.RobotArm:
@@ -41,7 +45,7 @@ def run_eda() -> PaperRun:
     R0 = eda.OrientationSubmovement(R_s, R_g, duration=D, t0=T0)
     Z = (eda.TaskImpedance(1600, 800, virtual=p0, frame="ee")
          + eda.RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
-         + eda.JointDamping(20)
+         + eda.JointDamping([20, 20, 20, 20, 20, 20, 2])
          + eda.GravityCompensation())
     record = panda().simulation().run(Z, duration=DURATION, q=Q_START)
     return task_run("pose", "eda", record, p0, p_g, R_ref=R0.rotation(record.t))
