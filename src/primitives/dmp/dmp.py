@@ -1,0 +1,900 @@
+"""The DMP facade: discrete and rhythmic DMPs that learn, roll out, step online and persist."""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import zipfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+import scipy.linalg
+import scipy.linalg.lapack
+
+from .._validation import as_matrix, as_times, as_vector, positive, readonly
+from ..errors import FileFormatError, InvalidParameterError, ShapeError
+from ..trajectory import SampledTrajectory, Trajectory
+from .canonical_system import CanonicalSystem
+from .forcing_term import ForcingTerm
+from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
+from .transformation_system import TransformationSystem
+
+__all__ = ["DMP", "DMPRollout", "DMPRunner", "FORMAT_VERSION"]
+
+FORMAT_NAME = "primitives.dmp"
+FORMAT_VERSION = 1
+Method = Literal["lstsq", "lwr"]
+Coupling = Callable[[float, np.ndarray, np.ndarray], npt.ArrayLike]
+GoalFilter = FirstOrderGoal | SecondOrderGoal
+
+#: A discrete dimension counts as degenerate (``g == y0``) below this relative size of g - y0.
+DEGENERATE_TOL = 1e-10
+
+
+@dataclass(frozen=True, eq=False)
+class DMPRollout(SampledTrajectory):
+    """A DMP rollout: a sampled trajectory, plus the phase, goal and forcing term on its grid.
+
+    It is a :class:`~primitives.trajectory.SampledTrajectory`, so it can be tracked by a
+    controller or used as the virtual trajectory of an impedance.
+
+    Parameters
+    ----------
+    times, positions, velocities, accelerations
+        As for :class:`~primitives.trajectory.SampledTrajectory`, shapes (m,) and (m, n).
+    phases : ndarray, shape (m,)
+        Canonical-system phase ``s`` at ``times``.
+    goals : ndarray, shape (m, n)
+        Goal ``g(t)`` that the transformation system was attracted to.
+    forcing : ndarray, shape (m, n)
+        Forcing term ``f`` (plus coupling term) at ``times``.
+    """
+
+    phases: np.ndarray | None = None
+    goals: np.ndarray | None = None
+    forcing: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name in ("phases", "goals", "forcing"):
+            a = getattr(self, name)
+            if a is not None:
+                object.__setattr__(self, name, readonly(np.array(a, dtype=float)))
+
+    def __repr__(self) -> str:
+        return (f"DMPRollout({self.times.shape[0]} samples, {self.n_dims} dims, "
+                f"t in [{self.times[0]:g}, {self.times[-1]:g}] s)")
+
+
+@dataclass(frozen=True, eq=False)
+class DMP:
+    r"""A Dynamic Movement Primitive: one canonical system driving ``n`` transformation systems.
+
+    .. math::
+
+        \tau \dot s = -\alpha_s s \ \text{or}\ 1, \qquad
+        \tau \dot y = z, \qquad
+        \tau \dot z = \alpha_z (\beta_z (g - y) - z) + f(s) + C
+
+    Build with :meth:`discrete` or :meth:`rhythmic`, learn with :meth:`fit` (which returns a new
+    DMP), generate with :meth:`rollout` or online with :meth:`start`. Instances are immutable.
+
+    **Degenerate dimensions.** The discrete forcing term scales with ``g - y0``; a dimension
+    whose demonstration ends where it started (``|g - y0| <= 1e-10 max(1, |y|)``) would have
+    to divide by zero. For such a dimension (``scaled[j] == False``) the weights are fitted on
+    the unscaled target (scale 1) and rollouts apply them unscaled, whatever the new start and
+    goal: the demonstrated shape is kept in absolute units, the attractor still moves to the
+    new goal. Every other dimension scales with its own ``g - y0`` as in the paper.
+
+    Parameters
+    ----------
+    canonical : CanonicalSystem
+        The phase (its kind makes the DMP discrete or rhythmic).
+    forcing_term : ForcingTerm
+        Basis functions (Gaussian for discrete, von Mises for rhythmic).
+    transformation : TransformationSystem
+        Gains ``alpha_z, beta_z``.
+    weights : array_like, shape (n, N)
+        Weights of the forcing term, one row per dimension.
+    tau : float, [s]
+        Time constant: duration of the movement (discrete), period / (2 pi) (rhythmic).
+    start_position, goal_position : array_like, shape (n,)
+        Start and goal (rhythmic: centre of the oscillation) of the demonstration; the
+        defaults of :meth:`rollout` and :meth:`start`.
+    amplitude : array_like, shape (n,)
+        Rhythmic amplitude ``r`` of the forcing term (ones by default; unused if discrete).
+    scaled : array_like of bool, shape (n,)
+        Discrete only: which dimensions scale their forcing term with ``g - y0``.
+    """
+
+    canonical: CanonicalSystem
+    forcing_term: ForcingTerm
+    transformation: TransformationSystem
+    weights: np.ndarray
+    tau: float = 1.0
+    start_position: np.ndarray | None = None
+    goal_position: np.ndarray | None = None
+    amplitude: np.ndarray | None = None
+    scaled: np.ndarray | None = None
+    _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.canonical.kind != self.forcing_term.kind:
+            raise InvalidParameterError(
+                f"forcing_term is {self.forcing_term.kind} but canonical is {self.canonical.kind}"
+            )
+        w = np.asarray(self.weights, dtype=float)
+        w = as_matrix(w, "weights", (None, self.forcing_term.n_basis))
+        n = w.shape[0]
+        if n < 1:
+            raise ShapeError("weights must have at least one row (one per dimension)")
+        z = np.zeros(n)
+        vals = {
+            "weights": w,
+            "start_position": z if self.start_position is None
+            else as_vector(self.start_position, "start_position", n),
+            "goal_position": z if self.goal_position is None
+            else as_vector(self.goal_position, "goal_position", n),
+            "amplitude": np.ones(n) if self.amplitude is None
+            else as_vector(self.amplitude, "amplitude", n, broadcast=True),
+        }
+        sc = np.ones(n, dtype=bool) if self.scaled is None else np.asarray(self.scaled, dtype=bool)
+        if sc.shape != (n,):
+            raise ShapeError(f"scaled must have shape ({n},); got {sc.shape}")
+        vals["scaled"] = sc
+        for k, v in vals.items():
+            object.__setattr__(self, k, readonly(np.array(v)))
+        object.__setattr__(self, "tau", positive(self.tau, "tau"))
+
+    @classmethod
+    def _fast(cls, proto: DMP, **fields: Any) -> DMP:
+        """Copy of ``proto`` with fields replaced, trusting already validated arrays."""
+        obj = object.__new__(cls)
+        for k in ("canonical", "forcing_term", "transformation", "weights", "tau",
+                  "start_position", "goal_position", "amplitude", "scaled"):
+            v = fields.get(k, getattr(proto, k))
+            if isinstance(v, np.ndarray) and v.flags.writeable:
+                v.setflags(write=False)
+            object.__setattr__(obj, k, v)
+        object.__setattr__(obj, "_cache", {})
+        return obj
+
+    # --- constructors ---------------------------------------------------------------------
+    @classmethod
+    def discrete(cls, n_dims: int, n_basis: int = 50, alpha_z: float = 10.0,
+                 beta_z: float | None = None, alpha_s: float = 1.0, *,
+                 centers: npt.ArrayLike | None = None, widths: npt.ArrayLike | None = None,
+                 tau: float = 1.0) -> DMP:
+        """A discrete (point-to-point) DMP with zero weights.
+
+        Parameters
+        ----------
+        n_dims : int
+            Number of dimensions ``n``.
+        n_basis : int
+            Number of Gaussian basis functions ``N``.
+        alpha_z, beta_z : float
+            Gains; ``beta_z = alpha_z / 4`` (critically damped) when omitted.
+        alpha_s : float
+            Decay rate of the phase.
+        centers, widths : array_like, shape (N,), optional
+            Override the paper's ``c_i = exp(-alpha_s (i-1)/(N-1))``, ``h_i = 1/(c_{i+1}-c_i)^2``.
+        tau : float, [s]
+            Time constant (replaced by the demonstration's duration in :meth:`fit`).
+        """
+        n = _count(n_dims, "n_dims")
+        cs = CanonicalSystem.discrete(alpha_s)
+        ft = ForcingTerm.gaussian(n_basis, cs.alpha_s, centers, widths)
+        return cls(cs, ft, TransformationSystem(alpha_z, beta_z), np.zeros((n, ft.n_basis)), tau)
+
+    @classmethod
+    def rhythmic(cls, n_dims: int, n_basis: int = 50, alpha_z: float = 10.0,
+                 beta_z: float | None = None, *, centers: npt.ArrayLike | None = None,
+                 widths: npt.ArrayLike | float | None = None, tau: float = 1.0,
+                 amplitude: npt.ArrayLike = 1.0) -> DMP:
+        """A rhythmic (periodic) DMP with zero weights.
+
+        Parameters
+        ----------
+        n_dims, n_basis, alpha_z, beta_z
+            As for :meth:`discrete` (von Mises basis functions).
+        centers, widths : array_like, optional
+            Override the paper's ``c_i = 2 pi (i-1)/N`` and ``h_i = N`` (the figures: 125).
+        tau : float, [s]
+            Period / (2 pi) (replaced in :meth:`fit`).
+        amplitude : float or array_like, shape (n,)
+            The amplitude ``r`` of the forcing term.
+        """
+        n = _count(n_dims, "n_dims")
+        ft = ForcingTerm.von_mises(n_basis, centers, widths)
+        return cls(CanonicalSystem.rhythmic(), ft, TransformationSystem(alpha_z, beta_z),
+                   np.zeros((n, ft.n_basis)), tau, amplitude=np.broadcast_to(
+                       np.asarray(amplitude, dtype=float), (n,)))
+
+    # --- properties -----------------------------------------------------------------------
+    @property
+    def kind(self) -> str:
+        """``"discrete"`` or ``"rhythmic"``."""
+        return self.canonical.kind
+
+    @property
+    def n_dims(self) -> int:
+        """Number of dimensions ``n``."""
+        return int(self.weights.shape[0])
+
+    @property
+    def n_basis(self) -> int:
+        """Number of basis functions ``N``."""
+        return self.forcing_term.n_basis
+
+    @property
+    def alpha_z(self) -> float:
+        """Damping gain."""
+        return self.transformation.alpha_z
+
+    @property
+    def beta_z(self) -> float:
+        """Stiffness gain."""
+        return self.transformation.beta_z  # type: ignore[return-value]
+
+    @property
+    def alpha_s(self) -> float:
+        """Phase decay rate (discrete)."""
+        return self.canonical.alpha_s
+
+    # --- learning -------------------------------------------------------------------------
+    def fit(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
+            ddy: npt.ArrayLike | None = None, *, method: Method = "lstsq",
+            period: float | None = None) -> DMP:
+        """Imitation learning from one demonstration; returns a new, fitted DMP.
+
+        Discrete: ``tau = t[-1] - t[0]``, ``y0 = y[0]``, ``g = y[-1]``. Rhythmic: ``tau`` is the
+        period / (2 pi), ``g`` the midpoint of each dimension's range.
+
+        Parameters
+        ----------
+        t : array_like, shape (P,), [s]
+            Strictly increasing sample times (``P >= 3``).
+        y : array_like, shape (P, n) (or (P,) when n = 1)
+            Demonstrated positions.
+        dy, ddy : array_like, shape (P, n), optional
+            Velocities and accelerations; numerically differentiated (second order) if omitted.
+        method : {"lstsq", "lwr"}
+            Linear least squares over all basis functions (needs ``P >= N``), or the paper's
+            locally weighted regression ``w_i = a^T Phi_i f / a^T Phi_i a``.
+        period : float, optional, [s]
+            Rhythmic only: the period. If omitted it is estimated from the autocorrelation of
+            the demonstration; a demonstration shorter than two periods is taken to span
+            exactly one period (``t[-1] - t[0]`` when it closes on itself, else one more
+            sample interval).
+
+        Raises
+        ------
+        InvalidParameterError, ShapeError
+            NaN or infinite samples, too few samples, time stamps not increasing, shapes that
+            do not match, an unknown method, a non-positive period.
+
+        References
+        ----------
+        Paper, Section "Imitation Learning" (f_target and Eq. 6).
+        """
+        fitted = self._fit(t, y, dy, ddy, method, period, batch=False)
+        return fitted[0]
+
+    def fit_batch(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
+                  ddy: npt.ArrayLike | None = None, *, method: Method = "lstsq",
+                  period: float | None = None) -> tuple[DMP, ...]:
+        """Fit ``B`` demonstrations sampled at the same times in one call.
+
+        The regression matrix is the same for every demonstration, so all ``B n`` right-hand
+        sides are solved together.
+
+        Parameters
+        ----------
+        t : array_like, shape (P,), [s]
+            Common sample times.
+        y : array_like, shape (B, P, n)
+            Demonstrations; ``dy``, ``ddy`` likewise (optional).
+        method, period
+            As for :meth:`fit` (a rhythmic period, if given, is shared).
+
+        Returns
+        -------
+        tuple of DMP, length B
+        """
+        return self._fit(t, y, dy, ddy, method, period, batch=True)
+
+    def _fit(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None,
+             ddy: npt.ArrayLike | None, method: str, period: float | None, batch: bool
+             ) -> tuple[DMP, ...]:
+        if method not in ("lstsq", "lwr"):
+            raise InvalidParameterError(f"method must be one of ['lstsq', 'lwr']; got {method!r}")
+        ts = as_times(t, "t", min_len=3)
+        p, n = ts.shape[0], self.n_dims
+        if method == "lstsq" and p < self.n_basis:
+            raise InvalidParameterError(
+                f"y needs at least n_basis = {self.n_basis} samples for method='lstsq'; got {p} "
+                "(use fewer basis functions or method='lwr')"
+            )
+        shape = (None, p, n) if batch else (p, n)
+        ya = _samples(y, "y", shape, n)
+        dya = np.gradient(ya, ts, axis=-2, edge_order=2) if dy is None \
+            else _samples(dy, "dy", ya.shape, n)
+        ddya = np.gradient(dya, ts, axis=-2, edge_order=2) if ddy is None \
+            else _samples(ddy, "ddy", ya.shape, n)
+        if not batch:
+            ya, dya, ddya = ya[None], dya[None], ddya[None]
+        b = ya.shape[0]
+        ts0 = ts - ts[0]
+        tr = self.transformation
+        if self.kind == "discrete":
+            tau = float(ts0[-1])
+            y0, g = ya[:, 0, :], ya[:, -1, :]
+            s = np.exp(-self.alpha_s / tau * ts0)
+            tol = DEGENERATE_TOL * np.maximum(1.0, np.abs(ya).max(axis=1))
+            scaled = np.abs(g - y0) > tol
+            scale = np.where(scaled, g - y0, 1.0)
+            amplitude = np.broadcast_to(self.amplitude, (b, n))
+        else:
+            per = _estimate_period(ts, ya) if period is None else positive(period, "period")
+            tau = per / (2.0 * math.pi)
+            y0 = ya[:, 0, :]
+            g = 0.5 * (ya.max(axis=1) + ya.min(axis=1))
+            s = np.mod(ts0 / tau, 2.0 * math.pi)
+            scaled = np.ones((b, n), dtype=bool)
+            amplitude = np.broadcast_to(self.amplitude, (b, n))
+            scale = amplitude
+        f = tr.forcing_target(ya, dya, ddya, g[:, None, :], tau)  # (B, P, n)
+        rhs = np.moveaxis(f / scale[:, None, :], 1, 0).reshape(p, b * n)
+        if method == "lstsq":
+            x = self.forcing_term.design_matrix(s)
+            w = _lstsq(x, rhs)
+        else:
+            psi = self.forcing_term.basis(s)  # (P, N)
+            a = s if self.kind == "discrete" else np.ones(p)
+            num = (psi * a[:, None]).T @ rhs
+            den = (psi * (a * a)[:, None]).sum(axis=0)
+            w = np.divide(num, den[:, None], out=np.zeros_like(num), where=den[:, None] > 0)
+        weights = np.ascontiguousarray(w.T.reshape(b, n, self.n_basis))
+        tau_v = float(tau)
+        return tuple(
+            DMP._fast(self, weights=weights[i], tau=tau_v, start_position=np.array(y0[i]),
+                      goal_position=np.array(g[i]), amplitude=np.array(amplitude[i]),
+                      scaled=np.array(scaled[i]))
+            for i in range(b)
+        )
+
+    # --- generation -----------------------------------------------------------------------
+    def _scale(self, start: np.ndarray, goal_ref: np.ndarray, amplitude: np.ndarray
+               ) -> np.ndarray:
+        if self.kind == "discrete":
+            return np.where(self.scaled, goal_ref - start, 1.0)
+        return amplitude
+
+    def forcing(self, t: npt.ArrayLike, *, start: npt.ArrayLike | None = None,
+                goal: npt.ArrayLike | None = None, tau: float | None = None, t0: float = 0.0,
+                amplitude: npt.ArrayLike | None = None, forcing_window: bool = True
+                ) -> np.ndarray:
+        """The forcing term ``f(s(t))`` at the times ``t``, shape (m, n).
+
+        Zero before ``t0`` and, for a discrete DMP with ``forcing_window``, after
+        ``t0 + tau``.
+        """
+        ta = np.atleast_1d(np.asarray(t, dtype=float))
+        st, gl, tau_, amp = self._resolve(start, goal, tau, amplitude)
+        return self._forcing_on(ta, st, as_vector(gl, "goal", self.n_dims), tau_, float(t0),
+                                amp, forcing_window)
+
+    def _forcing_on(self, ta: np.ndarray, start: np.ndarray, goal_ref: np.ndarray, tau: float,
+                    t0: float, amplitude: np.ndarray, window: bool) -> np.ndarray:
+        n = self.n_dims
+        out = np.zeros((ta.shape[0], n))
+        active = ta >= t0
+        if self.kind == "discrete" and window:
+            active &= ta <= t0 + tau
+        if not np.any(active):
+            return out
+        i0 = int(np.argmax(active))
+        i1 = ta.shape[0] - int(np.argmax(active[::-1]))
+        sl = slice(i0, i1)  # active samples are contiguous for increasing times
+        s = self.canonical.phase(ta[sl], tau, t0)
+        scale = self._scale(start, goal_ref, amplitude)
+        wz = np.empty((self.n_basis, n + 1))
+        wz[:, :n] = (self.weights * scale[:, None]).T
+        wz[:, n] = 1.0
+        out[sl] = self.forcing_term.evaluate_fast(s, wz)
+        out[sl][~active[sl]] = 0.0
+        return out
+
+    def _resolve(self, start: Any, goal: Any, tau: Any, amplitude: Any
+                 ) -> tuple[np.ndarray, Any, float, np.ndarray]:
+        n = self.n_dims
+        st = self.start_position if start is None else as_vector(start, "start", n, broadcast=True)
+        gl = self.goal_position if goal is None else goal
+        tau_ = self.tau if tau is None else positive(tau, "tau")
+        amp = self.amplitude if amplitude is None else as_vector(
+            amplitude, "amplitude", n, broadcast=True)
+        return st, gl, tau_, amp  # type: ignore[return-value]
+
+    def rollout(self, times: npt.ArrayLike, *, start: npt.ArrayLike | None = None,
+                goal: npt.ArrayLike | GoalSchedule | Trajectory | None = None,
+                tau: float | None = None, t0: float = 0.0,
+                start_velocity: npt.ArrayLike | None = None,
+                goal_filter: GoalFilter | None = None, amplitude: npt.ArrayLike | None = None,
+                coupling: Coupling | None = None, forcing_window: bool = True) -> DMPRollout:
+        """Generate the movement on a time grid (temporal and spatial scaling, moving goals).
+
+        The system rests at ``start`` until ``t0``, then runs from ``(start, start_velocity)``.
+        Matching the paper's figures (SETUP.md), a discrete DMP's forcing term is switched off
+        outside ``[t0, t0 + tau]`` by default (``forcing_window=False`` keeps it on after
+        ``t0 + tau``, where it decays with the phase as in the classic formulation).
+
+        Parameters
+        ----------
+        times : array_like, shape (m,), [s]
+            Strictly increasing output times (m >= 2); a uniform grid is fastest.
+        start : array_like, shape (n,), optional
+            Start ``y0``; the demonstration's by default.
+        goal : array_like (n,), GoalSchedule or Trajectory, optional
+            Constant goal, a schedule of goal jumps ``g0(t)`` or any goal trajectory ``g(t)``;
+            the demonstration's goal by default. With ``goal_filter`` it is the filter input.
+            The spatial scale of the forcing term, ``g - y0``, is taken once, from the goal at
+            ``t0``: later changes move the attractor and keep the learned shape (as in the
+            paper's sequencing example).
+        tau : float, optional, [s]
+            Time constant; larger is slower (temporal scaling). The fitted one by default.
+        t0 : float, [s]
+            Start time of the movement.
+        start_velocity : array_like, shape (n,), optional, [units/s]
+            Velocity at ``t0`` (zero by default).
+        goal_filter : FirstOrderGoal or SecondOrderGoal, optional
+            Smooths a goal schedule (paper Eq. 15, or the second-order system of example 6).
+        amplitude : float or array_like, shape (n,), optional
+            Rhythmic amplitude ``r`` (spatial scaling of a rhythmic DMP).
+        coupling : callable, optional
+            ``coupling(t, y, dy) -> (n,)`` added to ``tau dz/dt`` (e.g.
+            :class:`ObstacleCoupling`); evaluated on the state, so the rollout then steps
+            online (held over each step) instead of filtering in one pass.
+        forcing_window : bool
+            Discrete only: switch the forcing term off after ``t0 + tau``.
+
+        Returns
+        -------
+        DMPRollout
+            Positions, velocities and accelerations at ``times``; a ``SampledTrajectory``.
+
+        Notes
+        -----
+        Given the forcing term the transformation system is linear: it is integrated with its
+        exact discretisation, the input (goal and forcing term) linear between samples, and
+        the recurrence runs over all dimensions at once in ``scipy.signal.lfilter``.
+        """
+        ts = as_times(times, "times", min_len=2)
+        n = self.n_dims
+        st, gl, tau_, amp = self._resolve(start, goal, tau, amplitude)
+        t0 = float(t0)
+        if not np.isfinite(t0):
+            raise InvalidParameterError(f"t0 must be finite; got {t0!r}")
+        v0 = np.zeros(n) if start_velocity is None else as_vector(
+            start_velocity, "start_velocity", n)
+        if coupling is not None:
+            return self._rollout_online(ts, st, gl, tau_, t0, v0, goal_filter, amp, coupling,
+                                        forcing_window)
+        goal_traj = self._goal_trajectory(gl, goal_filter, tau_)
+        g_ref = goal_traj.position(t0)
+        k0 = int(np.searchsorted(ts, t0, side="left"))
+        grid = ts[k0:]
+        pre = 0
+        if grid.shape[0] and grid[0] > t0:
+            grid = np.concatenate(([t0], grid))
+            pre = 1
+        m = ts.shape[0]
+        pos = np.empty((m, n))
+        vel = np.zeros((m, n))
+        acc = np.zeros((m, n))
+        pos[:k0] = st
+        goals = goal_traj.position(ts)
+        frc = np.zeros((m, n))
+        phases = self.canonical.phase(ts, tau_, t0)
+        if grid.shape[0]:
+            gg = goals[k0:] if not pre else goal_traj.position(grid)
+            f = self._forcing_on(grid, st, g_ref, tau_, t0, amp, forcing_window)
+            k = self.transformation.stiffness
+            u = gg + f / k
+            y, v = self.transformation.propagate(grid, u, st, v0, tau_)
+            a = (k * (u - y) - self.alpha_z * tau_ * v) / (tau_ * tau_)
+            pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y[pre:], v[pre:], a[pre:], f[pre:]
+        return DMPRollout(ts, pos, vel, acc, phases=phases, goals=goals, forcing=frc)
+
+    def _goal_trajectory(self, goal: Any, goal_filter: GoalFilter | None, tau: float
+                         ) -> Trajectory:
+        n = self.n_dims
+        if goal_filter is not None:
+            if not isinstance(goal_filter, FirstOrderGoal | SecondOrderGoal):
+                raise InvalidParameterError(
+                    f"goal_filter must be a FirstOrderGoal or SecondOrderGoal; got {goal_filter!r}"
+                )
+            return goal_filter.filtered(as_schedule(goal, n), tau)
+        if isinstance(goal, Trajectory):
+            if goal.n_dims != n:
+                raise ShapeError(f"goal must have {n} dimensions; got {goal.n_dims}")
+            return goal
+        return GoalSchedule.constant(as_vector(goal, "goal", n, broadcast=True))
+
+    def _rollout_online(self, ts: np.ndarray, st: np.ndarray, gl: Any, tau: float, t0: float,
+                        v0: np.ndarray, goal_filter: GoalFilter | None, amp: np.ndarray,
+                        coupling: Coupling, window: bool) -> DMPRollout:
+        if isinstance(gl, Trajectory) and not isinstance(gl, GoalSchedule):
+            raise InvalidParameterError(
+                "goal must be constant or a GoalSchedule when a coupling term is given"
+            )
+        t_begin = min(float(ts[0]), t0)
+        run = self.start(start=st, goal=gl, tau=tau, t0=t0, time=t_begin, velocity=v0,
+                         goal_filter=goal_filter, amplitude=amp, coupling=coupling,
+                         forcing_window=window)
+        if ts[0] > t_begin:
+            run.step(float(ts[0]) - t_begin)
+        m, n = ts.shape[0], self.n_dims
+        pos, vel, acc = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
+        goals, frc = np.empty((m, n)), np.empty((m, n))
+        dts = np.diff(ts)
+        for i in range(m):
+            if i:
+                run.step(float(dts[i - 1]))
+            pos[i], vel[i] = run.position, run.velocity
+            acc[i] = run.acceleration
+            goals[i] = run.goal
+            frc[i] = run.forcing
+        return DMPRollout(ts, pos, vel, acc, phases=self.canonical.phase(ts, tau, t0),
+                          goals=goals, forcing=frc)
+
+    def start(self, *, start: npt.ArrayLike | None = None,
+              goal: npt.ArrayLike | GoalSchedule | None = None, tau: float | None = None,
+              t0: float = 0.0, time: float = 0.0, velocity: npt.ArrayLike | None = None,
+              goal_filter: GoalFilter | None = None, amplitude: npt.ArrayLike | None = None,
+              coupling: Coupling | None = None, forcing_window: bool = True) -> DMPRunner:
+        """Begin an online run: a mutable :class:`DMPRunner` that you :meth:`~DMPRunner.step`.
+
+        Parameters are those of :meth:`rollout`; ``time`` [s] is the runner's clock at the
+        start (it rests at ``start`` while the clock is before ``t0``), ``velocity`` the
+        initial velocity, and ``coupling`` a default coupling term for every step.
+        """
+        st, gl, tau_, amp = self._resolve(start, goal, tau, amplitude)
+        v0 = np.zeros(self.n_dims) if velocity is None else as_vector(
+            velocity, "velocity", self.n_dims)
+        if goal_filter is not None and not isinstance(goal_filter, FirstOrderGoal
+                                                      | SecondOrderGoal):
+            raise InvalidParameterError(
+                f"goal_filter must be a FirstOrderGoal or SecondOrderGoal; got {goal_filter!r}"
+            )
+        sch = as_schedule(gl, self.n_dims)
+        t0 = float(t0)
+        time = float(time)
+        if not (np.isfinite(t0) and np.isfinite(time)):
+            raise InvalidParameterError("t0 and time must be finite")
+        return DMPRunner(self, st, v0, sch, tau_, t0, time, goal_filter, amp, coupling,
+                         forcing_window)
+
+    # --- persistence ----------------------------------------------------------------------
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the DMP to a plain, versioned ``.npz`` file, atomically.
+
+        The file holds only numeric and string arrays (no pickles): weights, centres,
+        widths, gains, tau, start, goal, amplitude and the degenerate-dimension mask. It is
+        written to a temporary file in the same folder and moved over ``path`` with
+        ``os.replace``, so an interrupted save leaves any previous file intact.
+
+        Returns
+        -------
+        Path
+            The path written (exactly ``path``; no suffix is added).
+        """
+        target = Path(path)
+        data = {
+            "format": np.array(FORMAT_NAME),
+            "version": np.array(FORMAT_VERSION),
+            "kind": np.array(self.kind),
+            "weights": self.weights,
+            "centers": self.forcing_term.centers,
+            "widths": self.forcing_term.widths,
+            "alpha_z": np.array(self.alpha_z),
+            "beta_z": np.array(self.beta_z),
+            "alpha_s": np.array(self.alpha_s),
+            "tau": np.array(self.tau),
+            "start_position": self.start_position,
+            "goal_position": self.goal_position,
+            "amplitude": self.amplitude,
+            "scaled": self.scaled,
+        }
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
+                                   dir=target.parent if str(target.parent) else ".")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **data)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, target)
+        except BaseException:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+            raise
+        return target
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> DMP:
+        """Read a DMP written by :meth:`save`; bit-for-bit the same values.
+
+        Raises
+        ------
+        FileFormatError
+            Not a DMP file, truncated or corrupt, or written with another format version.
+        """
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                d = {k: z[k] for k in z.files}
+        except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError) as exc:
+            if isinstance(exc, FileNotFoundError):
+                raise
+            raise FileFormatError(f"{os.fspath(path)!r} is not a readable DMP file: {exc}") \
+                from exc
+        if str(d.get("format", "")) != FORMAT_NAME:
+            raise FileFormatError(f"{os.fspath(path)!r} is not a {FORMAT_NAME} file")
+        version = int(d.get("version", -1))
+        if version != FORMAT_VERSION:
+            raise FileFormatError(
+                f"{os.fspath(path)!r} has format version {version}; this library reads "
+                f"version {FORMAT_VERSION}"
+            )
+        try:
+            kind = str(d["kind"])
+            cs = CanonicalSystem(kind, float(d["alpha_s"]))  # type: ignore[arg-type]
+            ft = ForcingTerm(kind, d["centers"], d["widths"])  # type: ignore[arg-type]
+            ts = TransformationSystem(float(d["alpha_z"]), float(d["beta_z"]))
+            return cls(cs, ft, ts, d["weights"], float(d["tau"]), d["start_position"],
+                       d["goal_position"],
+                       d["amplitude"], d["scaled"])
+        except (KeyError, InvalidParameterError) as exc:
+            raise FileFormatError(f"{os.fspath(path)!r} is not a valid DMP file: {exc}") from exc
+
+    def __repr__(self) -> str:
+        return (f"DMP.{self.kind}(n_dims={self.n_dims}, n_basis={self.n_basis}, "
+                f"alpha_z={self.alpha_z:g}, beta_z={self.beta_z:g}, tau={self.tau:g})")
+
+
+class DMPRunner:
+    """The state of one online DMP run (mutable; the DMP itself stays immutable).
+
+    Each :meth:`step` is exact for the linear part: the state ``[y, dy/dt, goal states]`` is
+    advanced with a precomputed matrix exponential, the forcing term linear over the step,
+    the coupling term and the commanded goal held. Buffers are preallocated; a step allocates
+    nothing but the coupling term's result.
+
+    Attributes
+    ----------
+    time : float, [s]
+        Clock of the run.
+    position, velocity : ndarray, shape (n,)
+        Read-only views of the current state (they change on every step; copy to keep).
+    """
+
+    __slots__ = ("dmp", "tau", "t0", "time", "_n", "_nx", "_buf", "_tmp", "_m", "_dt",
+                 "_filter", "_schedule", "_sched_i", "_coupling", "_q", "_p", "_psi",
+                 "_num", "_wz", "_t_end", "_discrete", "_alpha_s", "_kz", "_az",
+                 "position", "velocity", "_f_next", "_f_now", "_cvec", "_par", "_m_swap")
+
+    def __init__(self, dmp: DMP, start: np.ndarray, velocity: np.ndarray, schedule: GoalSchedule,
+                 tau: float, t0: float, time: float, goal_filter: GoalFilter | None,
+                 amplitude: np.ndarray, coupling: Coupling | None, window: bool) -> None:
+        n = dmp.n_dims
+        ng = 0 if goal_filter is None else goal_filter.n_states
+        nx = 2 + ng
+        self.dmp, self.tau, self.t0, self.time = dmp, tau, t0, time
+        self._n, self._nx, self._filter = n, nx, goal_filter
+        self._schedule = schedule
+        self._sched_i = int(np.searchsorted(schedule.times, time, side="right"))
+        g0 = schedule.goals[self._sched_i]
+        g_ref = schedule.goals[int(np.searchsorted(schedule.times, t0, side="right"))]
+        self._buf = np.zeros((nx + 4, n))
+        self._buf[0], self._buf[1] = start, velocity
+        if ng:
+            self._buf[2] = g0
+        self._buf[nx] = g0
+        self._tmp = np.empty((nx, n))
+        self._f_now, self._f_next, self._cvec = (self._buf[nx + 1], self._buf[nx + 2],
+                                                 self._buf[nx + 3])
+        self._par = 0
+        self._coupling = coupling
+        scale = dmp._scale(start, g_ref, amplitude)
+        self._wz = np.empty((n + 1, dmp.n_basis))
+        self._wz[:n] = dmp.weights * scale[:, None]
+        self._wz[n] = 1.0
+        c, h = dmp.forcing_term.centers, dmp.forcing_term.widths
+        self._discrete = dmp.kind == "discrete"
+        if self._discrete:
+            self._q = np.ascontiguousarray(np.stack([-h * c * c, 2.0 * h * c, -h], axis=1))
+        else:
+            self._q = np.ascontiguousarray(np.stack([-h, h * np.cos(c), h * np.sin(c)], axis=1))
+        self._p = np.ones(3)
+        self._psi = np.empty(dmp.n_basis)
+        self._num = np.empty(n + 1)
+        self._t_end = t0 + tau if (self._discrete and window) else math.inf
+        self._alpha_s = dmp.alpha_s
+        self._kz, self._az = dmp.transformation.stiffness, dmp.alpha_z
+        self._dt = -1.0
+        self._m = np.empty((0, 0))
+        self.position = self._buf[0].view()
+        self.position.flags.writeable = False
+        self.velocity = self._buf[1].view()
+        self.velocity.flags.writeable = False
+        self._forcing_at(time, self._f_now)
+
+    def _forcing_at(self, t: float, out: np.ndarray) -> None:
+        if t < self.t0 or t > self._t_end:
+            out.fill(0.0)
+            return
+        p = self._p
+        if self._discrete:
+            s = math.exp(-self._alpha_s * (t - self.t0) / self.tau)
+            p[1] = s
+            p[2] = s * s
+        else:
+            s = math.fmod((t - self.t0) / self.tau, 2.0 * math.pi)
+            p[1] = math.cos(s)
+            p[2] = math.sin(s)
+        psi, num = self._psi, self._num
+        np.dot(self._q, p, out=psi)
+        np.exp(psi, out=psi)
+        np.dot(self._wz, psi, out=num)
+        den = float(num[self._n])
+        if not den > 1e-280:  # every basis function underflowed: factor the largest out
+            np.dot(self._q, p, out=psi)
+            psi -= psi.max()
+            np.exp(psi, out=psi)
+            np.dot(self._wz, psi, out=num)
+            den = float(num[self._n])
+        np.multiply(num[:self._n], (s if self._discrete else 1.0) / den, out=out)
+
+    def _matrix(self, dt: float) -> np.ndarray:
+        return self.dmp.transformation.online_matrix(self.tau, dt, self._filter)
+
+    def step(self, dt: float, coupling: Coupling | npt.ArrayLike | None = None,
+             goal: npt.ArrayLike | None = None) -> np.ndarray:
+        """Advance the run by ``dt`` [s] and return the new position (a read-only view).
+
+        Parameters
+        ----------
+        dt : float, [s]
+            Positive step.
+        coupling : array_like (n,) or callable, optional
+            Coupling term for this step (e.g. computed from the measured robot state), or a
+            callable ``(t, y, dy)``; the runner's default coupling when omitted.
+        goal : array_like, shape (n,), optional
+            A new commanded goal ``g0`` from now on (filtered if the run has a goal filter).
+        """
+        if dt != self._dt:
+            dt = positive(dt, "dt")
+            self._m = self._matrix(dt)
+            self._m_swap = _swap_forcing_columns(self._m, self._nx)
+            self._dt = dt
+        buf, nx = self._buf, self._nx
+        t = self.time
+        t_next = t + dt
+        if goal is not None:
+            buf[nx] = as_vector(goal, "goal", self._n)
+            self._schedule = None  # type: ignore[assignment]
+        elif self._schedule is not None and self._sched_i < self._schedule.times.shape[0] \
+                and self._schedule.times[self._sched_i] <= t:
+            self._sched_i = int(np.searchsorted(self._schedule.times, t, side="right"))
+            buf[nx] = self._schedule.goals[self._sched_i]
+        if t_next <= self.t0:  # resting at the start until the movement begins
+            self.time = t_next
+            return self.position
+        # the two forcing rows alternate between "now" and "next" (no copy per step)
+        m = self._m_swap if self._par else self._m
+        if t < self.t0:  # the movement begins inside this step
+            m = self._matrix(t_next - self.t0)
+            if self._par:
+                m = _swap_forcing_columns(m, nx)
+            self._forcing_at(self.t0, self._f_now)
+        c = self._coupling if coupling is None else coupling
+        if c is not None:
+            val = c(t, self.position, self.velocity) if callable(c) else c
+            self._cvec[:] = val
+        else:
+            self._cvec.fill(0.0)
+        self._forcing_at(t_next, self._f_next)
+        np.dot(m, buf, out=self._tmp)
+        buf[:nx] = self._tmp
+        self._f_now, self._f_next = self._f_next, self._f_now
+        self._par ^= 1
+        self.time = t_next
+        return self.position
+
+    @property
+    def goal(self) -> np.ndarray:
+        """The goal ``g`` the system is attracted to now (filtered if there is a filter)."""
+        return (self._buf[2] if self._filter else self._buf[self._nx]).copy()
+
+    @property
+    def forcing(self) -> np.ndarray:
+        """Forcing term plus coupling term at the current time, shape (n,)."""
+        return self._f_now + self._cvec
+
+    @property
+    def phase(self) -> float:
+        """Canonical-system phase ``s`` now."""
+        return float(self.dmp.canonical.phase(self.time, self.tau, self.t0))
+
+    @property
+    def acceleration(self) -> np.ndarray:
+        """``d^2y/dt^2`` now [units/s^2], from the state, goal, forcing and last coupling."""
+        if self.time < self.t0:
+            return np.zeros(self._n)
+        b = self._buf
+        return self.dmp.transformation.acceleration(b[0], b[1], self.goal, self.forcing,
+                                                    self.tau)
+
+    def __repr__(self) -> str:
+        return f"DMPRunner(t={self.time:g} s, {self._n} dims)"
+
+
+def _swap_forcing_columns(m: np.ndarray, nx: int) -> np.ndarray:
+    out = m.copy()
+    out[:, [nx + 1, nx + 2]] = m[:, [nx + 2, nx + 1]]
+    return out
+
+
+def _count(x: object, name: str) -> int:
+    if isinstance(x, bool) or not isinstance(x, int | np.integer) or x < 1:
+        raise InvalidParameterError(f"{name} must be a positive integer; got {x!r}")
+    return int(x)
+
+
+def _samples(x: npt.ArrayLike, name: str, shape: tuple[int | None, ...], n: int) -> np.ndarray:
+    a = np.asarray(x, dtype=float) if not isinstance(x, np.ndarray) else x.astype(float)
+    if a.ndim == len(shape) - 1 and n == 1:
+        a = a[..., None]
+    return as_matrix(a, name, shape)
+
+
+def _lstsq(x: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Least squares by Cholesky of the normal equations when well conditioned, else QR."""
+    c, w, info = scipy.linalg.lapack.dposv(x.T @ x, x.T @ rhs)
+    if info == 0:
+        d = np.abs(np.diag(c))
+        if d.min() > 1e-5 * d.max():  # cond(x) below ~1e5: the normal equations lose nothing
+            return w
+    w, *_ = scipy.linalg.lstsq(x, rhs, lapack_driver="gelsy", check_finite=False)
+    return w
+
+
+def _estimate_period(t: np.ndarray, y: np.ndarray) -> float:
+    """Period of a batch of demonstrations (B, P, n) from their mean autocorrelation."""
+    span = float(t[-1] - t[0])
+    dt = span / (t.shape[0] - 1)
+    x = y - y.mean(axis=1, keepdims=True)
+    p = x.shape[1]
+    spec = np.fft.rfft(x, n=2 * p, axis=1)
+    ac = np.fft.irfft(np.abs(spec) ** 2, axis=1)[:, :p].sum(axis=(0, 2))
+    if ac[0] <= 0:
+        raise InvalidParameterError("y is constant; cannot estimate the period (pass period=)")
+    ac = ac / (ac[0] * (p - np.arange(p)) / p)  # unbiased, normalised
+    neg = np.flatnonzero(ac < 0)
+    if neg.size:
+        lo = int(neg[0])
+        hi = int(p * 2 // 3)
+        if hi > lo + 1:
+            k = lo + int(np.argmax(ac[lo:hi]))
+            if ac[k] > 0.5 and 0 < k < p - 1:
+                d = ac[k - 1] - 2 * ac[k] + ac[k + 1]
+                off = 0.5 * (ac[k - 1] - ac[k + 1]) / d if d != 0 else 0.0
+                return (k + off) * dt
+    closes = np.allclose(y[:, 0], y[:, -1], atol=1e-6 * max(1.0, float(np.abs(y).max())))
+    return span if closes else span + dt

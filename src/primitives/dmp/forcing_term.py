@@ -1,0 +1,223 @@
+"""Forcing term of a DMP: normalised Gaussian or von Mises basis functions (paper Eqs. 2-3)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from .._validation import as_vector, positive, readonly
+from ..errors import InvalidParameterError, ShapeError
+
+__all__ = ["ForcingTerm", "default_centers", "default_widths"]
+
+Kind = Literal["discrete", "rhythmic"]
+
+#: Basis exponents are clipped here: exp(-300) ~ 5e-131 is zero next to the largest basis
+#: value (1 after factoring it out) and keeps subnormal floats, 100x slower, out of the maths.
+EXPONENT_FLOOR = -300.0
+
+
+def default_centers(kind: Kind, n_basis: int, alpha_s: float = 1.0) -> np.ndarray:
+    """The paper's centres: ``exp(-alpha_s (i-1)/(N-1))`` or ``2 pi (i-1)/N``, shape (N,)."""
+    i = np.arange(n_basis, dtype=float)
+    if kind == "discrete":
+        return np.exp(-alpha_s * i / max(n_basis - 1, 1))
+    return 2.0 * math.pi * i / n_basis
+
+
+def default_widths(kind: Kind, centers: np.ndarray) -> np.ndarray:
+    """The paper's widths: ``1/(c_{i+1}-c_i)^2`` with ``h_N = h_{N-1}``, or ``h_i = N``."""
+    n = centers.shape[0]
+    if kind == "rhythmic":
+        return np.full(n, float(n))
+    if n == 1:
+        return np.ones(1)
+    h = 1.0 / np.diff(centers) ** 2
+    return np.append(h, h[-1])
+
+
+@dataclass(frozen=True, eq=False)
+class ForcingTerm:
+    r"""Normalised radial basis functions of the phase, weighted per dimension.
+
+    .. math::
+
+        f_j(s) = \frac{\sum_i w_{ji} \phi_i(s)}{\sum_i \phi_i(s)} \, a_j(s), \qquad
+        \phi_i(s) = \begin{cases} \exp(-h_i (s - c_i)^2) & \text{discrete (Gaussian)} \\
+                                  \exp(h_i (\cos(s - c_i) - 1)) & \text{rhythmic (von Mises)}
+                    \end{cases}
+
+    with ``a_j = s (g_j - y_{0,j})`` (discrete) or ``a_j = r_j`` (rhythmic). The normalisation
+    is computed with the largest exponent factored out, so it never divides 0 by 0 however far
+    ``s`` is from every centre.
+
+    Parameters
+    ----------
+    kind : {"discrete", "rhythmic"}
+        Gaussian (discrete) or von Mises (rhythmic) basis.
+    centers : array_like, shape (N,)
+        Centres ``c_i`` (in phase units).
+    widths : array_like, shape (N,)
+        Positive widths ``h_i``.
+
+    References
+    ----------
+    Paper, Eqs. (2)-(3) and the caption of Figure 4 (default centres and widths).
+    """
+
+    kind: Kind
+    centers: np.ndarray
+    widths: np.ndarray
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("discrete", "rhythmic"):
+            raise InvalidParameterError(
+                f"kind must be one of ['discrete', 'rhythmic']; got {self.kind!r}"
+            )
+        c = as_vector(self.centers, "centers")
+        if c.shape[0] < 1:
+            raise InvalidParameterError("centers needs at least one basis function")
+        h = as_vector(self.widths, "widths", c.shape[0], broadcast=True)
+        if np.any(h <= 0):
+            raise InvalidParameterError(f"widths must be positive; got minimum {h.min()!r}")
+        object.__setattr__(self, "centers", readonly(c.copy()))
+        object.__setattr__(self, "widths", readonly(h.copy()))
+
+    @classmethod
+    def gaussian(cls, n_basis: int = 50, alpha_s: float = 1.0,
+                 centers: npt.ArrayLike | None = None,
+                 widths: npt.ArrayLike | None = None) -> ForcingTerm:
+        """Gaussian basis with the paper's default centres and widths (each overridable)."""
+        n = _count(n_basis)
+        c = default_centers("discrete", n, positive(alpha_s, "alpha_s")) if centers is None \
+            else as_vector(centers, "centers", n)
+        h = default_widths("discrete", c) if widths is None else widths
+        return cls("discrete", c, h)  # type: ignore[arg-type]
+
+    @classmethod
+    def von_mises(cls, n_basis: int = 50, centers: npt.ArrayLike | None = None,
+                  widths: npt.ArrayLike | float | None = None) -> ForcingTerm:
+        """Von Mises basis with the paper's defaults ``c_i = 2 pi (i-1)/N``, ``h_i = N``."""
+        n = _count(n_basis)
+        c = default_centers("rhythmic", n) if centers is None else as_vector(centers, "centers", n)
+        h = default_widths("rhythmic", c) if widths is None else widths
+        return cls("rhythmic", c, h)  # type: ignore[arg-type]
+
+    @property
+    def n_basis(self) -> int:
+        """Number of basis functions ``N``."""
+        return int(self.centers.shape[0])
+
+    def _exponents(self, s: np.ndarray) -> np.ndarray:
+        d = s[:, None] - self.centers
+        e = -self.widths * d * d if self.kind == "discrete" else self.widths * (np.cos(d) - 1.0)
+        return e
+
+    def basis(self, s: npt.ArrayLike) -> np.ndarray:
+        """Unnormalised basis values ``phi_i(s)``, shape (m, N) for ``m`` phases."""
+        e = self._exponents(np.atleast_1d(np.asarray(s, dtype=float)))
+        # below exp(-300) a basis value is numerically zero next to the others; clipping keeps
+        # subnormal numbers (100x slower arithmetic) out of the regression
+        return np.exp(np.maximum(e, EXPONENT_FLOOR, out=e), out=e)
+
+    def normalized_basis(self, s: npt.ArrayLike) -> np.ndarray:
+        """``phi_i(s) / sum_k phi_k(s)``, shape (m, N); rows sum to one."""
+        e = self._exponents(np.atleast_1d(np.asarray(s, dtype=float)))
+        e -= e.max(axis=1, keepdims=True)
+        np.maximum(e, EXPONENT_FLOOR, out=e)
+        np.exp(e, out=e)
+        e /= e.sum(axis=1, keepdims=True)
+        return e
+
+    def design_matrix(self, s: npt.ArrayLike) -> np.ndarray:
+        """Regressors of the weights, shape (m, N): the normalised basis, times ``s`` if discrete.
+
+        The forcing term of dimension ``j`` is ``design_matrix(s) @ w_j * scale_j``, with
+        ``scale_j = g_j - y0_j`` (discrete) or ``r_j`` (rhythmic).
+        """
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        x = self.normalized_basis(s)
+        if self.kind == "discrete":
+            x *= s[:, None]
+        return x
+
+    def __call__(self, s: npt.ArrayLike, weights: npt.ArrayLike,
+                 scale: npt.ArrayLike = 1.0) -> np.ndarray:
+        """Forcing term at the phases ``s``.
+
+        Parameters
+        ----------
+        s : array_like, shape (m,)
+            Phases.
+        weights : array_like, shape (n, N)
+            One row of weights per dimension.
+        scale : float or array_like, shape (n,)
+            ``g - y0`` (discrete) or the amplitude ``r`` (rhythmic), per dimension.
+
+        Returns
+        -------
+        f : ndarray, shape (m, n)
+        """
+        w = np.asarray(weights, dtype=float)
+        if w.ndim != 2 or w.shape[1] != self.n_basis:
+            raise ShapeError(f"weights must have shape (n, {self.n_basis}); got {w.shape}")
+        return self.design_matrix(s) @ w.T * np.asarray(scale, dtype=float)
+
+    def evaluate_fast(self, s: np.ndarray, weights_with_ones: np.ndarray) -> np.ndarray:
+        """Forcing on many phases with two matrix products and one exp (internal, for rollouts).
+
+        ``weights_with_ones`` is ``[[w * scale]; [1, ..., 1]]`` transposed, shape (N, n + 1);
+        returns shape (m, n). The largest exponent of each row is factored out (estimated
+        from the nearest centres), so no row underflows to 0/0.
+        """
+        m = s.shape[0]
+        c, h = self.centers, self.widths
+        if self.kind == "discrete":
+            # -h (s - c)^2 = [1, s, s^2] @ [-h c^2, 2 h c, -h], then subtract a per-row shift
+            coef = np.stack([-h * c * c, 2.0 * h * c, -h])
+            feats = np.empty((m, 4))
+            feats[:, 0] = 1.0
+            feats[:, 1] = s
+            feats[:, 2] = s * s
+            order = np.argsort(c)
+            cs = c[order]
+            j = np.clip(np.searchsorted(cs, s), 1, cs.shape[0] - 1) if cs.shape[0] > 1 \
+                else np.zeros(m, dtype=int)
+            lo, hi = order[np.maximum(j - 1, 0)], order[j]
+            shift = np.maximum(-h[lo] * (s - c[lo]) ** 2, -h[hi] * (s - c[hi]) ** 2)
+        else:
+            coef = np.stack([-h, h * np.cos(c), h * np.sin(c)])
+            feats = np.empty((m, 4))
+            feats[:, 0] = 1.0
+            feats[:, 1] = np.cos(s)
+            feats[:, 2] = np.sin(s)
+            shift = np.zeros(m)  # von Mises exponents are >= -2 h; fine unless h is huge
+            if h.max() > 300.0:
+                shift = (h * (np.cos(s[:, None] - c) - 1.0)).max(axis=1)
+        feats[:, 3] = -shift
+        coef = np.vstack([coef, np.ones(self.n_basis)])
+        e = feats @ coef
+        np.maximum(e, EXPONENT_FLOOR, out=e)
+        np.exp(e, out=e)
+        num = e @ weights_with_ones
+        f = num[:, :-1]
+        den = num[:, -1]
+        if self.kind == "discrete":
+            f *= (s / den)[:, None]
+        else:
+            f /= den[:, None]
+        return f
+
+    def __repr__(self) -> str:
+        name = "gaussian" if self.kind == "discrete" else "von_mises"
+        return f"ForcingTerm.{name}(n_basis={self.n_basis})"
+
+
+def _count(n_basis: object) -> int:
+    if isinstance(n_basis, bool) or not isinstance(n_basis, int | np.integer) or n_basis < 1:
+        raise InvalidParameterError(f"n_basis must be a positive integer; got {n_basis!r}")
+    return int(n_basis)
