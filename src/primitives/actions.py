@@ -255,19 +255,29 @@ class _BoundSum(BoundAction):
                 self._sources.append((key, b.signals, name))
 
     def torque(self, k: int, t: float) -> np.ndarray:
-        tau = self._tau
-        tau[:] = 0.0
-        for w, b in self.joint:
-            tau += w * b.torque(k, t)
+        # Small-vector arithmetic dominates a tick (each numpy call costs about as much as the
+        # product itself): skip unit weights, start from the first result instead of zeros, and
+        # use ndarray.dot, a fraction of the cost of the @ operator on small arrays. Terms may
+        # return their own buffers, so those are never modified here.
+        tau = None
         for frame, members in self.groups:
-            f = self._force
-            f[:] = 0.0
+            f = None
             for w, b in members:
-                f += w * b.force(k, t)
-            tau += self.robot.jacobian(frame).T @ f
+                x = b.force(k, t)
+                if w != 1.0:
+                    x = w * x
+                f = x if f is None else f + x
+            x = f.dot(self.robot.jacobian(frame))  # J^T f, a new array
+            tau = x if tau is None else tau + x
+        for w, b in self.joint:
+            x = b.torque(k, t)
+            if tau is None:
+                tau = w * x  # a new array, even for w = 1
+            else:
+                tau += x if w == 1.0 else w * x
         for key, src, name in self._sources:
             self.signals[key] = src[name]  # type: ignore[assignment]
-        return tau.copy()
+        return np.zeros(self.robot.dof) if tau is None else tau
 
 
 @dataclass(frozen=True, eq=False)
