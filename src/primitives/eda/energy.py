@@ -108,14 +108,14 @@ class _EnergyBase:
     def _modulated(self, k: int, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         r = self.robot
         dx = self.x0[k] - x
-        Kdx = self.K @ dx
-        U = 0.5 * float(dx @ Kdx)
+        Kdx = self.K.dot(dx)
+        U = 0.5 * float(dx.dot(Kdx))
         dq = r.dq
-        T = 0.5 * float(dq @ (r.mass_matrix() @ dq))
+        T = 0.5 * float(dq.dot(r.mass_matrix().dot(dq)))
         lam = energy_modulation(T, U, self.L)
         s = self.signals
         s["lambda"], s["energy"], s["kinetic"], s["potential"] = lam, T + lam * U, T, U
-        return lam * (Kdx + self.B @ (self.v0[k] - v))
+        return lam * (Kdx + self.B.dot(self.v0[k] - v))
 
 
 class _BoundEnergyTask(_EnergyBase, BoundTaskAction):
@@ -126,7 +126,7 @@ class _BoundEnergyTask(_EnergyBase, BoundTaskAction):
 
     def force(self, k: int, t: float) -> np.ndarray:
         r, f = self.robot, self.frame
-        self._out[:3] = self._modulated(k, r.frame_position(f), r.jacobian(f)[:3] @ r.dq)
+        self._out[:3] = self._modulated(k, r.frame_position(f), r.jacobian(f)[:3].dot(r.dq))
         return self._out
 
 

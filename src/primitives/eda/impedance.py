@@ -139,6 +139,8 @@ def _grid_force(K: np.ndarray, B: np.ndarray, virtual: Trajectory, times: np.nda
 
 
 class _BoundJointImpedance(BoundAction):
+    # ndarray.dot rather than @ throughout the bound forms: on vectors of 2 to 9 entries the
+    # call overhead is the cost, and dot's is a fraction of matmul's.
     def __init__(self, z: JointImpedance, robot: Robot, times: np.ndarray) -> None:
         self.robot, self.signals = robot, {}
         self.K, self.B = np.array(z.stiffness), np.array(z.damping)
@@ -146,7 +148,7 @@ class _BoundJointImpedance(BoundAction):
 
     def torque(self, k: int, t: float) -> np.ndarray:
         r = self.robot
-        return self.f0[k] - self.K @ r.q - self.B @ r.dq
+        return self.f0[k] - self.K.dot(r.q) - self.B.dot(r.dq)
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -181,7 +183,7 @@ class _BoundJointDamping(BoundAction):
         self.minus_B, self.robot, self.signals = minus_B, robot, {}
 
     def torque(self, k: int, t: float) -> np.ndarray:
-        return self.minus_B @ self.robot.dq
+        return self.minus_B.dot(self.robot.dq)
 
 
 @dataclass(frozen=True, eq=False)
@@ -265,18 +267,22 @@ class TaskImpedance(TaskSpaceAction):
 
 
 class _BoundTaskImpedance(BoundTaskAction):
+    # F = F0[k] - G [p; J dq] with G = [[K, B, 0], [0, 0, 0]] (6 x 9) and F0[k] = [K p0 + B dp0; 0]
+    # on the grid: one product per tick, no slicing of J, the (6,) wrench comes out directly.
     def __init__(self, z: TaskImpedance, robot: Robot, times: np.ndarray) -> None:
         self.robot, self.frame, self.signals = robot, z.frame, {}
-        self.K, self.B = np.array(z.stiffness), np.array(z.damping)
-        self.f0 = _grid_force(self.K, self.B, z.virtual, times)
-        self._out = np.zeros(6)
+        K, B = np.array(z.stiffness), np.array(z.damping)
+        self.F0 = np.zeros((len(times), 6))
+        self.F0[:, :3] = _grid_force(K, B, z.virtual, times)
+        self.G = np.zeros((6, 9))
+        self.G[:3, :3], self.G[:3, 3:6] = K, B
+        self._x = np.zeros(9)
 
     def force(self, k: int, t: float) -> np.ndarray:
-        r, f = self.robot, self.frame
-        # the returned buffer is overwritten next tick; sums copy it into their own
-        self._out[:3] = (self.f0[k] - self.K @ r.frame_position(f)
-                         - self.B @ (r.jacobian(f)[:3] @ r.dq))
-        return self._out
+        r, f, x = self.robot, self.frame, self._x
+        x[:3] = r.frame_position(f)
+        r.jacobian(f).dot(r.dq, out=x[3:])
+        return self.F0[k] - self.G.dot(x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -346,8 +352,8 @@ class _BoundRotationalImpedance(BoundTaskAction):
 
     def force(self, k: int, t: float) -> np.ndarray:
         r, f = self.robot, self.frame
-        e = rotvec_from_rotation(self.R0[k] @ r.frame_rotation(f).T)
-        self._out[3:] = self.K @ e + self.Bw0[k] - self.B @ (r.jacobian(f)[3:] @ r.dq)
+        e = rotvec_from_rotation(self.R0[k].dot(r.frame_rotation(f).T))
+        self._out[3:] = self.K.dot(e) + self.Bw0[k] - self.B.dot(r.jacobian(f)[3:].dot(r.dq))
         return self._out
 
 
@@ -392,7 +398,7 @@ class Repeller(TaskSpaceAction):
 
     def _force(self, o: np.ndarray, p: np.ndarray) -> np.ndarray:
         d = p - o
-        r2 = float(d @ d) + self.epsilon**2
+        r2 = float(d.dot(d)) + self.epsilon**2
         return (self.k * r2 ** (-0.5 * self.n)) * d if r2 > 0.0 else np.zeros(3)
 
     def force(self, robot: Robot, t: float) -> np.ndarray:
@@ -414,15 +420,22 @@ class Repeller(TaskSpaceAction):
 
 
 class _BoundRepeller(BoundTaskAction):
+    # Three components: Python floats beat numpy calls on a 3-vector (same formula as _force).
     def __init__(self, z: Repeller, robot: Robot, times: np.ndarray) -> None:
         self.robot, self.frame, self.signals = robot, z.frame, {}
-        self.z = z
-        self.o = readonly(z.obstacle.sample(times).positions)
+        self.o = z.obstacle.sample(times).positions.tolist()
+        self.k, self.half_n, self.eps2 = z.k, 0.5 * z.n, z.epsilon**2
         self._out = np.zeros(6)
 
     def force(self, k: int, t: float) -> np.ndarray:
-        self._out[:3] = self.z._force(self.o[k], self.robot.frame_position(self.frame))
-        return self._out
+        px, py, pz = self.robot.frame_position(self.frame).tolist()
+        ox, oy, oz = self.o[k]
+        dx, dy, dz = px - ox, py - oy, pz - oz
+        r2 = dx * dx + dy * dy + dz * dz + self.eps2
+        s = self.k * r2**-self.half_n if r2 > 0.0 else 0.0
+        out = self._out
+        out[0], out[1], out[2] = s * dx, s * dy, s * dz
+        return out
 
 
 # --- actuator limits ----------------------------------------------------------------------
