@@ -299,3 +299,25 @@ def test_impedances_are_immutable_values() -> None:
     with pytest.raises(AttributeError):
         Z.frame = "link1"  # type: ignore[misc]
     np.testing.assert_array_equal(Z.stiffness, 60 * np.eye(3))
+
+
+def test_rotational_impedance_follows_an_orientation_submovement(panda, rng) -> None:
+    from primitives.eda import OrientationSubmovement
+
+    _random_state(panda, rng)
+    R = panda.frame_rotation("ee")
+    R0 = OrientationSubmovement(R, R @ rotation_from_rotvec([np.pi / 2, 0, 0]), 1.0, t0=0.5)
+    Z = RotationalImpedance([80, 60, 40], 8, virtual_orientation=R0) + JointDamping(1.0)
+    b = Z.bind(panda, TIMES)
+    for k in (0, 700, 1000, 1999):
+        np.testing.assert_allclose(b.torque(k, TIMES[k]), Z(panda, TIMES[k]), atol=1e-9)
+
+
+def test_eda_does_not_import_backends_or_dmp() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, primitives.eda; "
+            "print([m for m in ('mujoco', 'pinocchio', 'primitives.dmp') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
