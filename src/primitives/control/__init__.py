@@ -5,6 +5,7 @@ Every controller is an :class:`~primitives.Action`, so they add up like impedanc
 evaluated in, never one fixed at construction.
 """
 
+from ._common import jacobian_dot_dq_at
 from .ik import TaskSpaceInverseDynamics, joint_reference, numerical_ik, planar2_ik
 from .inverse_dynamics import InverseDynamics, consistent_reference
 from .pd import JointPD
@@ -19,4 +20,5 @@ __all__ = [
     "planar2_ik",
     "numerical_ik",
     "SlidingMode",
+    "jacobian_dot_dq_at",
 ]

@@ -80,7 +80,7 @@ def planar2_ik(position: npt.ArrayLike, lengths: tuple[float, float] = (1.0, 1.0
 
 def numerical_ik(robot: Robot, position: npt.ArrayLike, q_guess: npt.ArrayLike,
                  frame: str = "ee", axes: str | Sequence[int] = "auto", *,
-                 damping: float = 1e-6, tol: float = 1e-10, max_iter: int = 100,
+                 damping: float = 1e-6, tol: float = 1e-12, max_iter: int = 100,
                  max_step: float = 0.5, strict: bool = True) -> np.ndarray:
     """Joint angles that put ``frame`` at ``position``: damped least squares from a warm start.
 
@@ -211,7 +211,7 @@ def _resolve(robot: Robot, trajectory: Trajectory, times: np.ndarray, q_start: n
         solver = _planar2_solver(robot, frame)
     elif ik == "numerical":
         def solver(p: np.ndarray, q_guess: np.ndarray) -> np.ndarray:
-            return _solve(robot, p, q_guess, frame, rows, 1e-12, 1e-10, 100, 0.5,
+            return _solve(robot, p, q_guess, frame, rows, 1e-12, 1e-12, 100, 0.5,
                           strict=False)  # out of reach: the singularity check speaks
     elif callable(ik):
         solver = ik
@@ -368,6 +368,11 @@ class TaskSpaceInverseDynamics(Action):
         # J's identically-zero rows do not depend on q: the stale state serves for "auto"
         rows = task_axes(self.axes, robot, self.frame, np.array(robot.q))
         task_columns(self.trajectory, rows)  # fail now, not at the first tick
+        if self.inverse == "exact" and rows.size != robot.dof:
+            raise ShapeError(
+                f"the exact inverse J^-1 needs one task axis per joint; axes has {rows.size} "
+                f"and the robot {robot.dof} joints (use inverse='damped', or SlidingMode for "
+                "a redundant arm)")
         return _BoundTaskID(self, robot, np.asarray(times, dtype=float), rows, None)
 
     def __repr__(self) -> str:
