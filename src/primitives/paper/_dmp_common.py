@@ -1,1 +1,228 @@
-"""DMP parts shared by the examples (filled in as the DMP and control pieces land)."""
+"""The DMP side of the examples: imitation of the demonstrations and the controllers' set-up.
+
+Parameters as in SETUP.md: discrete DMPs with alpha_z = 10, beta_z = 2.5, alpha_s = 1, N = 50
+Gaussian bases, P = 100 samples of a minimum-jerk demonstration of duration D from 0 and
+tau = D; rhythmic DMPs with N = 50 von Mises bases, h_i = 125, r = 1, tau = period / (2 pi)
+and 100 samples over one period, both ends included.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import control, dmp, eda
+from ..actions import Action, BoundAction
+from ..robots.protocol import Robot
+from ..trajectory import Trajectory
+from ._common import DT, Q_INIT, joint_run, p_i, planar2, task_run
+from ._registry import PaperRun
+
+PERIOD = 2.0
+
+
+def imitate_minimum_jerk(start: np.ndarray, goal: np.ndarray, duration: float,
+                         method: str = "lstsq") -> dmp.DMP:
+    """Learn the paper's minimum-jerk demonstration (P = 100 samples, N = 50 bases)."""
+    t = np.linspace(0.0, duration, 100)
+    demo = eda.Submovement(start=start, goal=goal, duration=duration)
+    model = dmp.DMP.discrete(n_dims=len(start), n_basis=50, alpha_z=10.0, beta_z=2.5,
+                             alpha_s=1.0)
+    return model.fit(t, demo.position(t), demo.velocity(t), demo.acceleration(t),
+                     method=method)  # type: ignore[arg-type]
+
+
+def imitate_rhythmic(shape: Trajectory) -> dmp.DMP:
+    """Learn one 2 s period of a rhythmic movement (N = 50, h_i = 125, r = 1)."""
+    t = np.linspace(0.0, PERIOD, 100)
+    model = dmp.DMP.rhythmic(n_dims=shape.n_dims, n_basis=50, alpha_z=10.0, beta_z=2.5,
+                             widths=125.0, amplitude=1.0)
+    return model.fit(t, shape.position(t), shape.velocity(t), shape.acceleration(t),
+                     period=PERIOD)
+
+
+def _task_controller(ref: Trajectory, **kw: object) -> control.TaskSpaceInverseDynamics:
+    return control.TaskSpaceInverseDynamics(ref, ik="planar2", **kw)  # type: ignore[arg-type]
+
+
+def _pad(ref: np.ndarray) -> np.ndarray:
+    """A planar (m, 2) task reference in world coordinates (m, 3), z = 0."""
+    return np.hstack([ref, np.zeros((ref.shape[0], 3 - ref.shape[1]))]) if ref.shape[1] < 3 else ref
+
+
+# --- example 4: online coupling from the measured state ------------------------------------
+class OnlineObstacleDMP(Action):
+    """A task-space DMP integrated during the run, coupled to the measured end-effector state.
+
+    Every tick: the DMP's current desired position, velocity and acceleration go through the
+    2-link inverse kinematics and inverse dynamics; then the DMP advances one step with the
+    coupling term computed from the measured position and velocity of the end effector.
+    """
+
+    def __init__(self, model: dmp.DMP, start: np.ndarray, goal: np.ndarray, tau: float,
+                 coupling: dmp.ObstacleCoupling, frame: str = "ee") -> None:
+        self.model, self.start, self.goal, self.tau = model, start, goal, tau
+        self.coupling, self.frame = coupling, frame
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:
+        """Not available outside a run: the DMP's state lives in the run."""
+        raise NotImplementedError("OnlineObstacleDMP keeps a DMP state: use it in a simulation")
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        """Start the DMP for this run."""
+        return _BoundOnline(self, robot, times)
+
+
+class _BoundOnline(BoundAction):
+    def __init__(self, a: OnlineObstacleDMP, robot: Robot, times: np.ndarray) -> None:
+        self.a, self.robot = a, robot
+        self.runner = a.model.start(start=a.start, goal=a.goal, tau=a.tau, t0=0.0,
+                                    time=float(times[0]))
+        self.dt = float(times[1] - times[0]) if len(times) > 1 else DT
+        self.rows = np.array([0, 1])
+        self.signals = {"p_ref": np.zeros(3), "coupling": np.zeros(2)}
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        r, run, rows, frame = self.robot, self.runner, self.rows, self.a.frame
+        # the coupling term of this step, from the measured end-effector state
+        p = r.frame_position(frame)[rows]
+        dp = (r.jacobian(frame) @ r.dq)[rows]
+        c = self.a.coupling(t, p, dp)
+        p_des, dp_des = run.position.copy(), run.velocity.copy()
+        run.step(self.dt, coupling=c)
+        # the acceleration that takes the DMP through this step, coupling included
+        ddp_des = (run.velocity - dp_des) / self.dt
+        q_des = control.planar2_ik(p_des)
+        J = r.frame_jacobian_at(q_des, frame)[rows]
+        dq_des = np.linalg.solve(J, dp_des)
+        ddq_des = np.linalg.solve(
+            J, ddp_des - control.jacobian_dot_dq_at(r, q_des, dq_des, frame, rows))
+        self.signals["p_ref"][:2] = p_des
+        self.signals["coupling"][:] = c
+        return r.inverse_dynamics(q_des, dq_des, ddq_des)
+
+
+def online_obstacle_dmp(obstacle: np.ndarray, goal: np.ndarray, duration: float,
+                        run_time: float) -> PaperRun:
+    """Example 4, DMP: the figures' coupling variant, online from the measured state."""
+    start = p_i()
+    model = imitate_minimum_jerk(start[:2], goal[:2], duration)
+    coupling = dmp.ObstacleCoupling(obstacle[:2], gamma=300.0, beta=3.0, theta_factor=False,
+                                    rotation=[[0.0, 1.0], [-1.0, 0.0]])
+    action = OnlineObstacleDMP(model, start[:2], goal[:2], duration, coupling)
+    record = planar2().simulation().run(action, duration=run_time, q=Q_INIT)
+    ref = np.array(record.signals["p_ref"])
+    return task_run("obstacle-avoidance", "dmp", record, ref, goal)
+
+
+# --- examples 5 and 6: rhythmic ---------------------------------------------------------
+def rhythmic_joint(example: str, variant: str, shape: Trajectory, q: np.ndarray,
+                   dq: np.ndarray, run_time: float) -> PaperRun:
+    """A rhythmic joint DMP executed by inverse dynamics."""
+    times = np.arange(0.0, run_time, DT)
+    model = imitate_rhythmic(shape)
+    ref = model.rollout(times, start=q, start_velocity=dq)
+    record = planar2().simulation().run(control.InverseDynamics(ref), duration=run_time, q=q,
+                                        dq=dq)
+    return joint_run(example, variant, record, ref)
+
+
+def rhythmic_task(example: str, variant: str, shape: Trajectory, q: np.ndarray,
+                  dq: np.ndarray, run_time: float) -> PaperRun:
+    """A rhythmic task DMP (x, y) executed by 2-link IK and inverse dynamics."""
+    times = np.arange(0.0, run_time, DT)
+    planar = _xy_shape(shape)
+    model = imitate_rhythmic(planar)
+    ref = model.rollout(times, start=planar.position(0.0), start_velocity=planar.velocity(0.0))
+    record = planar2().simulation().run(_task_controller(ref), duration=run_time, q=q, dq=dq)
+    return task_run(example, variant, record, _pad(ref.position(record.t)))
+
+
+class _XY(Trajectory):
+    def __init__(self, inner: Trajectory) -> None:
+        self.inner = inner
+
+    @property
+    def n_dims(self) -> int:
+        return 2
+
+    def _evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
+        return self.inner._evaluate(t, order)[:, :2]
+
+
+def _xy_shape(shape: Trajectory) -> Trajectory:
+    return shape if shape.n_dims == 2 else _XY(shape)
+
+
+def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
+    """Example 6, DMP: the rhythmic DMP's goal driven by a critically damped goal system."""
+    run_time = 12.0
+    times = np.arange(0.0, run_time, DT)
+    arm = planar2()
+    goal_filter = dmp.SecondOrderGoal(alpha_z=10.0, beta_z=2.5)
+    if space == "joint":
+        q_i, q_a = np.array([0.5, 0.5]), np.array([0.1, 0.3])
+        shape = eda.Oscillation(amplitude=q_a, frequency=np.pi, offset=q_i)
+        model = imitate_rhythmic(shape)
+        goals = dmp.GoalSchedule.steps(q_i, (3.5, q_i + 1.0), (8.5, q_i))
+        dq = np.pi * q_a
+        ref = model.rollout(times, start=q_i, start_velocity=dq, goal=goals,
+                            goal_filter=goal_filter)
+        record = arm.simulation().run(control.InverseDynamics(ref), duration=run_time, q=q_i,
+                                      dq=dq)
+        return joint_run("discrete-rhythmic", variant, record, ref,
+                         goal=None, g=ref.goals[: len(record.t)])
+    centre = np.array([-0.47, 0.90])
+    shape = eda.Oscillation.circle(centre, 0.3, np.pi, phase=np.pi / 2)  # from the top, CCW
+    model = imitate_rhythmic(shape)
+    goals = dmp.GoalSchedule.steps(centre, (3.5, centre + [1.0, 0.0]), (8.5, centre))
+    p0, v0 = shape.position(0.0), shape.velocity(0.0)
+    ref = model.rollout(times, start=p0, start_velocity=v0, goal=goals, goal_filter=goal_filter)
+    q0 = control.planar2_ik(p0)
+    arm.model.update(q0, np.zeros(2))
+    dq0 = np.linalg.solve(arm.model.jacobian("ee")[:2], v0)
+    record = arm.simulation().run(_task_controller(ref), duration=run_time, q=q0, dq=dq0)
+    return task_run("discrete-rhythmic", variant, record, _pad(ref.position(record.t)),
+                    g=_pad(ref.goals[: len(record.t)]))
+
+
+# --- example 7: sequencing --------------------------------------------------------------
+def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> PaperRun:
+    """Example 7, DMP: weights from p_i -> g_old; the goal then filtered toward g_new."""
+    run_time, t0, t_switch = 4.0, 0.5, 1.0
+    times = np.arange(0.0, run_time, DT)
+    model = imitate_minimum_jerk(start[:2], g_old[:2], 1.0)
+    goal = dmp.FirstOrderGoal(alpha_g=1.0).filtered(
+        dmp.GoalSchedule.steps(g_old[:2], (t_switch, g_new[:2])), tau=1.0)
+    ref = model.rollout(times, start=start[:2], goal=goal, tau=1.0, t0=t0)
+    record = planar2().simulation().run(_task_controller(ref), duration=run_time, q=Q_INIT)
+    return task_run("sequencing", "dmp", record, _pad(ref.position(record.t)), g_new,
+                    g=_pad(goal.position(record.t)))
+
+
+# --- example 8: redundancy --------------------------------------------------------------
+def redundancy_dmp(sequence: bool) -> PaperRun:
+    """Example 8, DMP: sliding-mode control of a DMP trajectory on the 5-link arm."""
+    from . import redundancy
+
+    arm = redundancy.arm()
+    t0, tau = 0.5, 2.0
+    if sequence:
+        start, g_old, g_new = redundancy.sequence_goals()
+        q, run_time = redundancy.Q_SEQUENCE, 4.0
+        model = imitate_minimum_jerk(start[:2], g_old[:2], tau)
+        goal = dmp.FirstOrderGoal(alpha_g=4.0).filtered(
+            dmp.GoalSchedule.steps(g_old[:2], (1.5, g_new[:2])), tau=tau)
+        final = g_new
+        variant = "dmp-sequence"
+    else:
+        q, run_time = redundancy.Q_SINGLE, 3.0
+        start = arm.forward_kinematics(q)
+        final = start + [3.0, 0.0, 0.0]
+        model = imitate_minimum_jerk(start[:2], final[:2], tau)
+        goal = final[:2]
+        variant = "dmp"
+    times = np.arange(0.0, run_time, DT)
+    ref = model.rollout(times, start=start[:2], goal=goal, tau=tau, t0=t0)
+    ctrl = control.SlidingMode(ref, lambda1=80.0, lambda2=100.0)
+    record = arm.simulation().run(ctrl, duration=run_time, q=q)
+    return task_run("redundancy", variant, record, _pad(ref.position(record.t)), final)

@@ -53,10 +53,10 @@ def _dmp(variant: str, singular: bool, damped: bool = False) -> PaperRun:
     ref = imitate_minimum_jerk(start, g, D).rollout(times, start=start, goal=g, tau=D)
     arm = planar2()
     if damped:
-        ctrl = control.TaskSpaceInverseDynamics(ref, inverse="damped", damping=0.1,
-                                                stiffness=50, damping_gain=30)
+        ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2", inverse="damped",
+                                                damping=0.1, pd=(50, 30))
     else:
-        ctrl = control.TaskSpaceInverseDynamics(ref)
+        ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2")
     try:
         record = arm.simulation().run(ctrl, duration=DURATION, q=Q_INIT)
     except SingularityError as exc:  # by design for the exact inverse at the stretch

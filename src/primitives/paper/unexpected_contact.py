@@ -50,8 +50,7 @@ def _dmp(variant: str, pd: bool) -> PaperRun:
     start, g = p_i(), goal()
     ref = imitate_minimum_jerk(start, g, D, method="lwr").rollout(times, start=start, goal=g,
                                                                     tau=D)
-    ctrl = (control.TaskSpaceInverseDynamics(ref, stiffness=50, damping_gain=30) if pd
-            else control.TaskSpaceInverseDynamics(ref))
+    ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2", pd=(50, 30) if pd else None)
     record = simulation().run(ctrl, duration=DURATION, q=Q_INIT)
     return task_run("unexpected-contact", variant, record, ref, g)
 

@@ -230,7 +230,7 @@ def available() -> dict[str, str]:
     return {k: v[1] for k, v in _LOADERS.items()}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _load_cached(name: str) -> RobotArm:
     return _LOADERS[name][0]()
 
