@@ -876,25 +876,25 @@ def _lstsq(x: np.ndarray, rhs: np.ndarray) -> np.ndarray:
 
 
 def _estimate_period(t: np.ndarray, y: np.ndarray) -> float:
-    """Period of a batch of demonstrations (B, P, n) from their mean autocorrelation."""
+    """Period of demonstrations (B, P, n): the dominant frequency of the windowed spectrum.
+
+    Used when the demonstration spans at least two periods (found by the spectral peak lying
+    above two cycles per record); otherwise it is taken to span exactly one period.
+    """
     span = float(t[-1] - t[0])
-    dt = span / (t.shape[0] - 1)
-    x = y - y.mean(axis=1, keepdims=True)
-    p = x.shape[1]
-    spec = np.fft.rfft(x, n=2 * p, axis=1)
-    ac = np.fft.irfft(np.abs(spec) ** 2, axis=1)[:, :p].sum(axis=(0, 2))
-    if ac[0] <= 0:
+    p = t.shape[0]
+    dt = span / (p - 1)
+    x = (y - y.mean(axis=1, keepdims=True)) * np.hanning(p)[None, :, None]
+    if not np.any(x):
         raise InvalidParameterError("y is constant; cannot estimate the period (pass period=)")
-    ac = ac / (ac[0] * (p - np.arange(p)) / p)  # unbiased, normalised
-    neg = np.flatnonzero(ac < 0)
-    if neg.size:
-        lo = int(neg[0])
-        hi = int(p * 2 // 3)
-        if hi > lo + 1:
-            k = lo + int(np.argmax(ac[lo:hi]))
-            if ac[k] > 0.5 and 0 < k < p - 1:
-                d = ac[k - 1] - 2 * ac[k] + ac[k + 1]
-                off = 0.5 * (ac[k - 1] - ac[k + 1]) / d if d != 0 else 0.0
-                return (k + off) * dt
+    nfft = 16 * int(2 ** math.ceil(math.log2(p)))
+    power = (np.abs(np.fft.rfft(x, n=nfft, axis=1)) ** 2).sum(axis=(0, 2))
+    freqs = np.fft.rfftfreq(nfft, dt)
+    k = int(np.argmax(power[1:])) + 1
+    if 0 < k < power.shape[0] - 1 and freqs[k] * span >= 2.0:
+        lp = np.log(power[k - 1:k + 2] + 1e-300)
+        d = lp[0] - 2 * lp[1] + lp[2]
+        off = 0.5 * (lp[0] - lp[2]) / d if d < 0 else 0.0
+        return 1.0 / ((k + off) * (freqs[1] - freqs[0]))
     closes = np.allclose(y[:, 0], y[:, -1], atol=1e-6 * max(1.0, float(np.abs(y).max())))
     return span if closes else span + dt
