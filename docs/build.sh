@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Build the documentation site into docs/_build/html, strictly: any warning (a broken
+# reference, an undocumented public name, a failing gallery example) fails the build.
+#
+#   bash docs/build.sh                        # full simulations in the gallery
+#   PRIMITIVES_DOCS_FAST=1 bash docs/build.sh # shortened simulations (CI)
+#   bash docs/build.sh --clean                # from scratch (removes generated pages too)
+#
+# Needs the docs extra: python -m pip install -e ".[docs]"
+set -euo pipefail
+cd "$(dirname "$0")"
+if [ "${1:-}" = "--clean" ]; then
+  rm -rf _build _build_static api/generated api/primitives*.rst auto_examples gen_modules \
+         sg_execution_times.rst
+  shift
+fi
+export MPLBACKEND=Agg OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
+start=$SECONDS
+python -m sphinx -b html -W --keep-going -n -j 1 -T . _build/html "$@"
+python _ext/check_offline.py _build/html
+echo "docs built in $((SECONDS - start)) s: $(pwd)/_build/html/index.html"
