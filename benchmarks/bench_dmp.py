@@ -1,0 +1,198 @@
+"""Same-run speed comparison of primitives.dmp against movement_primitives and pydmps.
+
+Run on demand (not a test):  OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dmp.py
+
+The peers are optional and are not project dependencies: a missing one is skipped with a
+message (``pip install movement_primitives pytransform3d pydmps`` to include them).
+Rows: the paper's 2-DOF case (N=50, P=100; rollout of 3000 steps at 1 ms), a 7-DOF case
+(N=100, P=1000 over 10 s; rollout of 10 s at 1 ms), 1000 demonstrations fitted in one call,
+and one online step of a 7-DOF DMP. Times are medians; ratios are peer / ours.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+import warnings
+
+import numpy as np
+
+from primitives.dmp import DMP
+
+try:
+    from movement_primitives.dmp import DMP as MPDMP
+except Exception as exc:  # noqa: BLE001 - any import failure means "peer not available"
+    MPDMP = None
+    print(f"movement_primitives not available ({exc}); skipping it")
+try:
+    from pydmps.dmp_discrete import DMPs_discrete
+except Exception as exc:  # noqa: BLE001
+    DMPs_discrete = None
+    print(f"pydmps not available ({exc}); skipping it")
+
+warnings.filterwarnings("ignore")
+
+
+def median_time(fn, repeat=7, number=1):
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        out.append((time.perf_counter() - t0) / number)
+    return statistics.median(out)
+
+
+def min_jerk(t, a, b, duration):
+    u = np.clip(t / duration, 0, 1)[:, None]
+    return a + (b - a) * (10 * u**3 - 15 * u**4 + 6 * u**5)
+
+
+def demo(n_dims, n_samples, duration, rng):
+    t = np.linspace(0, duration, n_samples)
+    a, b = rng.normal(size=n_dims), rng.normal(size=n_dims) + 1.0
+    y = min_jerk(t, a, b, duration) + 0.05 * np.sin(3 * t)[:, None] * np.arange(1, n_dims + 1)
+    return t, y
+
+
+def rows():
+    rng = np.random.default_rng(0)
+    results = []
+
+    # --- 2-DOF paper case -------------------------------------------------------------
+    t, y = demo(2, 100, 1.0, rng)
+    ours = DMP.discrete(2, n_basis=50)
+    row = {"name": "fit 2-DOF (N=50, P=100)", "ours": median_time(lambda: ours.fit(t, y),
+                                                                   number=200)}
+    if MPDMP is not None:
+        mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50)
+        row["mp"] = median_time(lambda: mp.imitate(t, y), number=50)
+    if DMPs_discrete is not None:
+        pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.01)
+        row["pydmps"] = median_time(lambda: pd.imitate_path(y.T), number=20)
+    results.append(row)
+
+    fitted = ours.fit(t, y)
+    times = np.arange(0, 3, 1e-3)
+    row = {"name": "rollout 2-DOF, 3000 steps (per step)", "steps": 3000,
+           "ours": median_time(lambda: fitted.rollout(times), number=20) / 3000}
+    if MPDMP is not None:
+        mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.001, n_weights_per_dim=50)
+        mp.imitate(t, y)
+        mp.configure(start_y=y[0], goal_y=y[-1])
+        row["mp"] = median_time(lambda: mp.open_loop(run_t=3.0, step_function="euler-cython"),
+                                repeat=5) / 3000
+    if DMPs_discrete is not None:
+        pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.001)
+        pd.imitate_path(y.T)
+        row["pydmps"] = median_time(lambda: pd.rollout(timesteps=3000), repeat=5) / 3000
+    results.append(row)
+
+    # --- 7-DOF ------------------------------------------------------------------------
+    t7, y7 = demo(7, 1000, 10.0, rng)
+    ours7 = DMP.discrete(7, n_basis=100)
+    row = {"name": "fit 7-DOF (N=100, P=1000)", "ours": median_time(lambda: ours7.fit(t7, y7),
+                                                                     number=20)}
+    if MPDMP is not None:
+        mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.01, n_weights_per_dim=100)
+        row["mp"] = median_time(lambda: mp7.imitate(t7, y7), number=5)
+    if DMPs_discrete is not None:
+        pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.01)
+        row["pydmps"] = median_time(lambda: pd7.imitate_path(y7.T), number=3)
+    results.append(row)
+
+    f7 = ours7.fit(t7, y7)
+    times7 = np.arange(0, 10, 1e-3)
+    row = {"name": "rollout 7-DOF, 10 s at 1 ms (per step)",
+           "ours": median_time(lambda: f7.rollout(times7), number=5) / 10000}
+    if MPDMP is not None:
+        mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.001, n_weights_per_dim=100)
+        mp7.imitate(t7, y7)
+        mp7.configure(start_y=y7[0], goal_y=y7[-1])
+        row["mp"] = median_time(lambda: mp7.open_loop(step_function="euler-cython"),
+                                repeat=3) / 10000
+    if DMPs_discrete is not None:
+        pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.001)
+        pd7.imitate_path(y7.T)
+        row["pydmps"] = median_time(lambda: pd7.rollout(timesteps=10000), repeat=3) / 10000
+    results.append(row)
+
+    # --- batch of 1000 ----------------------------------------------------------------
+    tb = np.linspace(0, 1, 100)
+    yb = np.stack([demo(2, 100, 1.0, rng)[1] for _ in range(1000)])
+    row = {"name": "fit 1000 demos 2-DOF (one call vs 1000)",
+           "ours": median_time(lambda: ours.fit_batch(tb, yb), repeat=5)}
+    if MPDMP is not None:
+        mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50)
+        row["mp"] = median_time(lambda: [mp.imitate(tb, yk) for yk in yb], repeat=3)
+    if DMPs_discrete is not None:
+        pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.01)
+        row["pydmps"] = median_time(lambda: [pd.imitate_path(yk.T) for yk in yb], repeat=1)
+    results.append(row)
+
+    # --- online step, 7-DOF -----------------------------------------------------------
+    def ours_steps():
+        run = f7.start()
+        step = run.step
+        t0 = time.perf_counter()
+        for _ in range(5000):
+            step(1e-3)
+        return (time.perf_counter() - t0) / 5000
+
+    row = {"name": "online step 7-DOF (N=100)",
+           "ours": statistics.median(ours_steps() for _ in range(7))}
+    if MPDMP is not None:
+        mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.001, n_weights_per_dim=100)
+        mp7.imitate(t7, y7)
+        mp7.configure(start_y=y7[0], goal_y=y7[-1])
+
+        def mp_steps():
+            mp7.reset()
+            yy, yd = y7[0].copy(), np.zeros(7)
+            t0 = time.perf_counter()
+            for _ in range(5000):
+                yy, yd = mp7.step(yy, yd, step_function="euler-cython")
+            return (time.perf_counter() - t0) / 5000
+
+        row["mp"] = statistics.median(mp_steps() for _ in range(5))
+    if DMPs_discrete is not None:
+        pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.001)
+        pd7.imitate_path(y7.T)
+
+        def pd_steps():
+            pd7.reset_state()
+            t0 = time.perf_counter()
+            for _ in range(5000):
+                pd7.step()
+            return (time.perf_counter() - t0) / 5000
+
+        row["pydmps"] = statistics.median(pd_steps() for _ in range(5))
+    results.append(row)
+    return results
+
+
+def fmt(x):
+    if x is None:
+        return "-"
+    for unit, scale in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6)):
+        if x >= scale:
+            return f"{x / scale:.3g} {unit}"
+    return f"{x / 1e-9:.3g} ns"
+
+
+def main():
+    res = rows()
+    head = f"| {'case':42s} | {'primitives':>11s} | {'movement_primitives':>19s} | " \
+           f"{'pydmps':>10s} | {'mp / ours':>9s} | {'pydmps / ours':>13s} |"
+    print(head)
+    print("|" + "|".join("-" * (len(c)) for c in head.split("|")[1:-1]) + "|")
+    for r in res:
+        mp, pd = r.get("mp"), r.get("pydmps")
+        rm = f"{mp / r['ours']:.1f}x" if mp else "-"
+        rp = f"{pd / r['ours']:.1f}x" if pd else "-"
+        print(f"| {r['name']:42s} | {fmt(r['ours']):>11s} | {fmt(mp):>19s} | {fmt(pd):>10s} "
+              f"| {rm:>9s} | {rp:>13s} |")
+
+
+if __name__ == "__main__":
+    main()
