@@ -27,6 +27,7 @@ from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, ShapeError, SingularityError
 from ..robots.protocol import Robot
 from ..trajectory import SampledTrajectory, Trajectory
+from .inverse_dynamics import REFERENCES, consistent_reference
 from ._common import (
     Gain,
     JacobianInverse,
@@ -307,6 +308,11 @@ class TaskSpaceInverseDynamics(Action):
         Include ``G(q_des)``.
     pd : tuple (stiffness, damping), optional
         Joint PD gains on the joint reference, e.g. ``(50, 30)`` [N m/rad, N m s/rad].
+    reference : {"continuous", "euler"}
+        As for :class:`InverseDynamics`: ``"euler"`` re-discretises the joint reference from
+        the IK consistently with MuJoCo's semi-implicit Euler step, so that an exact model
+        tracks it to round-off (the authors' figures); ``"continuous"`` (default) uses the
+        IK's ``J^-1`` rates.
 
     Raises
     ------
@@ -329,11 +335,15 @@ class TaskSpaceInverseDynamics(Action):
     axes: str | Sequence[int] = "auto"
     gravity: bool = True
     pd: tuple[Any, Any] | None = None
+    reference: str = "continuous"
 
     def __post_init__(self) -> None:
         if not isinstance(self.trajectory, Trajectory):
             raise InvalidParameterError(
                 f"trajectory must be a Trajectory; got {type(self.trajectory).__name__}")
+        if self.reference not in REFERENCES:
+            raise InvalidParameterError(
+                f"reference must be one of {list(REFERENCES)}; got {self.reference!r}")
         if not (self.ik in ("numerical", "planar2") or callable(self.ik)):
             raise InvalidParameterError(
                 f"ik must be 'numerical', 'planar2' or a callable ik(p, q_guess) -> q; "
@@ -400,6 +410,10 @@ class _BoundTaskID(BoundAction):
         res, robot = self.res, self.robot
         assert res is not None
         end = res.q.shape[0] if res.stop is None else res.stop
+        if self.a.reference == "euler" and end > 1:
+            joint = SampledTrajectory(self.times[:end], res.q[:end], res.dq[:end], res.ddq[:end])
+            euler = consistent_reference(joint, self.times[:end])
+            res.dq[:end], res.ddq[:end] = euler.velocities, euler.accelerations
         tau = np.zeros_like(res.q)
         for k in range(end):
             tau[k] = robot.inverse_dynamics(res.q[k], res.dq[k], res.ddq[k])

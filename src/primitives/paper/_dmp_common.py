@@ -20,28 +20,27 @@ from ._registry import PaperRun
 PERIOD = 2.0
 
 
-def imitate_minimum_jerk(start: np.ndarray, goal: np.ndarray, duration: float,
-                         method: str = "lstsq") -> dmp.DMP:
+def imitate_minimum_jerk(
+    start: np.ndarray, goal: np.ndarray, duration: float, method: str = "lstsq"
+) -> dmp.DMP:
     """Learn the paper's minimum-jerk demonstration (P = 100 samples, N = 50 bases)."""
     t = np.linspace(0.0, duration, 100)
     demo = eda.Submovement(start=start, goal=goal, duration=duration)
-    model = dmp.DMP.discrete(n_dims=len(start), n_basis=50, alpha_z=10.0, beta_z=2.5,
-                             alpha_s=1.0)
-    return model.fit(t, demo.position(t), demo.velocity(t), demo.acceleration(t),
-                     method=method)  # type: ignore[arg-type]
+    model = dmp.DMP.discrete(n_dims=len(start), n_basis=50, alpha_z=10.0, beta_z=2.5, alpha_s=1.0)
+    return model.fit(t, demo.position(t), demo.velocity(t), demo.acceleration(t), method=method)  # type: ignore[arg-type]
 
 
 def imitate_rhythmic(shape: Trajectory) -> dmp.DMP:
     """Learn one 2 s period of a rhythmic movement (N = 50, h_i = 125, r = 1)."""
     t = np.linspace(0.0, PERIOD, 100)
-    model = dmp.DMP.rhythmic(n_dims=shape.n_dims, n_basis=50, alpha_z=10.0, beta_z=2.5,
-                             widths=125.0, amplitude=1.0)
-    return model.fit(t, shape.position(t), shape.velocity(t), shape.acceleration(t),
-                     period=PERIOD)
+    model = dmp.DMP.rhythmic(
+        n_dims=shape.n_dims, n_basis=50, alpha_z=10.0, beta_z=2.5, widths=125.0, amplitude=1.0
+    )
+    return model.fit(t, shape.position(t), shape.velocity(t), shape.acceleration(t), period=PERIOD)
 
 
 def _task_controller(ref: Trajectory, **kw: object) -> control.TaskSpaceInverseDynamics:
-    return control.TaskSpaceInverseDynamics(ref, ik="planar2", **kw)  # type: ignore[arg-type]
+    return control.TaskSpaceInverseDynamics(ref, ik="planar2", reference="euler", **kw)  # type: ignore[arg-type]
 
 
 def _pad(ref: np.ndarray) -> np.ndarray:
@@ -58,8 +57,15 @@ class OnlineObstacleDMP(Action):
     coupling term computed from the measured position and velocity of the end effector.
     """
 
-    def __init__(self, model: dmp.DMP, start: np.ndarray, goal: np.ndarray, tau: float,
-                 coupling: dmp.ObstacleCoupling, frame: str = "ee") -> None:
+    def __init__(
+        self,
+        model: dmp.DMP,
+        start: np.ndarray,
+        goal: np.ndarray,
+        tau: float,
+        coupling: dmp.ObstacleCoupling,
+        frame: str = "ee",
+    ) -> None:
         self.model, self.start, self.goal, self.tau = model, start, goal, tau
         self.coupling, self.frame = coupling, frame
 
@@ -75,8 +81,9 @@ class OnlineObstacleDMP(Action):
 class _BoundOnline(BoundAction):
     def __init__(self, a: OnlineObstacleDMP, robot: Robot, times: np.ndarray) -> None:
         self.a, self.robot = a, robot
-        self.runner = a.model.start(start=a.start, goal=a.goal, tau=a.tau, t0=0.0,
-                                    time=float(times[0]))
+        self.runner = a.model.start(
+            start=a.start, goal=a.goal, tau=a.tau, t0=0.0, time=float(times[0])
+        )
         self.dt = float(times[1] - times[0]) if len(times) > 1 else DT
         self.rows = np.array([0, 1])
         self.signals = {"p_ref": np.zeros(3), "coupling": np.zeros(2)}
@@ -95,19 +102,22 @@ class _BoundOnline(BoundAction):
         J = r.frame_jacobian_at(q_des, frame)[rows]
         dq_des = np.linalg.solve(J, dp_des)
         ddq_des = np.linalg.solve(
-            J, ddp_des - control.jacobian_dot_dq_at(r, q_des, dq_des, frame, rows))
+            J, ddp_des - control.jacobian_dot_dq_at(r, q_des, dq_des, frame, rows)
+        )
         self.signals["p_ref"][:2] = p_des
         self.signals["coupling"][:] = c
         return r.inverse_dynamics(q_des, dq_des, ddq_des)
 
 
-def online_obstacle_dmp(obstacle: np.ndarray, goal: np.ndarray, duration: float,
-                        run_time: float) -> PaperRun:
+def online_obstacle_dmp(
+    obstacle: np.ndarray, goal: np.ndarray, duration: float, run_time: float
+) -> PaperRun:
     """Example 4, DMP: the figures' coupling variant, online from the measured state."""
     start = p_i()
     model = imitate_minimum_jerk(start[:2], goal[:2], duration)
-    coupling = dmp.ObstacleCoupling(obstacle[:2], gamma=300.0, beta=3.0, theta_factor=False,
-                                    rotation=[[0.0, 1.0], [-1.0, 0.0]])
+    coupling = dmp.ObstacleCoupling(
+        obstacle[:2], gamma=300.0, beta=3.0, theta_factor=False, rotation=[[0.0, 1.0], [-1.0, 0.0]]
+    )
     action = OnlineObstacleDMP(model, start[:2], goal[:2], duration, coupling)
     record = planar2().simulation().run(action, duration=run_time, q=Q_INIT)
     ref = np.array(record.signals["p_ref"])
@@ -115,19 +125,24 @@ def online_obstacle_dmp(obstacle: np.ndarray, goal: np.ndarray, duration: float,
 
 
 # --- examples 5 and 6: rhythmic ---------------------------------------------------------
-def rhythmic_joint(example: str, variant: str, shape: Trajectory, q: np.ndarray,
-                   dq: np.ndarray, run_time: float) -> PaperRun:
+def rhythmic_joint(
+    example: str, variant: str, shape: Trajectory, q: np.ndarray, dq: np.ndarray, run_time: float
+) -> PaperRun:
     """A rhythmic joint DMP executed by inverse dynamics."""
     times = np.arange(0.0, run_time, DT)
     model = imitate_rhythmic(shape)
     ref = model.rollout(times, start=q, start_velocity=dq)
-    record = planar2().simulation().run(control.InverseDynamics(ref), duration=run_time, q=q,
-                                        dq=dq)
+    record = (
+        planar2()
+        .simulation()
+        .run(control.InverseDynamics(ref, reference="euler"), duration=run_time, q=q, dq=dq)
+    )
     return joint_run(example, variant, record, ref)
 
 
-def rhythmic_task(example: str, variant: str, shape: Trajectory, q: np.ndarray,
-                  dq: np.ndarray, run_time: float) -> PaperRun:
+def rhythmic_task(
+    example: str, variant: str, shape: Trajectory, q: np.ndarray, dq: np.ndarray, run_time: float
+) -> PaperRun:
     """A rhythmic task DMP (x, y) executed by 2-link IK and inverse dynamics."""
     times = np.arange(0.0, run_time, DT)
     planar = _xy_shape(shape)
@@ -165,12 +180,15 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
         model = imitate_rhythmic(shape)
         goals = dmp.GoalSchedule.steps(q_i, (3.5, q_i + 1.0), (8.5, q_i))
         dq = np.pi * q_a
-        ref = model.rollout(times, start=q_i, start_velocity=dq, goal=goals,
-                            goal_filter=goal_filter)
-        record = arm.simulation().run(control.InverseDynamics(ref), duration=run_time, q=q_i,
-                                      dq=dq)
-        return joint_run("discrete-rhythmic", variant, record, ref,
-                         goal=None, g=ref.goals[: len(record.t)])
+        ref = model.rollout(
+            times, start=q_i, start_velocity=dq, goal=goals, goal_filter=goal_filter
+        )
+        record = arm.simulation().run(
+            control.InverseDynamics(ref, reference="euler"), duration=run_time, q=q_i, dq=dq
+        )
+        return joint_run(
+            "discrete-rhythmic", variant, record, ref, goal=None, g=ref.goals[: len(record.t)]
+        )
     centre = np.array([-0.47, 0.90])
     shape = eda.Oscillation.circle(centre, 0.3, np.pi, phase=np.pi / 2)  # from the top, CCW
     model = imitate_rhythmic(shape)
@@ -181,8 +199,13 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
     arm.model.update(q0, np.zeros(2))
     dq0 = np.linalg.solve(arm.model.jacobian("ee")[:2], v0)
     record = arm.simulation().run(_task_controller(ref), duration=run_time, q=q0, dq=dq0)
-    return task_run("discrete-rhythmic", variant, record, _pad(ref.position(record.t)),
-                    g=_pad(ref.goals[: len(record.t)]))
+    return task_run(
+        "discrete-rhythmic",
+        variant,
+        record,
+        _pad(ref.position(record.t)),
+        g=_pad(ref.goals[: len(record.t)]),
+    )
 
 
 # --- example 7: sequencing --------------------------------------------------------------
@@ -192,11 +215,18 @@ def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> P
     times = np.arange(0.0, run_time, DT)
     model = imitate_minimum_jerk(start[:2], g_old[:2], 1.0)
     goal = dmp.FirstOrderGoal(alpha_g=1.0).filtered(
-        dmp.GoalSchedule.steps(g_old[:2], (t_switch, g_new[:2])), tau=1.0)
+        dmp.GoalSchedule.steps(g_old[:2], (t_switch, g_new[:2])), tau=1.0
+    )
     ref = model.rollout(times, start=start[:2], goal=goal, tau=1.0, t0=t0)
     record = planar2().simulation().run(_task_controller(ref), duration=run_time, q=Q_INIT)
-    return task_run("sequencing", "dmp", record, _pad(ref.position(record.t)), g_new,
-                    g=_pad(goal.position(record.t)))
+    return task_run(
+        "sequencing",
+        "dmp",
+        record,
+        _pad(ref.position(record.t)),
+        g_new,
+        g=_pad(goal.position(record.t)),
+    )
 
 
 # --- example 8: redundancy --------------------------------------------------------------
@@ -211,7 +241,8 @@ def redundancy_dmp(sequence: bool) -> PaperRun:
         q, run_time = redundancy.Q_SEQUENCE, 4.0
         model = imitate_minimum_jerk(start[:2], g_old[:2], tau)
         goal = dmp.FirstOrderGoal(alpha_g=4.0).filtered(
-            dmp.GoalSchedule.steps(g_old[:2], (1.5, g_new[:2])), tau=tau)
+            dmp.GoalSchedule.steps(g_old[:2], (1.5, g_new[:2])), tau=tau
+        )
         final = g_new
         variant = "dmp-sequence"
     else:

@@ -59,8 +59,15 @@ class PaperRun:
     def arrays(self) -> dict[str, np.ndarray]:
         """What the run's ``.npz`` holds: t, q, dq, tau, p, R, q_ref or p_ref, and extras."""
         r = self.record
-        out = {"t": r.t, "q": r.q, "dq": r.dq, "tau": r.tau, "p": r.p, "R": r.R,
-               ("q_ref" if self.space == "joint" else "p_ref"): self.reference}
+        out = {
+            "t": r.t,
+            "q": r.q,
+            "dq": r.dq,
+            "tau": r.tau,
+            "p": r.p,
+            "R": r.R,
+            ("q_ref" if self.space == "joint" else "p_ref"): self.reference,
+        }
         out.update(self.extra)
         return out
 

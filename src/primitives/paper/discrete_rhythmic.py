@@ -26,31 +26,41 @@ R0 = 0.3
 
 def joint_virtual() -> eda.Submovement:
     """Two submovements and an oscillation, added at the kinematic level."""
-    return (minimum_jerk(Q_I, Q_I + 1.0, 1.0, 3.5)
-            + eda.Submovement(start=0.0, goal=[-1.0, -1.0], duration=1.0, t0=8.5)
-            + eda.Oscillation(amplitude=Q_A, frequency=OMEGA))
+    return (
+        minimum_jerk(Q_I, Q_I + 1.0, 1.0, 3.5)
+        + eda.Submovement(start=0.0, goal=[-1.0, -1.0], duration=1.0, t0=8.5)
+        + eda.Oscillation(amplitude=Q_A, frequency=OMEGA)
+    )
 
 
 def task_virtual() -> eda.Submovement:
     """A circle of radius 0.3 m plus two submovements of its centre."""
-    return (eda.Oscillation.circle(np.zeros(3), R0, OMEGA)
-            + minimum_jerk(P_C, P_C + [1.0, 0.0, 0.0], 1.0, 3.5)
-            + eda.Submovement(start=0.0, goal=[-1.0, 0.0, 0.0], duration=1.0, t0=8.5))
+    return (
+        eda.Oscillation.circle(np.zeros(3), R0, OMEGA)
+        + minimum_jerk(P_C, P_C + [1.0, 0.0, 0.0], 1.0, 3.5)
+        + eda.Submovement(start=0.0, goal=[-1.0, 0.0, 0.0], duration=1.0, t0=8.5)
+    )
 
 
 def run_eda_joint() -> PaperRun:
     """One joint impedance on the summed virtual trajectory."""
     q0 = joint_virtual()
-    record = planar2().simulation().run(eda.JointImpedance(150, 50, virtual=q0), duration=10.0,
-                                        q=Q_I, dq=OMEGA * Q_A)
+    record = (
+        planar2()
+        .simulation()
+        .run(eda.JointImpedance(150, 50, virtual=q0), duration=10.0, q=Q_I, dq=OMEGA * Q_A)
+    )
     return joint_run("discrete-rhythmic", "eda-joint", record, q0)
 
 
 def run_eda_task() -> PaperRun:
     """One task impedance on the summed virtual trajectory, from rest at q_init."""
     p0 = task_virtual()
-    record = planar2().simulation().run(eda.TaskImpedance(60, 20, virtual=p0, frame="ee"),
-                                        duration=12.0, q=Q_INIT)
+    record = (
+        planar2()
+        .simulation()
+        .run(eda.TaskImpedance(60, 20, virtual=p0, frame="ee"), duration=12.0, q=Q_INIT)
+    )
     return task_run("discrete-rhythmic", "eda-task", record, p0)
 
 

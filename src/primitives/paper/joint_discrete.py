@@ -4,7 +4,9 @@
 and last 1 s (the start time is not in the paper; SETUP.md). EDA: Kq = 150, Bq = 50 on a
 minimum-jerk virtual trajectory. DMP: the minimum-jerk trajectory imitated by a DMP
 (N = 50, P = 100, alpha_z = 10, beta_z = 2.5, alpha_s = 1, tau = T = 1 s, least squares),
-executed by inverse dynamics without feedback.
+executed by inverse dynamics without feedback. Like the authors' figures (tracking to 1e-14),
+the reference is discretised consistently with MuJoCo's semi-implicit Euler step
+(``reference="euler"``); the continuous reference tracks to about 4e-3 rad.
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ def run_dmp() -> PaperRun:
 
     times = np.arange(0.0, DURATION, 1e-3)
     ref = imitate_minimum_jerk(START, GOAL, D).rollout(times, start=START, goal=GOAL, tau=D, t0=T0)
-    record = planar2().simulation().run(control.InverseDynamics(ref), duration=DURATION, q=START)
+    record = (
+        planar2()
+        .simulation()
+        .run(control.InverseDynamics(ref, reference="euler"), duration=DURATION, q=START)
+    )
     return joint_run("joint-discrete", "dmp", record, ref, GOAL)
-

@@ -29,8 +29,9 @@ def goal() -> np.ndarray:
 def run_eda() -> PaperRun:
     """Task impedance plus a repeller at the obstacle: superposition of impedances."""
     p0 = minimum_jerk(p_i(), goal(), D, 0.3)
-    Z = eda.TaskImpedance(60, 20, virtual=p0, frame="ee") + eda.Repeller(OBSTACLE, k=0.1, n=6,
-                                                                           frame="ee")
+    Z = eda.TaskImpedance(60, 20, virtual=p0, frame="ee") + eda.Repeller(
+        OBSTACLE, k=0.1, n=6, frame="ee"
+    )
     record = planar2().simulation().run(Z, duration=DURATION, q=Q_INIT)
     return task_run("obstacle-avoidance", "eda", record, p0, goal())
 

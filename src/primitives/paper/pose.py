@@ -43,10 +43,12 @@ def run_eda() -> PaperRun:
     p_s, R_s, p_g, R_g = start_and_goal()
     p0 = eda.Submovement(start=p_s, goal=p_g, duration=D, t0=T0)
     R0 = eda.OrientationSubmovement(R_s, R_g, duration=D, t0=T0)
-    Z = (eda.TaskImpedance(1600, 800, virtual=p0, frame="ee")
-         + eda.RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
-         + eda.JointDamping([20, 20, 20, 20, 20, 20, 2])
-         + eda.GravityCompensation())
+    Z = (
+        eda.TaskImpedance(1600, 800, virtual=p0, frame="ee")
+        + eda.RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
+        + eda.JointDamping([20, 20, 20, 20, 20, 20, 2])
+        + eda.GravityCompensation()
+    )
     record = panda().simulation().run(Z, duration=DURATION, q=Q_START)
     return task_run("pose", "eda", record, p0, p_g, R_ref=R0.rotation(record.t))
 

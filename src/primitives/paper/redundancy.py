@@ -51,7 +51,8 @@ def run_eda_sequence() -> PaperRun:
     """Two superimposed submovements, the second toward the new goal."""
     start, g_old, g_new = sequence_goals()
     p0 = minimum_jerk(start, g_old, 2.0, 0.3) + eda.Submovement(
-        start=0.0, goal=g_new - g_old, duration=3.0, t0=1.3)
+        start=0.0, goal=g_new - g_old, duration=3.0, t0=1.3
+    )
     record = arm().simulation().run(_impedance(p0), duration=6.0, q=Q_SEQUENCE)
     return task_run("redundancy", "eda-sequence", record, p0, g_new)
 

@@ -43,8 +43,11 @@ def task_start() -> tuple[np.ndarray, np.ndarray]:
 def run_eda_joint() -> PaperRun:
     """Joint impedance on the sinusoid."""
     q0 = joint_oscillation()
-    record = planar2().simulation().run(eda.JointImpedance(150, 50, virtual=q0), duration=10.0,
-                                        q=Q_I, dq=OMEGA * Q_A)
+    record = (
+        planar2()
+        .simulation()
+        .run(eda.JointImpedance(150, 50, virtual=q0), duration=10.0, q=Q_I, dq=OMEGA * Q_A)
+    )
     return joint_run("rhythmic", "eda-joint", record, q0)
 
 
@@ -52,8 +55,11 @@ def run_eda_task() -> PaperRun:
     """Task impedance on the circle."""
     p0 = circle()
     q, dq = task_start()
-    record = planar2().simulation().run(eda.TaskImpedance(90, 60, virtual=p0, frame="ee"),
-                                        duration=10.0, q=q, dq=dq)
+    record = (
+        planar2()
+        .simulation()
+        .run(eda.TaskImpedance(90, 60, virtual=p0, frame="ee"), duration=10.0, q=q, dq=dq)
+    )
     return task_run("rhythmic", "eda-task", record, p0)
 
 

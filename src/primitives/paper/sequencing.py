@@ -27,9 +27,13 @@ def run_eda() -> PaperRun:
     """Two submovements superimposed; one task impedance."""
     g_old, g_new = goals()
     p0 = minimum_jerk(p_i(), g_old, 1.0, 0.3) + eda.Submovement(
-        start=0.0, goal=g_new - g_old, duration=1.0, t0=0.8)
-    record = planar2().simulation().run(eda.TaskImpedance(90, 60, virtual=p0, frame="ee"),
-                                        duration=5.0, q=Q_INIT)
+        start=0.0, goal=g_new - g_old, duration=1.0, t0=0.8
+    )
+    record = (
+        planar2()
+        .simulation()
+        .run(eda.TaskImpedance(90, 60, virtual=p0, frame="ee"), duration=5.0, q=Q_INIT)
+    )
     return task_run("sequencing", "eda", record, p0, g_new)
 
 

@@ -6,6 +6,8 @@ and last D = 1 s (SETUP.md). EDA: Kp = 60, Bp = 20 N/m, N s/m. DMP: a task-space
 kinematics (analytic, q2 >= 0 branch), J^-1 and inverse dynamics; the exact inverse stops at
 the stretch (the paper: "halted near 0.99 s"). ``dmp-damped`` is the remedy the paper
 describes: a damped least-squares inverse J# = (J^T J + 0.1^2 I)^-1 J^T plus joint PD (50, 30).
+The exact variants use the simulator-consistent reference (``reference="euler"``), with which
+tracking is exact to round-off as in the authors' figures.
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ def _eda(variant: str, singular: bool) -> PaperRun:
     p0 = minimum_jerk(p_i(), goal(singular), D)
     Z = eda.TaskImpedance(60, 20, virtual=p0, frame="ee")
     record = planar2().simulation().run(Z, duration=DURATION, q=Q_INIT)
-    return task_run("task-discrete", variant, record, p0, goal(singular),
-                    sigma_ratio=_sigma_ratio(record.q))
+    return task_run(
+        "task-discrete", variant, record, p0, goal(singular), sigma_ratio=_sigma_ratio(record.q)
+    )
 
 
 def _sigma_ratio(q: np.ndarray) -> np.ndarray:
@@ -53,10 +56,12 @@ def _dmp(variant: str, singular: bool, damped: bool = False) -> PaperRun:
     ref = imitate_minimum_jerk(start, g, D).rollout(times, start=start, goal=g, tau=D)
     arm = planar2()
     if damped:
-        ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2", inverse="damped",
-                                                damping=0.1, pd=(50, 30))
+        # the J# rates are what makes the damped inverse approximate: keep them (continuous)
+        ctrl = control.TaskSpaceInverseDynamics(
+            ref, ik="planar2", inverse="damped", damping=0.1, pd=(50, 30)
+        )
     else:
-        ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2")
+        ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2", reference="euler")
     try:
         record = arm.simulation().run(ctrl, duration=DURATION, q=Q_INIT)
     except SingularityError as exc:  # by design for the exact inverse at the stretch

@@ -48,9 +48,10 @@ def _dmp(variant: str, pd: bool) -> PaperRun:
 
     times = np.arange(0.0, DURATION, 1e-3)
     start, g = p_i(), goal()
-    ref = imitate_minimum_jerk(start, g, D, method="lwr").rollout(times, start=start, goal=g,
-                                                                    tau=D)
-    ctrl = control.TaskSpaceInverseDynamics(ref, ik="planar2", pd=(50, 30) if pd else None)
+    ref = imitate_minimum_jerk(start, g, D, method="lwr").rollout(times, start=start, goal=g, tau=D)
+    ctrl = control.TaskSpaceInverseDynamics(
+        ref, ik="planar2", reference="euler", pd=(50, 30) if pd else None
+    )
     record = simulation().run(ctrl, duration=DURATION, q=Q_INIT)
     return task_run("unexpected-contact", variant, record, ref, g)
 
