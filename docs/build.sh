@@ -16,6 +16,7 @@ if [ "${1:-}" = "--clean" ]; then
 fi
 export MPLBACKEND=Agg OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 start=$SECONDS
-python -m sphinx -b html -W --keep-going -n -j 1 -T . _build/html "$@"
+# -E: read every page afresh, so a warning is never hidden by an up-to-date page
+python -m sphinx -b html -E -W --keep-going -n -T . _build/html "$@"
 python _ext/check_offline.py _build/html
 echo "docs built in $((SECONDS - start)) s: $(pwd)/_build/html/index.html"

@@ -118,7 +118,7 @@ def _local_mathjax() -> str:
 
 mathjax_path = _local_mathjax()
 mathjax3_config = {
-    "tex": {"macros": {"R": r"\mathbb{R}", "T": r"^{\mathsf{T}}"}},
+    "tex": {"macros": {"R": r"\mathbb{R}"}},
     "options": {"enableMenu": True},
 }
 
@@ -175,3 +175,5 @@ html_theme_options = {
     "check_switcher": False,
 }
 html_context = {"default_mode": "light"}
+# pages without sub-pages need no left sidebar; their text gets the width
+html_sidebars = {page: [] for page in ("getting_started", "conventions", "choosing", "usage")}
