@@ -82,3 +82,22 @@ def test_interrupted_reproduce_keeps_the_finished_runs(tmp_path: Path,
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["complete"] is False and len(summary["runs"]) == 1
     assert not [p for p in tmp_path.rglob("*.tmp")]
+
+
+def test_a_failing_run_is_reported_and_the_others_still_run(tmp_path: Path,
+                                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    real = paper.run
+
+    def sometimes_broken(name: str, variant: str) -> paper.PaperRun:
+        if variant == "eda":
+            raise RuntimeError("broken on purpose")
+        return real(name, variant)
+
+    monkeypatch.setattr(paper, "run", sometimes_broken)
+    code = cli.main(["reproduce", "redundancy:eda", "redundancy:eda-sequence", "--out",
+                     str(tmp_path), "--no-figures", "--quiet"])
+    assert code == 1
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert [r["variant"] for r in summary["runs"]] == ["eda", "eda-sequence"]
+    assert "broken on purpose" in summary["runs"][0]["stopped"]
+    assert (tmp_path / "redundancy" / "eda-sequence.npz").exists()

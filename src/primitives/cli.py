@@ -64,6 +64,13 @@ def _selection(names: list[str]) -> list[tuple[str, list[str]]]:
     return list(chosen.items())
 
 
+def _failed_row(name: str, variant: str, exc: BaseException) -> dict[str, Any]:
+    return {"example": name, "variant": variant, "space": "", "duration": None,
+            "max_tracking_error": None, "final_error": None, "time_to_goal": None,
+            "peak_energy": None, "min_lambda": None,
+            "stopped": f"failed: {type(exc).__name__}: {exc}"}
+
+
 def _fmt(x: Any, unit: str = "") -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "–"
@@ -80,6 +87,8 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
     for r in rows:
         unit = " rad" if r["space"] == "joint" else " m"
         stopped = r["stopped"] or ""
+        if stopped.startswith("failed"):
+            stopped = "FAILED:"
         lines.append(
             f"| {r['example']} | {r['variant']} | {_fmt(r['max_tracking_error'], unit)} "
             f"| {_fmt(r['final_error'], unit)} | {_fmt(r['time_to_goal'], ' s')} "
@@ -113,6 +122,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     rows: list[dict[str, Any]] = []
     interrupted = False
+    failures = 0
     started = time.perf_counter()
     try:
         for name, variants in selection:
@@ -121,7 +131,14 @@ def _reproduce(args: argparse.Namespace) -> int:
             runs = []
             for variant in variants:
                 t0 = time.perf_counter()
-                result = paper.run(name, variant)
+                try:
+                    result = paper.run(name, variant)
+                except Exception as exc:  # a broken run is reported; the others still run
+                    failures += 1
+                    rows.append(_failed_row(name, variant, exc))
+                    print(f"{name:20s} {variant:15s} FAILED: {type(exc).__name__}: {exc}",
+                          file=sys.stderr, flush=True)
+                    continue
                 atomic_savez(folder / f"{variant}.npz", "primitives.PaperRun", 1, result.arrays(),
                              {"example": name, "variant": variant,
                               "stopped": result.record.stopped})
@@ -131,7 +148,7 @@ def _reproduce(args: argparse.Namespace) -> int:
                     note = f"  (stopped: {result.record.stopped})" if result.record.stopped else ""
                     print(f"{name:20s} {variant:15s} {time.perf_counter() - t0:6.2f} s{note}",
                           flush=True)
-            if not args.no_figures:
+            if not args.no_figures and runs:
                 from .plotting import example_figure, save_figure
 
                 save_figure(example_figure(paper.example(name), runs), folder / "figure.png")
@@ -147,7 +164,9 @@ def _reproduce(args: argparse.Namespace) -> int:
     print()
     print(summary_markdown(rows))
     print(f"{len(rows)} runs in {time.perf_counter() - started:.1f} s; results in {out}/")
-    return 130 if interrupted else 0
+    if failures:
+        print(f"{failures} run(s) failed", file=sys.stderr)
+    return 130 if interrupted else (1 if failures else 0)
 
 
 def main(argv: list[str] | None = None) -> int:
