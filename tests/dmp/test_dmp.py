@@ -340,3 +340,16 @@ def test_usage_snippet_4_dmp_part(tmp_path, monkeypatch):
     slow = dmp.rollout(np.arange(0, 6, 1e-3), start=[0, 0], goal=[2, 0.5], tau=2.0)
     assert np.allclose(slow.position(5.99), [2, 0.5], atol=1e-3)
     assert math.isfinite(float(slow.acceleration(1.0)[0]))
+
+
+def test_fit_without_derivatives_equals_numpy_gradient_path(paper_demo):
+    t, y, *_ = paper_demo
+    dy = np.gradient(y, t, axis=0, edge_order=2)
+    ddy = np.gradient(dy, t, axis=0, edge_order=2)
+    for method in ("lstsq", "lwr"):
+        a = DMP.discrete(2).fit(t, y, method=method)
+        b = DMP.discrete(2).fit(t, y, dy, ddy, method=method)
+        assert np.allclose(a.weights, b.weights, rtol=1e-9, atol=1e-9)
+    r = DMP.rhythmic(2).fit(t, y, period=1.0)
+    r2 = DMP.rhythmic(2).fit(t, y, dy, ddy, period=1.0)
+    assert np.allclose(r.weights, r2.weights, rtol=1e-9, atol=1e-9)

@@ -20,7 +20,7 @@ from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import FileFormatError, InvalidParameterError, ShapeError
 from ..trajectory import SampledTrajectory, Trajectory
 from .canonical_system import CanonicalSystem
-from .forcing_term import ForcingTerm
+from .forcing_term import EXPONENT_FLOOR, ForcingTerm
 from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
 from .transformation_system import TransformationSystem
 
@@ -65,6 +65,20 @@ class DMPRollout(SampledTrajectory):
             a = getattr(self, name)
             if a is not None:
                 object.__setattr__(self, name, readonly(np.array(a, dtype=float)))
+
+    @classmethod
+    def _own(cls, times: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
+             accelerations: np.ndarray, phases: np.ndarray, goals: np.ndarray,
+             forcing: np.ndarray) -> DMPRollout:
+        """Wrap arrays this module just computed (no copies, no re-validation)."""
+        obj = object.__new__(cls)
+        for name, a in (("times", times), ("positions", positions), ("velocities", velocities),
+                        ("accelerations", accelerations), ("phases", phases), ("goals", goals),
+                        ("forcing", forcing)):
+            if a.base is not None or not a.flags.owndata:
+                a = np.array(a)
+            object.__setattr__(obj, name, readonly(a))
+        return obj
 
     def __repr__(self) -> str:
         return (f"DMPRollout({self.times.shape[0]} samples, {self.n_dims} dims, "
@@ -323,10 +337,13 @@ class DMP:
             )
         shape = (None, p, n) if batch else (p, n)
         ya = _samples(y, "y", shape, n)
-        dya = np.gradient(ya, ts, axis=-2, edge_order=2) if dy is None \
-            else _samples(dy, "dy", ya.shape, n)
-        ddya = np.gradient(dya, ts, axis=-2, edge_order=2) if ddy is None \
-            else _samples(ddy, "ddy", ya.shape, n)
+        derived = dy is None and ddy is None  # the whole fit is then linear in y: one product
+        dya = ddya = ya
+        if not derived:
+            dya = np.gradient(ya, ts, axis=-2, edge_order=2) if dy is None \
+                else _samples(dy, "dy", ya.shape, n)
+            ddya = np.gradient(dya, ts, axis=-2, edge_order=2) if ddy is None \
+                else _samples(ddy, "ddy", ya.shape, n)
         if not batch:
             ya, dya, ddya = ya[None], dya[None], ddya[None]
         b = ya.shape[0]
@@ -349,17 +366,39 @@ class DMP:
             scaled = np.ones((b, n), dtype=bool)
             amplitude = np.broadcast_to(self.amplitude, (b, n))
             scale = amplitude
-        f = tr.forcing_target(ya, dya, ddya, g[:, None, :], tau)  # (B, P, n)
-        rhs = np.moveaxis(f / scale[:, None, :], 1, 0).reshape(p, b * n)
-        if method == "lstsq":
-            x = self.forcing_term.design_matrix(s)
-            w = _lstsq(x, rhs)
+        # the regression operator depends only on the time grid: keep the last few, so that
+        # fitting many demonstrations sampled alike solves one matrix product each
+        key = (method, tau, ts0.tobytes())
+        op = self._cache.get(key)
+        if op is None:
+            if method == "lstsq":
+                op = _lstsq_operator(self.forcing_term.design_matrix(s))
+            else:
+                psi = self.forcing_term.basis(s)  # (P, N)
+                a = s if self.kind == "discrete" else np.ones(p)
+                den = (psi * (a * a)[:, None]).sum(axis=0)
+                op = np.divide((psi * a[:, None]).T, den[:, None],
+                               out=np.zeros((self.n_basis, p)), where=den[:, None] > 0)
+            if len(self._cache) >= 8:
+                self._cache.clear()
+            self._cache[key] = op
+        if derived:
+            # W = op (tau^2 D^2 + alpha tau D + alpha beta I) y - alpha beta (op 1) g, with D the
+            # (second-order, as numpy.gradient) differentiation matrix of the grid
+            dkey = ("derived", key)
+            lin = self._cache.get(dkey)
+            if lin is None:
+                d1 = np.gradient(np.eye(p), ts, axis=0, edge_order=2)
+                full = tau * tau * (d1 @ d1) + tr.alpha_z * tau * d1 + tr.stiffness * np.eye(p)
+                lin = (op @ full, tr.stiffness * op.sum(axis=1))
+                self._cache[dkey] = lin
+            yflat = np.moveaxis(ya, 1, 0).reshape(p, b * n)
+            w = lin[0] @ yflat - np.outer(lin[1], g.reshape(-1))
+            w = w / scale.reshape(-1)
         else:
-            psi = self.forcing_term.basis(s)  # (P, N)
-            a = s if self.kind == "discrete" else np.ones(p)
-            num = (psi * a[:, None]).T @ rhs
-            den = (psi * (a * a)[:, None]).sum(axis=0)
-            w = np.divide(num, den[:, None], out=np.zeros_like(num), where=den[:, None] > 0)
+            f = tr.forcing_target(ya, dya, ddya, g[:, None, :], tau)  # (B, P, n)
+            rhs = np.moveaxis(f / scale[:, None, :], 1, 0).reshape(p, b * n)
+            w = op @ rhs
         weights = np.ascontiguousarray(w.T.reshape(b, n, self.n_basis))
         tau_v = float(tau)
         return tuple(
@@ -509,7 +548,9 @@ class DMP:
             y, v = self.transformation.propagate(grid, u, st, v0, tau_)
             a = (k * (u - y) - self.alpha_z * tau_ * v) / (tau_ * tau_)
             pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y[pre:], v[pre:], a[pre:], f[pre:]
-        return DMPRollout(ts, pos, vel, acc, phases=phases, goals=goals, forcing=frc)
+        if not np.all(np.isfinite(pos[-1])):
+            raise InvalidParameterError("the rollout diverged; check the gains and tau")
+        return DMPRollout._own(ts.copy(), pos, vel, acc, phases, goals, frc)
 
     def _goal_trajectory(self, goal: Any, goal_filter: GoalFilter | None, tau: float
                          ) -> Trajectory:
@@ -684,10 +725,11 @@ class DMPRunner:
         Read-only views of the current state (they change on every step; copy to keep).
     """
 
-    __slots__ = ("dmp", "tau", "t0", "time", "_n", "_nx", "_buf", "_tmp", "_m", "_dt",
+    __slots__ = ("dmp", "tau", "t0", "time", "_n", "_nx", "_buf", "_m", "_dt",
                  "_filter", "_schedule", "_sched_i", "_coupling", "_q", "_p", "_psi",
                  "_num", "_wz", "_t_end", "_discrete", "_alpha_s", "_kz", "_az",
-                 "position", "velocity", "_f_next", "_f_now", "_cvec", "_par", "_m_swap")
+                 "position", "velocity", "_f_next", "_f_now", "_cvec", "_par", "_m_swap",
+                 "_blocks", "_views", "_vviews")
 
     def __init__(self, dmp: DMP, start: np.ndarray, velocity: np.ndarray, schedule: GoalSchedule,
                  tau: float, t0: float, time: float, goal_filter: GoalFilter | None,
@@ -701,15 +743,22 @@ class DMPRunner:
         self._sched_i = int(np.searchsorted(schedule.times, time, side="right"))
         g0 = schedule.goals[self._sched_i]
         g_ref = schedule.goals[int(np.searchsorted(schedule.times, t0, side="right"))]
-        self._buf = np.zeros((nx + 4, n))
+        # rows [x_A (nx), g0, f_a, f_b, C, x_B (nx)]: a step reads one contiguous block that
+        # holds a state and the inputs and writes the other state, so nothing is copied
+        self._buf = np.zeros((2 * nx + 4, n))
         self._buf[0], self._buf[1] = start, velocity
         if ng:
             self._buf[2] = g0
         self._buf[nx] = g0
-        self._tmp = np.empty((nx, n))
         self._f_now, self._f_next, self._cvec = (self._buf[nx + 1], self._buf[nx + 2],
                                                  self._buf[nx + 3])
         self._par = 0
+        self._blocks = ((self._buf[:nx + 4], self._buf[nx + 4:]),
+                        (self._buf[nx:], self._buf[:nx]))
+        self._views = (self._buf[0].view(), self._buf[nx + 4].view())
+        self._vviews = (self._buf[1].view(), self._buf[nx + 5].view())
+        for view in self._views + self._vviews:
+            view.flags.writeable = False
         self._coupling = coupling
         scale = dmp._scale(start, g_ref, amplitude)
         self._wz = np.empty((n + 1, dmp.n_basis))
@@ -729,10 +778,8 @@ class DMPRunner:
         self._kz, self._az = dmp.transformation.stiffness, dmp.alpha_z
         self._dt = -1.0
         self._m = np.empty((0, 0))
-        self.position = self._buf[0].view()
-        self.position.flags.writeable = False
-        self.velocity = self._buf[1].view()
-        self.velocity.flags.writeable = False
+        self.position = self._views[0]
+        self.velocity = self._vviews[0]
         self._forcing_at(time, self._f_now)
 
     def _forcing_at(self, t: float, out: np.ndarray) -> None:
@@ -750,6 +797,7 @@ class DMPRunner:
             p[2] = math.sin(s)
         psi, num = self._psi, self._num
         np.dot(self._q, p, out=psi)
+        np.maximum(psi, EXPONENT_FLOOR, out=psi)  # exp into subnormals is ~100x slower
         np.exp(psi, out=psi)
         np.dot(self._wz, psi, out=num)
         den = float(num[self._n])
@@ -783,7 +831,8 @@ class DMPRunner:
             self._m = self._matrix(dt)
             self._m_swap = _swap_forcing_columns(self._m, self._nx)
             self._dt = dt
-        buf, nx = self._buf, self._nx
+        nx = self._nx
+        buf = self._buf
         t = self.time
         t_next = t + dt
         if goal is not None:
@@ -797,10 +846,11 @@ class DMPRunner:
             self.time = t_next
             return self.position
         # the two forcing rows alternate between "now" and "next" (no copy per step)
-        m = self._m_swap if self._par else self._m
+        par = self._par
+        m = self._m_swap if par else self._m
         if t < self.t0:  # the movement begins inside this step
             m = self._matrix(t_next - self.t0)
-            if self._par:
+            if par:
                 m = _swap_forcing_columns(m, nx)
             self._forcing_at(self.t0, self._f_now)
         c = self._coupling if coupling is None else coupling
@@ -810,17 +860,23 @@ class DMPRunner:
         else:
             self._cvec.fill(0.0)
         self._forcing_at(t_next, self._f_next)
-        np.dot(m, buf, out=self._tmp)
-        buf[:nx] = self._tmp
+        src, dst = self._blocks[par]
+        np.dot(m, src, out=dst)
         self._f_now, self._f_next = self._f_next, self._f_now
-        self._par ^= 1
+        par ^= 1
+        self._par = par
+        self.position = self._views[par]
+        self.velocity = self._vviews[par]
         self.time = t_next
         return self.position
 
     @property
     def goal(self) -> np.ndarray:
         """The goal ``g`` the system is attracted to now (filtered if there is a filter)."""
-        return (self._buf[2] if self._filter else self._buf[self._nx]).copy()
+        nx = self._nx
+        if not self._filter:
+            return self._buf[nx].copy()
+        return self._buf[2 if self._par == 0 else nx + 6].copy()
 
     @property
     def forcing(self) -> np.ndarray:
@@ -837,18 +893,18 @@ class DMPRunner:
         """``d^2y/dt^2`` now [units/s^2], from the state, goal, forcing and last coupling."""
         if self.time < self.t0:
             return np.zeros(self._n)
-        b = self._buf
-        return self.dmp.transformation.acceleration(b[0], b[1], self.goal, self.forcing,
-                                                    self.tau)
+        return self.dmp.transformation.acceleration(self.position, self.velocity, self.goal,
+                                                    self.forcing, self.tau)
 
     def __repr__(self) -> str:
         return f"DMPRunner(t={self.time:g} s, {self._n} dims)"
 
 
 def _swap_forcing_columns(m: np.ndarray, nx: int) -> np.ndarray:
-    out = m.copy()
-    out[:, [nx + 1, nx + 2]] = m[:, [nx + 2, nx + 1]]
-    return out
+    """The step matrix for the odd block ``[g0, f_a (next), f_b (now), C, x]``."""
+    return np.ascontiguousarray(np.concatenate(
+        [m[:, nx:nx + 1], m[:, nx + 2:nx + 3], m[:, nx + 1:nx + 2], m[:, nx + 3:], m[:, :nx]],
+        axis=1))
 
 
 def _count(x: object, name: str) -> int:
@@ -864,15 +920,14 @@ def _samples(x: npt.ArrayLike, name: str, shape: tuple[int | None, ...], n: int)
     return as_matrix(a, name, shape)
 
 
-def _lstsq(x: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Least squares by Cholesky of the normal equations when well conditioned, else QR."""
-    c, w, info = scipy.linalg.lapack.dposv(x.T @ x, x.T @ rhs)
+def _lstsq_operator(x: np.ndarray) -> np.ndarray:
+    """``pinv(x)``, shape (N, P): Cholesky of the normal equations when well conditioned."""
+    c, w, info = scipy.linalg.lapack.dposv(x.T @ x, np.ascontiguousarray(x.T))
     if info == 0:
         d = np.abs(np.diag(c))
         if d.min() > 1e-5 * d.max():  # cond(x) below ~1e5: the normal equations lose nothing
             return w
-    w, *_ = scipy.linalg.lstsq(x, rhs, lapack_driver="gelsy", check_finite=False)
-    return w
+    return np.linalg.pinv(x)
 
 
 def _estimate_period(t: np.ndarray, y: np.ndarray) -> float:

@@ -168,49 +168,71 @@ class ForcingTerm:
         return self.design_matrix(s) @ w.T * np.asarray(scale, dtype=float)
 
     def evaluate_fast(self, s: np.ndarray, weights_with_ones: np.ndarray) -> np.ndarray:
-        """Forcing on many phases with two matrix products and one exp (internal, for rollouts).
+        """Forcing on many phases with matrix products and one exp (internal, for rollouts).
 
         ``weights_with_ones`` is ``[[w * scale]; [1, ..., 1]]`` transposed, shape (N, n + 1);
         returns shape (m, n). The largest exponent of each row is factored out (estimated
-        from the nearest centres), so no row underflows to 0/0.
+        from the nearest centres), so no row underflows to 0/0. For Gaussian bases the phases
+        are processed in blocks, each with only the basis functions whose exponent comes
+        within 40 of the block's largest (the others are below 1e-17 of it: zero in doubles).
         """
         m = s.shape[0]
-        c, h = self.centers, self.widths
+        n = weights_with_ones.shape[1] - 1
+        out = np.empty((m, n))
+        if self.kind == "rhythmic":
+            self._block(s, weights_with_ones, np.arange(self.n_basis), out)
+            return out
+        order = np.argsort(self.centers)
+        cs, hs = self.centers[order], self.widths[order]
+        reach = np.sqrt(40.0 / hs)
+        lo_edge, hi_edge = cs - reach, cs + reach
+        block = 512
+        for i in range(0, m, block):
+            sb = s[i:i + block]
+            smin, smax = float(sb.min()), float(sb.max())
+            keep = (hi_edge >= smin) & (lo_edge <= smax)
+            # always keep the neighbours of the range, so the normalisation never sees zero
+            j0 = max(int(np.searchsorted(cs, smin)) - 1, 0)
+            j1 = min(int(np.searchsorted(cs, smax)) + 1, cs.shape[0])
+            keep[j0:j1] = True
+            self._block(sb, weights_with_ones, order[keep], out[i:i + block])
+        return out
+
+    def _block(self, s: np.ndarray, wz: np.ndarray, idx: np.ndarray, out: np.ndarray) -> None:
+        m = s.shape[0]
+        c, h = self.centers[idx], self.widths[idx]
+        feats = np.empty((m, 4))
+        feats[:, 0] = 1.0
         if self.kind == "discrete":
-            # -h (s - c)^2 = [1, s, s^2] @ [-h c^2, 2 h c, -h], then subtract a per-row shift
-            coef = np.stack([-h * c * c, 2.0 * h * c, -h])
-            feats = np.empty((m, 4))
-            feats[:, 0] = 1.0
+            # -h (s - c)^2 = [1, s, s^2] @ [-h c^2, 2 h c, -h], minus a per-row shift
+            coef = np.stack([-h * c * c, 2.0 * h * c, -h, np.ones(c.shape[0])])
             feats[:, 1] = s
             feats[:, 2] = s * s
-            order = np.argsort(c)
-            cs = c[order]
-            j = np.clip(np.searchsorted(cs, s), 1, cs.shape[0] - 1) if cs.shape[0] > 1 \
-                else np.zeros(m, dtype=int)
-            lo, hi = order[np.maximum(j - 1, 0)], order[j]
-            shift = np.maximum(-h[lo] * (s - c[lo]) ** 2, -h[hi] * (s - c[hi]) ** 2)
+            if c.shape[0] > 1:
+                order = np.argsort(c)
+                cs = c[order]
+                j = np.clip(np.searchsorted(cs, s), 1, cs.shape[0] - 1)
+                lo, hi = order[j - 1], order[j]
+                shift = np.maximum(-h[lo] * (s - c[lo]) ** 2, -h[hi] * (s - c[hi]) ** 2)
+            else:
+                shift = -h[0] * (s - c[0]) ** 2
         else:
-            coef = np.stack([-h, h * np.cos(c), h * np.sin(c)])
-            feats = np.empty((m, 4))
-            feats[:, 0] = 1.0
+            coef = np.stack([-h, h * np.cos(c), h * np.sin(c), np.ones(c.shape[0])])
             feats[:, 1] = np.cos(s)
             feats[:, 2] = np.sin(s)
             shift = np.zeros(m)  # von Mises exponents are >= -2 h; fine unless h is huge
             if h.max() > 300.0:
                 shift = (h * (np.cos(s[:, None] - c) - 1.0)).max(axis=1)
         feats[:, 3] = -shift
-        coef = np.vstack([coef, np.ones(self.n_basis)])
         e = feats @ coef
         np.maximum(e, EXPONENT_FLOOR, out=e)
         np.exp(e, out=e)
-        num = e @ weights_with_ones
-        f = num[:, :-1]
+        num = e @ wz[idx]
         den = num[:, -1]
         if self.kind == "discrete":
-            f *= (s / den)[:, None]
+            np.multiply(num[:, :-1], (s / den)[:, None], out=out)
         else:
-            f /= den[:, None]
-        return f
+            np.divide(num[:, :-1], den[:, None], out=out)
 
     def __repr__(self) -> str:
         name = "gaussian" if self.kind == "discrete" else "von_mises"
