@@ -71,6 +71,8 @@ def planar2_ik(position: npt.ArrayLike, lengths: tuple[float, float] = (1.0, 1.0
     p = np.asarray(position, dtype=float)
     if p.ndim not in (1, 2) or p.shape[-1] not in (2, 3):
         raise ShapeError(f"position must have shape (2,), (3,), (m, 2) or (m, 3); got {p.shape}")
+    if not np.isfinite(p).all():
+        raise InvalidParameterError(f"position must be finite; got {p.tolist()}")
     l1, l2 = positive(lengths[0], "lengths[0]"), positive(lengths[1], "lengths[1]")
     x, y = p[..., 0], p[..., 1]
     c2 = np.clip((x * x + y * y - l1 * l1 - l2 * l2) / (2.0 * l1 * l2), -1.0, 1.0)
