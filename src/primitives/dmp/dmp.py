@@ -15,6 +15,7 @@ import numpy as np
 import numpy.typing as npt
 import scipy.linalg
 import scipy.linalg.lapack
+import scipy.sparse
 
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import FileFormatError, InvalidParameterError, ShapeError
@@ -370,6 +371,7 @@ class DMP:
         # fitting many demonstrations sampled alike solves one matrix product each
         key = (method, tau, ts0.tobytes())
         op = self._cache.get(key)
+        seen = op is not None
         if op is None:
             if method == "lstsq":
                 op = _lstsq_operator(self.forcing_term.design_matrix(s))
@@ -382,15 +384,22 @@ class DMP:
             if len(self._cache) >= 8:
                 self._cache.clear()
             self._cache[key] = op
+        if derived and not seen:  # first fit on this grid: differentiate, build no operator
+            dya = np.gradient(ya, ts, axis=-2, edge_order=2)
+            ddya = np.gradient(dya, ts, axis=-2, edge_order=2)
+            derived = False
         if derived:
             # W = op (tau^2 D^2 + alpha tau D + alpha beta I) y - alpha beta (op 1) g, with D the
             # (second-order, as numpy.gradient) differentiation matrix of the grid
             dkey = ("derived", key)
             lin = self._cache.get(dkey)
             if lin is None:
-                d1 = np.gradient(np.eye(p), ts, axis=0, edge_order=2)
-                full = tau * tau * (d1 @ d1) + tr.alpha_z * tau * d1 + tr.stiffness * np.eye(p)
-                lin = (op @ full, tr.stiffness * op.sum(axis=1))
+                d1 = _gradient_matrix(ts)
+                full = (tau * tau) * (d1 @ d1) + (tr.alpha_z * tau) * d1 \
+                    + tr.stiffness * scipy.sparse.identity(p, format="csr")
+                # full is banded: a sparse product costs O(N P), not O(N P^2)
+                folded = np.asarray((full.T @ op.T).T)
+                lin = (folded, tr.stiffness * op.sum(axis=1))
                 self._cache[dkey] = lin
             yflat = np.moveaxis(ya, 1, 0).reshape(p, b * n)
             w = lin[0] @ yflat - np.outer(lin[1], g.reshape(-1))
@@ -918,6 +927,27 @@ def _samples(x: npt.ArrayLike, name: str, shape: tuple[int | None, ...], n: int)
     if a.ndim == len(shape) - 1 and n == 1:
         a = a[..., None]
     return as_matrix(a, name, shape)
+
+
+def _gradient_matrix(t: np.ndarray) -> scipy.sparse.csr_matrix:
+    """Sparse (P, P) matrix of ``numpy.gradient(., t, edge_order=2)`` (second order)."""
+    p = t.shape[0]
+    h = np.diff(t)
+    hl, hr = h[:-1], h[1:]
+    rows = np.repeat(np.arange(p), 3)
+    cols = np.empty((p, 3), dtype=int)
+    vals = np.empty((p, 3))
+    cols[1:-1] = np.arange(p - 2)[:, None] + np.arange(3)
+    vals[1:-1, 0] = -hr / (hl * (hl + hr))
+    vals[1:-1, 1] = (hr - hl) / (hl * hr)
+    vals[1:-1, 2] = hl / (hr * (hl + hr))
+    d1, d2 = h[0], h[1]
+    cols[0] = [0, 1, 2]
+    vals[0] = [-(2 * d1 + d2) / (d1 * (d1 + d2)), (d1 + d2) / (d1 * d2), -d1 / (d2 * (d1 + d2))]
+    d1, d2 = h[-2], h[-1]
+    cols[-1] = [p - 3, p - 2, p - 1]
+    vals[-1] = [d2 / (d1 * (d1 + d2)), -(d2 + d1) / (d1 * d2), (2 * d2 + d1) / (d2 * (d1 + d2))]
+    return scipy.sparse.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(p, p))
 
 
 def _lstsq_operator(x: np.ndarray) -> np.ndarray:
