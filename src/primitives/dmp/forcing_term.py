@@ -36,7 +36,15 @@ def default_widths(kind: Kind, centers: np.ndarray) -> np.ndarray:
         return np.full(n, float(n))
     if n == 1:
         return np.ones(1)
-    h = 1.0 / np.diff(centers) ** 2
+    gaps = np.abs(np.diff(centers))
+    with np.errstate(divide="ignore", over="ignore"):
+        h = 1.0 / gaps**2
+    if not np.all(np.isfinite(h)):
+        raise InvalidParameterError(
+            f"the default widths 1/(c_(i+1) - c_i)^2 overflow: {n} centres "
+            f"exp(-alpha_s (i-1)/(N-1)) come closer than floating point resolves (smallest gap "
+            f"{gaps.min():.3g}); use a smaller alpha_s or fewer basis functions, or give widths"
+        )
     return np.append(h, h[-1])
 
 
