@@ -14,6 +14,7 @@ The result is a :class:`Record`, which saves to and loads from ``.npz`` without 
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 from collections.abc import Callable, Iterable, Mapping
@@ -312,7 +313,8 @@ class Simulation:
                     err = ControllerError(f"the controller raised at t = {t:.4f} s: {exc!r}",
                                           time=t, q=d.qpos, dq=d.qvel)
                     raise stop(err, str(err)) from exc
-                if tau.shape != (n,) or not np.isfinite(tau).all():
+                # one dot product checks finiteness (NaN and inf propagate into it)
+                if tau.shape != (n,) or not math.isfinite(tau.dot(tau)):
                     err = ControllerError(
                         f"the controller returned tau of shape {tau.shape} with values {tau} "
                         f"at t = {t:.4f} s; expected {n} finite torques", time=t, q=d.qpos,

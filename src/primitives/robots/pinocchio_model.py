@@ -131,10 +131,14 @@ class PinocchioModel:
             v["kin"] = self._zero
 
     def frame_position(self, frame: str) -> np.ndarray:
-        """Frame origin in world coordinates, shape (3,) [m]."""
-        fid = check_frame(frame, self._frames)
-        self._kinematics()
-        return self._data.oMf[fid].translation.copy()
+        """Frame origin in world coordinates, shape (3,) [m] (read-only, cached per update)."""
+        key = ("p", frame)
+        cache = self._state.values
+        if key not in cache:
+            fid = check_frame(frame, self._frames)
+            self._kinematics()
+            cache[key] = _ro(self._data.oMf[fid].translation.copy())
+        return cache[key]
 
     def frame_rotation(self, frame: str) -> np.ndarray:
         """Rotation from frame to world, shape (3, 3)."""
