@@ -86,3 +86,14 @@ def test_cache_is_read_only_and_refreshed_on_update() -> None:
         J1[0, 0] = 1.0
     model.update([0.3, 0.2], [0.0, 0.0])
     assert not np.allclose(model.jacobian("ee"), J1)
+
+
+@pytest.mark.parametrize("name", ["planar2", "panda"])
+def test_kinetic_energy_is_half_dq_M_dq_on_both_backends(name: str, rng: np.random.Generator
+                                                         ) -> None:
+    arm = pm.robots.load(name)
+    for model in (arm.model, arm.mujoco_model()):
+        q, dq = arm.home + 0.3 * rng.standard_normal(arm.dof), rng.standard_normal(arm.dof)
+        model.update(q, dq)
+        expected = 0.5 * dq @ model.mass_matrix() @ dq
+        assert model.kinetic_energy() == pytest.approx(expected, rel=1e-12)

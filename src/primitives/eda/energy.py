@@ -110,8 +110,7 @@ class _EnergyBase:
         dx = self.x0[k] - x
         Kdx = self.K.dot(dx)
         U = 0.5 * float(dx.dot(Kdx))
-        dq = r.dq
-        T = 0.5 * float(dq.dot(r.mass_matrix().dot(dq)))
+        T = r.kinetic_energy()
         lam = energy_modulation(T, U, self.L)
         s = self.signals
         s["lambda"], s["energy"], s["kinetic"], s["potential"] = lam, T + lam * U, T, U

@@ -199,9 +199,11 @@ class MujocoModel:
         return cache["C"]
 
     def kinetic_energy(self) -> float:
-        """``1/2 dq^T M dq`` [J]."""
+        """``1/2 dq^T M dq`` [J], by MuJoCo's sparse ``M dq`` product."""
         dq = self._state.dq
-        return 0.5 * float(dq @ self.mass_matrix() @ dq)
+        Mdq = np.zeros(self._n)
+        mujoco.mj_mulM(self._m, self._d, Mdq, dq)
+        return 0.5 * float(dq @ Mdq)
 
     # --- state-free queries -------------------------------------------------------------------
     def _mass_at(self, q: np.ndarray) -> np.ndarray:

@@ -200,9 +200,12 @@ class PinocchioModel:
         return cache["C"]
 
     def kinetic_energy(self) -> float:
-        """``1/2 dq^T M dq`` [J]."""
-        dq = self._state.dq
-        return 0.5 * float(dq @ self.mass_matrix() @ dq)
+        """``1/2 dq^T M dq`` [J], from the link velocities (no mass matrix needed)."""
+        cache = self._state.values
+        if "T" not in cache:
+            self._kinematics()  # forward kinematics with dq: the link velocities are set
+            cache["T"] = pin.computeKineticEnergy(self._model, self._data)  # type: ignore[assignment]
+        return float(cache["T"])
 
     # --- state-free queries -------------------------------------------------------------------
     def inverse_dynamics(self, q: npt.ArrayLike, dq: npt.ArrayLike, ddq: npt.ArrayLike

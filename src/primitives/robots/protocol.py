@@ -79,6 +79,9 @@ class Robot(Protocol):
     def gravity(self) -> np.ndarray:
         """Gravity torques ``G(q)``, shape (n,) [N m] (zero when gravity is off)."""
 
+    def kinetic_energy(self) -> float:
+        """Kinetic energy ``1/2 dq^T M(q) dq`` of the current state [J]."""
+
     def coriolis_matrix(self) -> np.ndarray:
         """A Coriolis matrix ``C(q, dq)`` with ``C dq`` the Coriolis and centrifugal torques."""
 
