@@ -104,7 +104,7 @@ def test_truncated_or_foreign_record_files_are_refused(tmp_path: Path) -> None:
     with pytest.raises(FileFormatError, match="cut.npz"):
         pm.Record.load(tmp_path / "cut.npz")
     np.savez(tmp_path / "other.npz", t=np.zeros(3))
-    with pytest.raises(FileFormatError, match="header"):
+    with pytest.raises(FileFormatError, match="no format header"):
         pm.Record.load(tmp_path / "other.npz")
 
 

@@ -1,4 +1,9 @@
-"""Plain, versioned, atomic ``.npz`` files: nothing pickled, never half-written."""
+"""Plain, versioned, atomic files: nothing pickled, never half-written.
+
+An ``.npz`` file written here is self-describing: besides the data arrays it holds ``format``
+(what it is, e.g. ``"primitives.Record"``), ``version`` (an integer) and ``meta`` (a JSON
+string). Readers check the first two and never unpickle anything.
+"""
 
 from __future__ import annotations
 
@@ -6,49 +11,30 @@ import json
 import os
 import tempfile
 import zipfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
 from .errors import FileFormatError
 
-__all__ = ["atomic_savez", "atomic_write_text", "load_npz"]
+__all__ = ["atomic_write", "atomic_savez", "atomic_write_text", "load_npz"]
+
+_RESERVED = ("format", "version", "meta")
 
 
-def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
-                 arrays: dict[str, np.ndarray], meta: dict[str, Any] | None = None) -> Path:
-    """Write ``arrays`` to ``path`` as an uncompressed npz, atomically.
+def atomic_write(path: str | os.PathLike[str], write: Callable[[IO[bytes]], object]) -> Path:
+    """Call ``write(file)`` on a temporary file beside ``path``, then rename it over ``path``.
 
-    The file is written to a temporary file in the same folder and renamed over ``path`` only
-    when complete, so an interrupted save leaves any previous file intact.
-
-    Parameters
-    ----------
-    path : path-like
-        Destination; ``.npz`` is appended when missing.
-    kind : str
-        What the file holds (checked on load), e.g. ``"primitives.Record"``.
-    version : int
-        Format version of ``kind`` (checked on load).
-    arrays : dict of str to ndarray
-        Plain numeric arrays.
-    meta : dict, optional
-        JSON-serialisable metadata.
+    An interruption at any point (an exception, Ctrl-C) leaves the previous file intact and no
+    temporary file behind.
     """
     path = Path(path)
-    if path.suffix != ".npz":
-        path = path.with_name(path.name + ".npz")
-    header = {"kind": kind, "version": int(version), "meta": meta or {}}
-    payload = {k: np.asarray(v) for k, v in arrays.items()}
-    for k, v in payload.items():
-        if v.dtype == object:
-            raise TypeError(f"array {k!r} has dtype object; only plain arrays are saved")
-    payload["__header__"] = np.array(json.dumps(header))
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **payload)
+            write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -56,6 +42,39 @@ def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
+                 arrays: dict[str, np.ndarray], meta: dict[str, Any] | None = None) -> Path:
+    """Write ``arrays`` to ``path`` as an uncompressed, self-describing npz, atomically.
+
+    Parameters
+    ----------
+    path : path-like
+        Destination, written exactly (no suffix is added).
+    kind : str
+        What the file holds (checked on load), e.g. ``"primitives.Record"``.
+    version : int
+        Format version of ``kind`` (checked on load).
+    arrays : dict of str to ndarray
+        Plain numeric or string arrays (no objects).
+    meta : dict, optional
+        JSON-serialisable metadata.
+    """
+    payload = {k: np.asarray(v) for k, v in arrays.items()}
+    for k, v in payload.items():
+        if k in _RESERVED:
+            raise ValueError(f"array name {k!r} is reserved for the file header")
+        if v.dtype == object:
+            raise TypeError(f"array {k!r} has dtype object; only plain arrays are saved")
+    payload.update(format=np.array(kind), version=np.array(int(version)),
+                   meta=np.array(json.dumps(meta or {})))
+    return atomic_write(path, lambda fh: np.savez(fh, **payload))
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    return atomic_write(path, lambda fh: fh.write(text.encode("utf-8")))
 
 
 def load_npz(path: str | os.PathLike[str], kind: str, version: int
@@ -65,6 +84,7 @@ def load_npz(path: str | os.PathLike[str], kind: str, version: int
     Returns
     -------
     arrays : dict of str to ndarray
+        The data arrays (without the header entries).
     meta : dict
 
     Raises
@@ -74,39 +94,26 @@ def load_npz(path: str | os.PathLike[str], kind: str, version: int
     FileFormatError
         Not such a file, truncated, of another kind, or of another format version.
     """
-    path = Path(path)
+    name = os.fspath(path)
     try:
         with np.load(path, allow_pickle=False) as f:
             arrays = {k: f[k] for k in f.files}
     except FileNotFoundError:
         raise
     except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError) as exc:
-        raise FileFormatError(f"{path} is not a readable {kind} file ({exc})") from exc
+        raise FileFormatError(f"{name} is not a readable {kind} file ({exc})") from exc
+    found = str(arrays.pop("format", ""))
+    if found != kind:
+        what = f"holds a {found!r}" if found else "has no format header"
+        raise FileFormatError(f"{name} {what}; it is not a {kind} file")
     try:
-        header = json.loads(str(arrays.pop("__header__")))
-    except (KeyError, ValueError) as exc:
-        raise FileFormatError(f"{path} has no primitives header; not a {kind} file") from exc
-    if header.get("kind") != kind:
-        raise FileFormatError(f"{path} holds a {header.get('kind')!r}, not a {kind!r}")
-    if header.get("version") != version:
+        found_version = int(arrays.pop("version"))
+        meta = json.loads(str(arrays.pop("meta", "{}")))
+    except (KeyError, ValueError, TypeError) as exc:
+        raise FileFormatError(f"{name} has a damaged {kind} header ({exc})") from exc
+    if found_version != version:
         raise FileFormatError(
-            f"{path} has format version {header.get('version')!r}; this version of primitives "
-            f"reads version {version}"
+            f"{name} has format version {found_version}; this version of primitives reads "
+            f"{kind} version {version}"
         )
-    return arrays, header.get("meta", {})
-
-
-def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (temporary file in the same folder, then rename)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return arrays, meta

@@ -117,8 +117,8 @@ class Record:
             arrays[f"rotation:{k}"] = v
         for k, v in self.signals.items():
             arrays[f"signal:{k}"] = v
-            if k not in arrays:  # plain names too, for readers that do not know our layout
-                arrays[k] = v
+            if k not in arrays and k not in ("format", "version", "meta"):
+                arrays[k] = v  # plain names too, for readers that do not know our layout
         return atomic_savez(path, "primitives.Record", _RECORD_VERSION, arrays, self.meta)
 
     @classmethod

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
-import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,6 +15,7 @@ import scipy.linalg
 import scipy.linalg.lapack
 import scipy.sparse
 
+from .._io import atomic_savez, load_npz
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import FileFormatError, InvalidParameterError, ShapeError
 from ..trajectory import SampledTrajectory, Trajectory
@@ -644,10 +643,7 @@ class DMP:
         Path
             The path written (exactly ``path``; no suffix is added).
         """
-        target = Path(path)
         data = {
-            "format": np.array(FORMAT_NAME),
-            "version": np.array(FORMAT_VERSION),
             "kind": np.array(self.kind),
             "weights": self.weights,
             "centers": self.forcing_term.centers,
@@ -661,21 +657,7 @@ class DMP:
             "amplitude": self.amplitude,
             "scaled": self.scaled,
         }
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
-                                   dir=target.parent if str(target.parent) else ".")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, **data)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, target)
-        except BaseException:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-            raise
-        return target
+        return atomic_savez(path, FORMAT_NAME, FORMAT_VERSION, data)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> DMP:
@@ -686,22 +668,7 @@ class DMP:
         FileFormatError
             Not a DMP file, truncated or corrupt, or written with another format version.
         """
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                d = {k: z[k] for k in z.files}
-        except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError) as exc:
-            if isinstance(exc, FileNotFoundError):
-                raise
-            raise FileFormatError(f"{os.fspath(path)!r} is not a readable DMP file: {exc}") \
-                from exc
-        if str(d.get("format", "")) != FORMAT_NAME:
-            raise FileFormatError(f"{os.fspath(path)!r} is not a {FORMAT_NAME} file")
-        version = int(d.get("version", -1))
-        if version != FORMAT_VERSION:
-            raise FileFormatError(
-                f"{os.fspath(path)!r} has format version {version}; this library reads "
-                f"version {FORMAT_VERSION}"
-            )
+        d, _ = load_npz(path, FORMAT_NAME, FORMAT_VERSION)
         try:
             kind = str(d["kind"])
             cs = CanonicalSystem(kind, float(d["alpha_s"]))  # type: ignore[arg-type]
