@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._algebra import Superposable, flatten, sum_repr
 from .errors import InvalidParameterError
 from .robots.protocol import Robot
 
@@ -64,7 +65,7 @@ class BoundTaskAction(BoundAction):
         return self.robot.jacobian(self.frame).T @ self.force(k, t)
 
 
-class Action(abc.ABC):
+class Action(Superposable, abc.ABC):
     """Maps a robot state (and time) to joint torques; closed under ``+`` and scalar ``*``."""
 
     @abc.abstractmethod
@@ -78,35 +79,6 @@ class Action(abc.ABC):
     def __call__(self, robot: Robot, t: float) -> np.ndarray:
         """Same as :meth:`torque`: an action is a controller ``tau = Z(robot, t)``."""
         return self.torque(robot, t)
-
-    def __add__(self, other: object) -> Superposition:
-        if not isinstance(other, Action):
-            return NotImplemented
-        return Superposition.of(self, other)
-
-    def __radd__(self, other: object) -> Action:
-        if isinstance(other, int | float) and other == 0:  # lets sum([z1, z2]) start from 0
-            return self
-        return NotImplemented
-
-    def __rmul__(self, weight: object) -> Superposition:
-        if isinstance(weight, bool) or not isinstance(
-            weight, int | float | np.integer | np.floating
-        ):
-            return NotImplemented
-        if not np.isfinite(float(weight)):
-            raise InvalidParameterError(f"weight must be finite; got {weight!r}")
-        return Superposition((self,), (float(weight),))
-
-    __mul__ = __rmul__
-
-    def __neg__(self) -> Superposition:
-        return -1.0 * self
-
-    def __sub__(self, other: object) -> Superposition:
-        if not isinstance(other, Action):
-            return NotImplemented
-        return self + (-1.0 * other)
 
 
 class TaskSpaceAction(Action):
@@ -168,7 +140,8 @@ class Superposition(Action):
         terms = tuple(self.terms)
         for i, term in enumerate(terms):
             if not isinstance(term, Action):
-                raise InvalidParameterError(f"terms[{i}] must be an Action; got {type(term).__name__}")
+                raise InvalidParameterError(
+                    f"terms[{i}] must be an Action; got {type(term).__name__}")
         weights = tuple(float(w) for w in self.weights) or (1.0,) * len(terms)
         if len(weights) != len(terms):
             raise InvalidParameterError(
@@ -180,16 +153,7 @@ class Superposition(Action):
     @classmethod
     def of(cls, *items: Action) -> Superposition:
         """Sum of the items, flattening nested sums."""
-        terms: list[Action] = []
-        weights: list[float] = []
-        for item in items:
-            if isinstance(item, Superposition):
-                terms += item.terms
-                weights += item.weights
-            else:
-                terms.append(item)
-                weights.append(1.0)
-        return cls(tuple(terms), tuple(weights))
+        return cls(*flatten(cls, [(1.0, item) for item in items]))
 
     def torque(self, robot: Robot, t: float) -> np.ndarray:
         """Sum of the weighted torques of the terms."""
@@ -197,15 +161,6 @@ class Superposition(Action):
         for w, term in zip(self.weights, self.terms):
             tau += w * term.torque(robot, t)
         return tau
-
-    def __rmul__(self, weight: object) -> Superposition:
-        scaled = Action.__rmul__(self, weight)
-        if scaled is NotImplemented:
-            return NotImplemented
-        w = scaled.weights[0]
-        return Superposition(self.terms, tuple(w * x for x in self.weights))
-
-    __mul__ = __rmul__
 
     def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
         """Bind every term; task-space terms on one frame share one ``J^T`` product."""
@@ -221,11 +176,7 @@ class Superposition(Action):
         return self.terms[i]
 
     def __repr__(self) -> str:
-        if not self.terms:
-            return "Superposition()"
-        return " + ".join(
-            repr(t) if w == 1.0 else f"{w:g} * ({t!r})" for w, t in zip(self.weights, self.terms)
-        )
+        return sum_repr(self.terms, self.weights) if self.terms else "Superposition()"
 
 
 class _BoundSum(BoundAction):
@@ -238,8 +189,6 @@ class _BoundSum(BoundAction):
                 groups.setdefault(b.frame, []).append((w, b))
         self.groups = list(groups.items())
         self.bound = bound
-        self._tau = np.zeros(robot.dof)
-        self._force = np.zeros(6)
         self.signals = {}
         self._merge_signals()
 
@@ -301,5 +250,10 @@ def as_action(controller: object) -> Action:
     if callable(controller):
         return FunctionAction(controller)  # type: ignore[arg-type]
     raise InvalidParameterError(
-        f"controller must be an Action or a callable f(robot, t) -> tau; got {type(controller).__name__}"
+        "controller must be an Action or a callable f(robot, t) -> tau; "
+        f"got {type(controller).__name__}"
     )
+
+
+Action._KIND = Action
+Action._SUM = Superposition

@@ -17,17 +17,19 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from ._algebra import Superposable, flatten, sum_repr
 from ._validation import as_matrix, as_times, as_vector, readonly
 from .errors import InvalidParameterError, ShapeError
 
 __all__ = ["Trajectory", "TrajectorySum", "SampledTrajectory", "Constant"]
 
 
-class Trajectory(abc.ABC):
+class Trajectory(Superposable, abc.ABC):
     """A smooth map from time to position, with its first two derivatives.
 
     Subclasses implement :meth:`_evaluate` on 1-D time arrays; the public methods handle scalar
-    times and validation.
+    times and validation. Trajectories superpose: ``a + b``, ``2.0 * a``, ``sum([a, b, c])``
+    give a :class:`TrajectorySum` whose position, velocity and acceleration are the sums.
     """
 
     @property
@@ -67,31 +69,6 @@ class Trajectory(abc.ABC):
             ts, self._evaluate(ts, 0), self._evaluate(ts, 1), self._evaluate(ts, 2)
         )
 
-    # --- superposition at the kinematic level -------------------------------------------
-    def __add__(self, other: object) -> TrajectorySum:
-        if not isinstance(other, Trajectory):
-            return NotImplemented
-        return TrajectorySum.of(self, other)
-
-    def __radd__(self, other: object) -> Trajectory:
-        if isinstance(other, int | float) and other == 0:  # sum([...]) starts from 0
-            return self
-        return NotImplemented
-
-    def __rmul__(self, weight: object) -> TrajectorySum:
-        if not isinstance(weight, int | float | np.floating | np.integer) or isinstance(
-            weight, bool
-        ):
-            return NotImplemented
-        if not np.isfinite(float(weight)):
-            raise InvalidParameterError(f"weight must be finite; got {weight!r}")
-        return TrajectorySum((self,), (float(weight),))
-
-    __mul__ = __rmul__
-
-    def __neg__(self) -> TrajectorySum:
-        return -1.0 * self
-
 
 @dataclass(frozen=True, eq=False)
 class TrajectorySum(Trajectory):
@@ -128,16 +105,7 @@ class TrajectorySum(Trajectory):
     @classmethod
     def of(cls, *items: Trajectory) -> TrajectorySum:
         """Sum of the items, flattening nested sums."""
-        terms: list[Trajectory] = []
-        weights: list[float] = []
-        for item in items:
-            if isinstance(item, TrajectorySum):
-                terms += item.terms
-                weights += item.weights
-            else:
-                terms.append(item)
-                weights.append(1.0)
-        return cls(tuple(terms), tuple(weights))
+        return cls(*flatten(cls, [(1.0, item) for item in items]))
 
     @property
     def n_dims(self) -> int:
@@ -157,8 +125,7 @@ class TrajectorySum(Trajectory):
         return len(self.terms)
 
     def __repr__(self) -> str:
-        parts = [repr(t) if w == 1.0 else f"{w:g} * {t!r}" for w, t in zip(self.weights, self.terms)]
-        return " + ".join(parts)
+        return sum_repr(self.terms, self.weights)
 
 
 @dataclass(frozen=True, eq=False)
@@ -277,3 +244,7 @@ def as_trajectory(x: Trajectory | Sequence[float] | np.ndarray, name: str,
     if n is not None and tr.n_dims != n:
         raise ShapeError(f"{name} must have {n} dimensions; got {tr.n_dims}")
     return tr
+
+
+Trajectory._KIND = Trajectory
+Trajectory._SUM = TrajectorySum
