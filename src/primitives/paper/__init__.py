@@ -105,7 +105,7 @@ register(
     "Position and orientation of a 7-DOF arm (Panda)",
     "pose",
     {
-        "dmp": "position and quaternion DMPs on one canonical system, resolved rate + inverse dynamics",
+        "dmp": "position and quaternion DMPs on one time base, resolved rate + inverse dynamics",
         "eda": "translational, rotational and joint-damping impedances, gravity compensated",
     },
 )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .. import eda, robots
@@ -28,46 +30,33 @@ def p_i() -> np.ndarray:
     return tip(Q_INIT)
 
 
-def task_run(
+def paper_run(
     example: str,
     variant: str,
     record: Record,
-    virtual: object,
+    reference: object,
     goal: object = None,
+    *,
+    space: str,
     **extra: np.ndarray,
 ) -> PaperRun:
-    """A task-space PaperRun whose reference is ``virtual`` (a trajectory) evaluated on the run."""
-    ref = virtual.position(record.t) if hasattr(virtual, "position") else np.asarray(virtual)
-    return PaperRun(
-        example,
-        variant,
-        record,
-        "task",
-        np.asarray(ref),
-        None if goal is None else np.asarray(goal, dtype=float),
-        dict(extra),
-    )
+    """A PaperRun whose reference (a trajectory, or samples) is taken on the run's ticks."""
+    ref = reference.position(record.t) if hasattr(reference, "position") else reference
+    ref = np.asarray(ref, dtype=float)
+    if space == "task":
+        ref = world(ref)
+    g = None if goal is None else np.asarray(goal, dtype=float)
+    return PaperRun(example, variant, record, space, ref, g, dict(extra))
 
 
-def joint_run(
-    example: str,
-    variant: str,
-    record: Record,
-    virtual: object,
-    goal: object = None,
-    **extra: np.ndarray,
-) -> PaperRun:
-    """A joint-space PaperRun whose reference is ``virtual`` evaluated on the run."""
-    ref = virtual.position(record.t) if hasattr(virtual, "position") else np.asarray(virtual)
-    return PaperRun(
-        example,
-        variant,
-        record,
-        "joint",
-        np.asarray(ref),
-        None if goal is None else np.asarray(goal, dtype=float),
-        dict(extra),
-    )
+def world(a: np.ndarray) -> np.ndarray:
+    """Planar task samples (m, 2) as world coordinates (m, 3), z = 0; (m, 3) unchanged."""
+    a = np.asarray(a, dtype=float)
+    return np.hstack([a, np.zeros((a.shape[0], 3 - a.shape[1]))]) if a.shape[1] < 3 else a
+
+
+task_run = functools.partial(paper_run, space="task")
+joint_run = functools.partial(paper_run, space="joint")
 
 
 def minimum_jerk(

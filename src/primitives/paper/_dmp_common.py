@@ -14,7 +14,7 @@ from .. import control, dmp, eda
 from ..actions import Action, BoundAction
 from ..robots.protocol import Robot
 from ..trajectory import Trajectory
-from ._common import DT, Q_INIT, joint_run, p_i, planar2, task_run
+from ._common import DT, Q_INIT, joint_run, p_i, planar2, task_run, world
 from ._registry import PaperRun
 
 PERIOD = 2.0
@@ -41,11 +41,6 @@ def imitate_rhythmic(shape: Trajectory) -> dmp.DMP:
 
 def _task_controller(ref: Trajectory, **kw: object) -> control.TaskSpaceInverseDynamics:
     return control.TaskSpaceInverseDynamics(ref, ik="planar2", reference="euler", **kw)  # type: ignore[arg-type]
-
-
-def _pad(ref: np.ndarray) -> np.ndarray:
-    """A planar (m, 2) task reference in world coordinates (m, 3), z = 0."""
-    return np.hstack([ref, np.zeros((ref.shape[0], 3 - ref.shape[1]))]) if ref.shape[1] < 3 else ref
 
 
 # --- example 4: online coupling from the measured state ------------------------------------
@@ -149,7 +144,7 @@ def rhythmic_task(
     model = imitate_rhythmic(planar)
     ref = model.rollout(times, start=planar.position(0.0), start_velocity=planar.velocity(0.0))
     record = planar2().simulation().run(_task_controller(ref), duration=run_time, q=q, dq=dq)
-    return task_run(example, variant, record, _pad(ref.position(record.t)))
+    return task_run(example, variant, record, ref.position(record.t))
 
 
 class _XY(Trajectory):
@@ -203,8 +198,8 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
         "discrete-rhythmic",
         variant,
         record,
-        _pad(ref.position(record.t)),
-        g=_pad(ref.goals[: len(record.t)]),
+        ref.position(record.t),
+        g=world(ref.goals[: len(record.t)]),
     )
 
 
@@ -223,9 +218,9 @@ def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> P
         "sequencing",
         "dmp",
         record,
-        _pad(ref.position(record.t)),
+        ref.position(record.t),
         g_new,
-        g=_pad(goal.position(record.t)),
+        g=world(goal.position(record.t)),
     )
 
 
@@ -256,4 +251,4 @@ def redundancy_dmp(sequence: bool) -> PaperRun:
     ref = model.rollout(times, start=start[:2], goal=goal, tau=tau, t0=t0)
     ctrl = control.SlidingMode(ref, lambda1=80.0, lambda2=100.0)
     record = arm.simulation().run(ctrl, duration=run_time, q=q)
-    return task_run("redundancy", variant, record, _pad(ref.position(record.t)), final)
+    return task_run("redundancy", variant, record, ref.position(record.t), final)
