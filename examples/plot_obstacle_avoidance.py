@@ -65,9 +65,9 @@ example_figure(paper.example("obstacle-avoidance"), list(runs.values()))
 # What the figure is about: two ways around the obstacle
 # ------------------------------------------------------
 # The hand's paths near the obstacle, with the straight minimum-jerk path (dotted) that goes
-# through it. The DMP's coupling bends the plan well before the obstacle and swings wide; the
-# repeller's force grows as ``1/d^5``, so the EDA's path stays straight until close and hugs the
-# obstacle more closely. The circles have the radius of each path's closest approach.
+# through it. The DMP's coupling bends the plan early, in one smooth arc. The repeller's force
+# grows as ``1/d^5``, so the EDA's hand goes straight until it is close, is turned sharply, and
+# swings out on the way round. The circles have the radius of each path's closest approach.
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
 ax1.plot([p_i[0], goal[0]], [p_i[1], goal[1]], "k:", lw=1, label="straight path")
 ax1.plot(o[0], o[1], "kx", ms=9, mew=2, label="obstacle o")
@@ -83,7 +83,7 @@ for v, run in runs.items():
 ax1.plot(*p_i[:2], "ko", ms=4)
 ax1.plot(*goal[:2], "ks", ms=5)
 ax1.set(xlabel="x [m]", ylabel="y [m]", aspect="equal", xlim=(-0.5, 0.5), ylim=(0.45, 1.8))
-ax1.legend(fontsize="small", loc="lower left")
+ax1.legend(fontsize="small", loc="upper left")
 ax2.set(xlabel="t [s]", ylabel="|p - o| [m]", title="distance to the obstacle")
 ax2.legend(fontsize="small")
 fig.tight_layout()
