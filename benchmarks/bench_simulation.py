@@ -43,16 +43,19 @@ def main() -> None:
     for name in ("planar2", "panda"):
         arm = pm.robots.load(name)
         zero = np.zeros(arm.dof)
+        def plain(robot: object, t: float, zero: np.ndarray = zero) -> np.ndarray:
+            return zero
+
         cases = {
-            "bare mj_step": lambda: bare(arm),
-            "Simulation.run, zero Action, pinocchio model": lambda: library(
-                arm, "pinocchio", pm.Superposition()),
-            "Simulation.run, zero Action, mujoco model": lambda: library(
-                arm, "mujoco", pm.Superposition()),
-            "Simulation.run, plain function, pinocchio": lambda: library(
-                arm, "pinocchio", lambda robot, t: zero),
+            "bare mj_step": (bare, (arm,)),
+            "Simulation.run, zero Action, pinocchio model": (
+                library, (arm, "pinocchio", pm.Superposition())),
+            "Simulation.run, zero Action, mujoco model": (
+                library, (arm, "mujoco", pm.Superposition())),
+            "Simulation.run, plain function, pinocchio": (library, (arm, "pinocchio", plain)),
         }
-        results = {k: statistics.median(f() for _ in range(REPEATS)) for k, f in cases.items()}
+        results = {k: statistics.median(f(*a) for _ in range(REPEATS))
+                   for k, (f, a) in cases.items()}
         base = results["bare mj_step"]
         for k, v in results.items():
             print(f"{name:8s} {k:44s} {v:8.2f} {v / base:7.2f}")

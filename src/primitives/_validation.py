@@ -113,7 +113,8 @@ def as_gain(x: npt.ArrayLike, name: str, n: int, *, definite: bool = False) -> n
     elif a.ndim == 1 and a.shape[0] == n:
         a = np.diag(a)
     elif a.shape != (n, n):
-        raise ShapeError(f"{name} must be a scalar, shape ({n},) or ({n}, {n}); got shape {a.shape}")
+        raise ShapeError(
+            f"{name} must be a scalar, shape ({n},) or ({n}, {n}); got shape {a.shape}")
     _check_finite(a, name)
     scale = max(1.0, float(np.abs(a).max()))
     if not np.allclose(a, a.T, rtol=0.0, atol=1e-12 * scale):

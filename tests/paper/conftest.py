@@ -7,7 +7,7 @@ import pytest
 from primitives import paper
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _run(name: str, variant: str) -> paper.PaperRun:
     return paper.run(name, variant)
 

@@ -27,7 +27,6 @@ from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, ShapeError, SingularityError
 from ..robots.protocol import Robot
 from ..trajectory import SampledTrajectory, Trajectory
-from .inverse_dynamics import REFERENCES, consistent_reference
 from ._common import (
     Gain,
     JacobianInverse,
@@ -36,6 +35,7 @@ from ._common import (
     task_axes,
     task_columns,
 )
+from .inverse_dynamics import REFERENCES, consistent_reference
 
 __all__ = ["planar2_ik", "numerical_ik", "joint_reference", "TaskSpaceInverseDynamics"]
 

@@ -1,4 +1,4 @@
-"""Shared helpers of the two backends: state checks and the per-update cache."""
+"""Shared parts of the two backends: the state, its per-update cache, the description."""
 
 from __future__ import annotations
 
@@ -45,3 +45,47 @@ def check_frame(frame: str, frames: dict[str, int]) -> int:
         return frames[frame]
     except (KeyError, TypeError):
         raise UnknownNameError("frame", str(frame), frames) from None
+
+
+class BackendBase:
+    """The description and state properties both backends share.
+
+    Subclasses set ``_n`` (dof), ``_names`` (joint names), ``_frames`` (name -> id),
+    ``_torque_limits`` and ``_state`` (a :class:`StateCache`).
+    """
+
+    _n: int
+    _names: tuple[str, ...]
+    _frames: dict[str, int]
+    _torque_limits: np.ndarray
+    _state: StateCache
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return self._n
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names in the order of ``q``."""
+        return self._names
+
+    @property
+    def frames(self) -> tuple[str, ...]:
+        """Frame names accepted by the frame queries."""
+        return tuple(self._frames)
+
+    @property
+    def torque_limits(self) -> np.ndarray:
+        """Actuator limits, shape (n,) [N m] (``inf`` when unlimited)."""
+        return self._torque_limits
+
+    @property
+    def q(self) -> np.ndarray:
+        """Current joint positions, shape (n,), read-only."""
+        return self._state.q
+
+    @property
+    def dq(self) -> np.ndarray:
+        """Current joint velocities, shape (n,), read-only."""
+        return self._state.dq

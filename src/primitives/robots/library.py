@@ -220,7 +220,7 @@ _LOADERS: dict[str, tuple[Callable[[], RobotArm], str]] = {
     "planar5": (lambda: _from_mjcf("planar5", "planar5.xml", [0.0, np.pi / 2, 0.0, 0.0, np.pi / 2]),
                 "the paper's 5-link planar arm (example 8)"),
     "panda": (lambda: _from_urdf("panda"),
-              "Franka Emika Panda from example-robot-data, 7 arm joints, fingers removed, gravity on"),
+              "Franka Emika Panda from example-robot-data: 7 arm joints, no fingers, gravity on"),
     "ur5": (lambda: _from_urdf("ur5"), "Universal Robots UR5 from example-robot-data, gravity on"),
 }
 

@@ -8,12 +8,12 @@ import numpy.typing as npt
 
 from .._validation import as_vector
 from ..errors import InvalidParameterError
-from ._frames import StateCache, check_frame
+from ._frames import BackendBase, StateCache, check_frame
 
 __all__ = ["MujocoModel"]
 
 
-class MujocoModel:
+class MujocoModel(BackendBase):
     """Kinematics and dynamics of a MuJoCo model (hinge or slide joints only).
 
     Frames are the model's sites and bodies (a site wins when both share a name).
@@ -55,21 +55,6 @@ class MujocoModel:
         return self._m
 
     @property
-    def dof(self) -> int:
-        """Number of joints."""
-        return self._n
-
-    @property
-    def joint_names(self) -> tuple[str, ...]:
-        """Joint names in the order of ``q``."""
-        return self._names
-
-    @property
-    def frames(self) -> tuple[str, ...]:
-        """Site and body names."""
-        return tuple(self._frames)
-
-    @property
     def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits, shape (n,) each [rad]."""
         m = self._m
@@ -79,21 +64,6 @@ class MujocoModel:
             if m.jnt_limited[j]:
                 lo[i], hi[i] = m.jnt_range[j]
         return lo, hi
-
-    @property
-    def torque_limits(self) -> np.ndarray:
-        """Actuator limits from ``ctrlrange``, shape (n,) [N m]."""
-        return self._torque_limits
-
-    @property
-    def q(self) -> np.ndarray:
-        """Current joint positions, shape (n,), read-only."""
-        return self._state.q
-
-    @property
-    def dq(self) -> np.ndarray:
-        """Current joint velocities, shape (n,), read-only."""
-        return self._state.dq
 
     def update(self, q: npt.ArrayLike, dq: npt.ArrayLike) -> None:
         """Set the state and run MuJoCo's position and velocity stages."""
@@ -246,7 +216,7 @@ class MujocoModel:
         return (d.site_xpos[i] if i >= 0 else d.xpos[-1 - i]).copy()
 
     def frame_jacobian_at(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
-        """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n) (does not change the state)."""
+        """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n); the state is unchanged."""
         i = check_frame(frame, self._frames)
         m, d = self._m, self._scratch
         d.qpos[:] = as_vector(q, "q", self._n)

@@ -10,7 +10,7 @@ import pinocchio as pin
 
 from .._validation import as_vector
 from ..errors import InvalidParameterError
-from ._frames import StateCache, check_frame
+from ._frames import BackendBase, StateCache, check_frame
 
 __all__ = ["PinocchioModel"]
 
@@ -22,7 +22,7 @@ def _ro(a: np.ndarray) -> np.ndarray:
     return a
 
 
-class PinocchioModel:
+class PinocchioModel(BackendBase):
     """Kinematics and dynamics of a fixed-base arm, computed by Pinocchio.
 
     Quantities are computed on first use after :meth:`update` and cached until the next update,
@@ -66,7 +66,8 @@ class PinocchioModel:
                   **kwargs: object) -> PinocchioModel:
         """Build from a URDF (``.urdf``) or MJCF (``.xml``) file."""
         path = str(path)
-        model = pin.buildModelFromMJCF(path) if path.endswith(".xml") else pin.buildModelFromUrdf(path)
+        build = pin.buildModelFromMJCF if path.endswith(".xml") else pin.buildModelFromUrdf
+        model = build(path)
         model.gravity.linear = np.asarray(gravity, dtype=float)
         return cls(model, **kwargs)  # type: ignore[arg-type]
 
@@ -77,21 +78,6 @@ class PinocchioModel:
 
     # --- protocol: description ----------------------------------------------------------------
     @property
-    def dof(self) -> int:
-        """Number of joints."""
-        return self._n
-
-    @property
-    def joint_names(self) -> tuple[str, ...]:
-        """Joint names in the order of ``q``."""
-        return self._names
-
-    @property
-    def frames(self) -> tuple[str, ...]:
-        """Frame names accepted by the frame queries."""
-        return tuple(self._frames)
-
-    @property
     def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits, shape (n,) each [rad]."""
         lo = np.array(self._model.lowerPositionLimit, dtype=float)
@@ -100,21 +86,6 @@ class PinocchioModel:
         lo[lo <= -1e300] = -np.inf
         hi[hi >= 1e300] = np.inf
         return lo, hi
-
-    @property
-    def torque_limits(self) -> np.ndarray:
-        """Actuator limits, shape (n,) [N m]."""
-        return self._torque_limits
-
-    @property
-    def q(self) -> np.ndarray:
-        """Current joint positions, shape (n,), read-only."""
-        return self._state.q
-
-    @property
-    def dq(self) -> np.ndarray:
-        """Current joint velocities, shape (n,), read-only."""
-        return self._state.dq
 
     def update(self, q: npt.ArrayLike, dq: npt.ArrayLike) -> None:
         """Set the state; everything else is recomputed lazily."""

@@ -93,4 +93,4 @@ class Robot(Protocol):
         """Position of ``frame`` at configuration ``q`` (does not change the state), shape (3,)."""
 
     def frame_jacobian_at(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
-        """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n) (does not change the state)."""
+        """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n); the state is unchanged."""
