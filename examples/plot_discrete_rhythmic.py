@@ -77,8 +77,8 @@ for ax, (d, e), j, c, unit in ((ax1, ("dmp-joint", "eda-joint"), 0, centre, "q1 
     ax.plot(te, c.position(te)[:, j], ":", color=COLORS["eda"], lw=2.5,
             label="discrete part of the virtual trajectory (EDA)")
     ax.set(xlabel="t [s]", ylabel=unit)
-ax1.legend(fontsize="x-small", loc="upper left")
-fig.tight_layout()
+fig.legend(*ax1.get_legend_handles_labels(), loc="lower center", ncol=5, fontsize="x-small")
+fig.tight_layout(rect=(0, 0.07, 1, 1))
 
 # %%
 # The numbers
