@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from ._io import atomic_write
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -133,16 +134,10 @@ def example_figure(example: Example, runs: Sequence[PaperRun]) -> Figure:
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Path:
     """Save a figure atomically (PNG) and close it."""
     plt = _pyplot()
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png", dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
+        return atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=dpi))
     finally:
-        Path(tmp).unlink(missing_ok=True)
         plt.close(fig)
-    return path
 
 
 def render_videos(runs: Sequence[PaperRun], folder: Path, fps: int = 30) -> Iterator[str]:
@@ -181,6 +176,7 @@ def render_videos(runs: Sequence[PaperRun], folder: Path, fps: int = 30) -> Iter
             frames.append(Image.fromarray(renderer.render()))
         renderer.close()
         path = folder / f"{run.variant}.gif"
-        frames[0].save(path, save_all=True, append_images=frames[1:], duration=1000 // fps,
-                       loop=0)
+        atomic_write(path, lambda fh, frames=frames: frames[0].save(
+            fh, format="GIF", save_all=True, append_images=frames[1:], duration=1000 // fps,
+            loop=0))
         yield f"video: {path}"

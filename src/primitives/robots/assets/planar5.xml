@@ -2,6 +2,9 @@
 <mujoco model="planar5">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" gravity="0 0 0"/>
+  <visual>
+    <headlight ambient="0.5 0.5 0.5" diffuse="0.6 0.6 0.6"/>
+  </visual>
   <default>
     <joint type="hinge" axis="0 0 1" damping="0" armature="0" limited="false"/>
     <geom contype="1" conaffinity="1" rgba="0.55 0.55 0.6 1" mass="0"/>
