@@ -183,7 +183,9 @@ def public_bases(app, name, obj, options, bases: list) -> None:
     todo = list(bases)
     while todo:
         b = todo.pop(0)
-        if getattr(b, "__name__", "").startswith("_") and b is not object:
+        private_module = any(part.startswith("_") for part in
+                             getattr(b, "__module__", "").split("."))
+        if (getattr(b, "__name__", "").startswith("_") or private_module) and b is not object:
             todo[:0] = [x for x in b.__bases__ if x is not object]
         elif b not in out:
             out.append(b)
