@@ -1,7 +1,8 @@
 """Dynamic Movement Primitives: canonical system, forcing term, transformation system, DMP.
 
 Importing this package loads neither MuJoCo nor Pinocchio: a DMP rollout is a plain
-:class:`~primitives.trajectory.SampledTrajectory`.
+:class:`~primitives.trajectory.SampledTrajectory`. Orientation: :class:`QuaternionDMP`
+(quaternions w, x, y, z), and :class:`PoseDMP`, position and orientation on one phase.
 """
 
 from .canonical_system import CanonicalSystem
@@ -9,6 +10,15 @@ from .coupling import ObstacleCoupling, rotation_about
 from .dmp import DMP, FORMAT_VERSION, DMPRollout, DMPRunner
 from .forcing_term import ForcingTerm, default_centers, default_widths
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal
+from .quaternion import (
+    QUATERNION_FORMAT_VERSION,
+    PoseDMP,
+    PoseRollout,
+    QuaternionDMP,
+    QuaternionRollout,
+    quaternion_from_rotation,
+    rotation_from_quaternion,
+)
 from .transformation_system import TransformationSystem
 
 __all__ = [
@@ -27,4 +37,11 @@ __all__ = [
     "DMPRollout",
     "DMPRunner",
     "FORMAT_VERSION",
+    "QuaternionDMP",
+    "QuaternionRollout",
+    "PoseDMP",
+    "PoseRollout",
+    "quaternion_from_rotation",
+    "rotation_from_quaternion",
+    "QUATERNION_FORMAT_VERSION",
 ]
