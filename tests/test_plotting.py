@@ -6,8 +6,6 @@ import os
 import stat
 from pathlib import Path
 
-import pytest
-
 from primitives import paper
 from primitives.plotting import COLORS, example_figure, render_videos, save_figure
 
@@ -30,10 +28,7 @@ def test_example_figure_has_a_column_per_variant_in_the_papers_colours(get, tmp_
     assert mode == 0o666 & ~umask           # written atomically, yet with ordinary permissions
 
 
-def test_videos_are_rendered_offscreen_or_skipped_with_a_message(get, tmp_path: Path,
-                                                                monkeypatch: pytest.MonkeyPatch
-                                                                ) -> None:
-    monkeypatch.setenv("MUJOCO_GL", os.environ.get("MUJOCO_GL", "egl"))
+def test_videos_are_rendered_offscreen_or_skipped_with_a_message(get, tmp_path: Path) -> None:
     run = get("sequencing", "eda")
     [message] = list(render_videos([run], tmp_path, fps=5))
     if message.startswith("video:"):

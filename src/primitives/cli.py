@@ -175,6 +175,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "list":
         return _list()
     if args.command == "reproduce":
+        if args.video:  # MuJoCo picks its OpenGL backend when it is first imported
+            import os
+
+            os.environ.setdefault("MUJOCO_GL", "egl")
         return _reproduce(args)
     _parser().print_help()
     return 0
