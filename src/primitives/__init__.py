@@ -33,6 +33,7 @@ __all__ = [
     "Trajectory",
     "SampledTrajectory",
     "Constant",
+    "OrientationTrajectory",
     "Simulation",
     "Record",
     "PrimitivesError",
@@ -52,6 +53,7 @@ _LAZY = {
     "Trajectory": "trajectory",
     "SampledTrajectory": "trajectory",
     "Constant": "trajectory",
+    "OrientationTrajectory": "orientation",
     "Simulation": "simulation",
     "Record": "simulation",
 }
@@ -59,6 +61,7 @@ _LAZY = {
 if TYPE_CHECKING:  # pragma: no cover
     from . import control, dmp, eda, paper, robots
     from .actions import Action, Superposition
+    from .orientation import OrientationTrajectory
     from .simulation import Record, Simulation
     from .trajectory import Constant, SampledTrajectory, Trajectory
 

@@ -6,7 +6,6 @@ that they compare directly with the angular rows of the robot's world-aligned Ja
 
 from __future__ import annotations
 
-import abc
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,6 +13,7 @@ import numpy.typing as npt
 
 from .._validation import as_matrix, as_vector, positive, readonly
 from ..errors import InvalidParameterError
+from ..orientation import OrientationTrajectory
 from ._format import fmt as _fmt
 from .submovement import Profile, as_profile
 
@@ -73,29 +73,6 @@ def as_rotation(R: npt.ArrayLike, name: str) -> np.ndarray:
     if not np.allclose(a @ a.T, np.eye(3), atol=1e-6) or np.linalg.det(a) < 0.0:
         raise InvalidParameterError(f"{name} must be a rotation matrix (orthonormal, det +1)")
     return a
-
-
-class OrientationTrajectory(abc.ABC):
-    """A rotation as a function of time, with its world-axis angular velocity."""
-
-    @abc.abstractmethod
-    def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Rotations, shape (m, 3, 3), and angular velocities [rad/s], shape (m, 3), at ``t``."""
-
-    def _call(self, t: npt.ArrayLike, which: int) -> np.ndarray:
-        ta = np.asarray(t, dtype=float)
-        if ta.ndim > 1 or not np.all(np.isfinite(ta)):
-            raise InvalidParameterError("t must be a finite scalar or 1-D array of times")
-        out = self._evaluate(np.atleast_1d(ta))[which]
-        return out[0] if ta.ndim == 0 else out
-
-    def rotation(self, t: npt.ArrayLike) -> np.ndarray:
-        """Rotation at ``t`` [s]: shape (3, 3), or (m, 3, 3) for ``m`` times."""
-        return self._call(t, 0)
-
-    def angular_velocity(self, t: npt.ArrayLike) -> np.ndarray:
-        """Angular velocity in world axes [rad/s]: shape (3,), or (m, 3)."""
-        return self._call(t, 1)
 
 
 @dataclass(frozen=True, eq=False)
