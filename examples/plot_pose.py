@@ -7,9 +7,10 @@ Panda moves to a mirrored position and turns by 90 degrees at the same time, so 
 position and its orientation are controlled. The EDA adds a rotational impedance on SO(3), a
 torsional spring and damper on the orientation error, to the translational one of the earlier
 examples, plus joint damping for the arm's redundant seventh joint and gravity compensation;
-still no inverse kinematics. The DMP side (a position DMP and a quaternion DMP on one canonical
-system, tracked by resolved-rate control with inverse dynamics) is not shown yet: it is being
-written.
+still no inverse kinematics. The DMP side learns the same movement as a position DMP and a
+quaternion DMP that share one canonical system (one phase, one time constant), turns the rolled
+out pose into joint positions by closed-loop resolved-rate inverse kinematics, and tracks them
+by inverse dynamics.
 
 Setup: the Panda from example-robot-data, gravity on, 1 ms steps (the authors used a KUKA iiwa14,
 which example-robot-data does not ship). Start at rest at the "ready" posture turned by 45
@@ -31,6 +32,7 @@ from primitives import paper
 from primitives.plotting import COLORS, example_figure
 
 eda_run = paper.run("pose", "eda")
+dmp_run = paper.run("pose", "dmp")
 
 # %%
 # The same run, written with the public API
@@ -55,10 +57,26 @@ assert np.allclose(record.q, eda_run.record.q)
 print(Z)
 
 # %%
+# The DMP side, with the public API
+# ---------------------------------
+# :class:`~primitives.dmp.PoseDMP` fits a position DMP and a quaternion DMP with one ``tau``
+# on one canonical system, so both halves of the movement share a time base: their phases are
+# the same array, and scaling ``tau`` stretches both together.
+from primitives.paper import pose as pose_example  # noqa: E402
+
+pose_dmp = pose_example.learn_pose_dmp()
+times = np.arange(0.0, 8.0, 1e-3)
+rollout = pose_dmp.rollout(times, t0=2.0)
+assert np.array_equal(rollout.position.phases, rollout.orientation.phases)
+slow = pose_dmp.rollout(times, t0=2.0, tau=4.0)   # twice as slow, both halves at once
+print(pose_dmp)
+
+# %%
 # The standard figure
 # -------------------
-# The hand's position against the virtual trajectory, and its path seen from above.
-example_figure(paper.example("pose"), [eda_run])
+# The hand's position against the desired (DMP) and virtual (EDA) trajectories, and its path
+# seen from above.
+example_figure(paper.example("pose"), [dmp_run, eda_run])
 
 # %%
 # What the figure is about: position and orientation errors
@@ -108,6 +126,9 @@ G = np.empty_like(eda_run.record.tau)
 for k, q in enumerate(eda_run.record.q):
     panda.model.update(q, np.zeros(7))
     G[k] = panda.model.gravity()
+dmp_m = dmp_run.metrics()
+print(f"DMP: max tracking error {dmp_m['max_tracking_error'] * 1000:.3f} mm, final error "
+      f"{dmp_m['final_error'] * 1000:.4f} mm  -> an exact model tracks the desired pose")
 print(f"largest joint torque {np.abs(eda_run.record.tau).max():.1f} N m, of which all but "
       f"{np.abs(eda_run.record.tau - G).max():.1f} N m is gravity compensation  "
       "-> the movement itself needs little torque")
@@ -119,5 +140,6 @@ print(f"largest joint torque {np.abs(eda_run.record.tau).max():.1f} N m, of whic
 # * The joint damping is 2, not 20, on the last joint: the damping is explicit in the torque
 #   command, so a 1 ms step is stable only while ``B < 2 M_jj / dt``, about 13 N m s/rad for the
 #   Panda's light last link, of which the rotational damping already takes a share.
-# * The DMP variant (``paper.run("pose", "dmp")``) is not available yet; this page shows the EDA
-#   only.
+# * Inverse dynamics alone is open-loop unstable on the Panda under gravity (round-off grows
+#   from 1e-15 to metres within 4 s), so the DMP variant adds a joint PD (400, 5) on the same
+#   reference; while tracking is exact it adds almost nothing.
