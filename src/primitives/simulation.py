@@ -283,6 +283,12 @@ class Simulation:
         events = sorted(self._events.items, key=lambda e: e[0])
         update = self._update_robot
         ctrl_index = self._actuator_dof
+        identity = bool(np.array_equal(ctrl_index, np.arange(n)))
+        # (positions, flat rotations, MuJoCo's position and matrix arrays, index) per frame
+        recorders = [(P[name], ROT[name].reshape(steps, 9),
+                      d.site_xpos if kind == "site" else d.xpos,
+                      d.site_xmat if kind == "site" else d.xmat, i)
+                     for name, (kind, i) in frame_ids]
         warn0 = self._warnings()
         warning = d.warning
         bad_acc = int(mujoco.mjtWarning.mjWARN_BADQACC)
@@ -322,13 +328,9 @@ class Simulation:
                     raise stop(err, str(err))
                 T[k] = t
                 Q[k], DQ[k], TAU[k] = d.qpos, d.qvel, tau
-                for name, (kind, i) in frame_ids:
-                    if kind == "site":
-                        P[name][k] = d.site_xpos[i]
-                        ROT[name][k] = d.site_xmat[i].reshape(3, 3)
-                    else:
-                        P[name][k] = d.xpos[i]
-                        ROT[name][k] = d.xmat[i].reshape(3, 3)
+                for p_rows, r_rows, pos, mat, i in recorders:
+                    p_rows[k] = pos[i]
+                    r_rows[k] = mat[i]
                 sig = bound.signals
                 if sig:
                     if not S:
@@ -336,7 +338,7 @@ class Simulation:
                                   for key, v in sig.items()})
                     for key, v in sig.items():
                         S[key][k] = v
-                d.ctrl[:] = tau[ctrl_index]
+                d.ctrl[:] = tau if identity else tau[ctrl_index]
                 mujoco.mj_step2(m, d)
                 v = d.qvel
                 # "not <" also catches NaN; MuJoCo itself only warns (and resets the state).
