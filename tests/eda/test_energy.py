@@ -64,6 +64,7 @@ def test_modulation_factor_formula() -> None:
     assert energy_modulation(0.5, 1.0, 2.5) == 1.0
     assert energy_modulation(1.0, 3.0, 2.5) == pytest.approx(0.5)
     assert energy_modulation(3.0, 1.0, 2.5) == 0.0  # kinetic alone above the limit
+    assert energy_modulation(3.0, 0.0, 1.0) == 0.0  # no elastic energy to take away: 0, not 1/0
     with pytest.raises(InvalidParameterError, match="max_energy"):
         EnergyLimited(TaskImpedance(1, 1, [0, 0, 0]), max_energy=0.0)
     with pytest.raises(InvalidParameterError, match="impedance"):
@@ -85,7 +86,8 @@ def test_energy_limited_task_impedance_bounds_the_energy_during_contact() -> Non
     U = _elastic(p0.position(run.t) - run.p, 60 * np.eye(3))
     np.testing.assert_allclose(run.signals["kinetic"], T, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(run.signals["potential"], U, rtol=1e-9, atol=1e-12)
-    lam = np.array([energy_modulation(a, b, L) for a, b in zip(T, U, strict=True)])
+    # SETUP.md's rule, written out here rather than taken from the library
+    lam = np.where(T + U <= L, 1.0, np.maximum(0.0, (L - T) / np.maximum(U, 1e-300)))
     np.testing.assert_allclose(run.signals["lambda"], lam, atol=1e-12)
     below = T <= L
     assert below.all()
@@ -123,3 +125,13 @@ def test_energy_limited_joint_impedance_and_unbound_form() -> None:
     for k in (0, 100, 400, 900):
         m.update(run.q[k], run.dq[k])
         np.testing.assert_allclose(Z(m, run.t[k]), run.tau[k], atol=1e-9)
+
+
+def test_energy_limit_with_zero_stiffness_does_not_divide_by_zero() -> None:
+    # K = 0 (allowed: positive semi-definite) makes U = 0; fast motion puts T above the limit
+    arm = pm.robots.load("planar2")
+    Z = EnergyLimited(JointImpedance(0.0, 10.0, virtual=[0.0, 0.0]), max_energy=0.1)
+    run = arm.simulation().run(Z, duration=0.2, q=[0.0, 0.0], dq=[3.0, 3.0])
+    assert run.stopped is None
+    assert np.all(run.signals["lambda"][run.signals["kinetic"] > 0.1] == 0.0)
+    np.testing.assert_allclose(run.tau, 0.0)  # lambda = 0 removes the damping too

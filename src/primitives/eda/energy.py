@@ -27,9 +27,18 @@ __all__ = ["EnergyLimited", "energy_modulation"]
 
 
 def energy_modulation(kinetic: float, potential: float, max_energy: float) -> float:
-    """Return the modulation factor ``lambda`` in [0, 1] from ``T``, ``U`` and ``L_max`` [J]."""
+    r"""Return the modulation factor ``lambda`` in [0, 1] from ``T``, ``U`` and ``L_max`` [J].
+
+    .. math:: \lambda = 1 \text{ if } T + U \le L_{max}, \text{ else }
+              \max\big(0, (L_{max} - T) / U\big)
+
+    With ``U = 0`` (a zero stiffness, or exactly at the virtual point) and ``T > L_max`` the
+    quotient is ``-inf`` and the ``max`` gives 0: no stiffness can lower the kinetic energy.
+    """
     if kinetic + potential <= max_energy:
         return 1.0
+    if potential <= 0.0:
+        return 0.0
     return max(0.0, (max_energy - kinetic) / potential)
 
 
