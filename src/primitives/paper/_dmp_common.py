@@ -13,7 +13,7 @@ import numpy as np
 from .. import control, dmp, eda
 from ..actions import Action, BoundAction
 from ..robots.protocol import Robot
-from ..trajectory import Trajectory
+from ..trajectory import Constant, Trajectory
 from ._common import DT, Q_INIT, joint_run, p_i, planar2, task_run, world
 from ._registry import PaperRun
 
@@ -203,15 +203,28 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
     )
 
 
-# --- example 7: sequencing --------------------------------------------------------------
+# --- examples 7 and 8: goal changes ----------------------------------------------------
+def switching_goal(start: np.ndarray, t0: float, g_old: np.ndarray, t_switch: float,
+                   g_new: np.ndarray, alpha_g: float, tau: float) -> Trajectory:
+    """Return the goal of the sequence runs (SETUP.md) as a trajectory.
+
+    ``start`` until ``t0``, ``g_old`` until ``t_switch``, then
+    ``g_new + (g_old - g_new) exp(-alpha_g (t - t_switch) / tau)``: a step to ``g_old`` at
+    ``t0`` plus the first-order filtered step of the change.
+    """
+    first = dmp.GoalSchedule.steps(start, (t0, g_old))
+    change = dmp.FirstOrderGoal(alpha_g=alpha_g).filtered(
+        dmp.GoalSchedule.steps(np.zeros_like(g_old), (t_switch, g_new - g_old)), tau=tau
+    )
+    return first + change
+
+
 def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> PaperRun:
     """Example 7, DMP: weights from p_i -> g_old; the goal then filtered toward g_new."""
     run_time, t0, t_switch = 4.0, 0.5, 1.0
     times = np.arange(0.0, run_time, DT)
     model = imitate_minimum_jerk(start[:2], g_old[:2], 1.0)
-    goal = dmp.FirstOrderGoal(alpha_g=1.0).filtered(
-        dmp.GoalSchedule.steps(g_old[:2], (t_switch, g_new[:2])), tau=1.0
-    )
+    goal = switching_goal(start[:2], t0, g_old[:2], t_switch, g_new[:2], alpha_g=1.0, tau=1.0)
     ref = model.rollout(times, start=start[:2], goal=goal, tau=1.0, t0=t0)
     record = planar2().simulation().run(_task_controller(ref), duration=run_time, q=Q_INIT)
     return task_run(
@@ -235,9 +248,8 @@ def redundancy_dmp(sequence: bool) -> PaperRun:
         start, g_old, g_new = redundancy.sequence_goals()
         q, run_time = redundancy.Q_SEQUENCE, 4.0
         model = imitate_minimum_jerk(start[:2], g_old[:2], tau)
-        goal = dmp.FirstOrderGoal(alpha_g=4.0).filtered(
-            dmp.GoalSchedule.steps(g_old[:2], (1.5, g_new[:2])), tau=tau
-        )
+        # exp(-2 (t - 1.5)): alpha_g / tau = 4 / 2
+        goal = switching_goal(start[:2], t0, g_old[:2], 1.5, g_new[:2], alpha_g=4.0, tau=tau)
         final = g_new
         variant = "dmp-sequence"
     else:
@@ -251,4 +263,6 @@ def redundancy_dmp(sequence: bool) -> PaperRun:
     ref = model.rollout(times, start=start[:2], goal=goal, tau=tau, t0=t0)
     ctrl = control.SlidingMode(ref, lambda1=80.0, lambda2=100.0)
     record = arm.simulation().run(ctrl, duration=run_time, q=q)
-    return task_run("redundancy", variant, record, ref.position(record.t), final)
+    goal_trajectory = goal if isinstance(goal, Trajectory) else Constant(goal)
+    return task_run("redundancy", variant, record, ref.position(record.t), final,
+                    g=world(goal_trajectory.position(record.t)))
