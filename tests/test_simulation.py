@@ -136,3 +136,42 @@ def test_bad_run_arguments_are_named() -> None:
         sim.run("not a controller", duration=0.1)  # type: ignore[arg-type]
     with pytest.raises(UnknownNameError, match="frame 'hand'"):
         sim.run(lambda r, t: np.zeros(2), duration=0.1, frames=["hand"])
+
+
+def test_the_torque_comes_from_the_state_at_the_start_of_its_step() -> None:
+    # tau = -K q - B dq, from a moving state: replay semi-implicit Euler by hand with the
+    # torque computed from the state at the start of each step; a one-step-stale or a
+    # post-step state would differ at the first step already.
+    arm = pm.robots.load("planar2")
+    K, B = np.diag([30.0, 20.0]), np.diag([3.0, 2.0])
+    run = arm.simulation().run(lambda r, t: -K @ r.q - B @ r.dq, duration=0.05,
+                               q=[0.3, -0.4], dq=[1.0, 0.5])
+    q, dq = np.array([0.3, -0.4]), np.array([1.0, 0.5])
+    for k in range(len(run) - 1):
+        np.testing.assert_allclose(run.tau[k], -K @ q - B @ dq, rtol=1e-12, atol=1e-12)
+        c = _coriolis_planar2(q, dq)
+        ddq = np.linalg.solve(_mass_planar2(q), run.tau[k] - c)
+        dq = dq + 1e-3 * ddq
+        q = q + 1e-3 * dq
+        np.testing.assert_allclose(run.q[k + 1], q, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(run.dq[k + 1], dq, rtol=0, atol=1e-12)
+
+
+def _coriolis_planar2(q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    # closed form for the bundled arm (unit links, mid-link centres of mass): h = 0.5 sin q2
+    h = 0.5 * np.sin(q[1])
+    return np.array([-h * (2 * dq[0] * dq[1] + dq[1] ** 2), h * dq[0] ** 2])
+
+
+def test_a_run_needs_two_steps_and_its_record_is_read_only() -> None:
+    sim = pm.robots.load("planar2").simulation()
+    with pytest.raises(ValueError, match="duration must be at least two physics steps"):
+        sim.run(lambda r, t: np.zeros(2), duration=0.001)
+    run = sim.run(lambda r, t: np.zeros(2), duration=0.01)
+    with pytest.raises(TypeError):
+        run.meta["stopped"] = "tampered"  # type: ignore[index]
+    with pytest.raises(ValueError):
+        run.q[0, 0] = 1.0
+    arm = pm.robots.load("planar2")
+    with pytest.raises(ValueError):
+        arm.home[0] = 1.0

@@ -7,6 +7,7 @@ string). Readers check the first two and never unpickle anything.
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import tempfile
@@ -45,8 +46,10 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[IO[bytes]], obje
     return path
 
 
+@functools.cache
 def _umask() -> int:
-    mask = os.umask(0)
+    # read once (os.umask can only be read by setting it, which is not thread-safe)
+    mask = os.umask(0o022)
     os.umask(mask)
     return mask
 

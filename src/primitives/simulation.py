@@ -20,6 +20,7 @@ import sys
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import mujoco
@@ -76,10 +77,10 @@ class Record:
     q: np.ndarray
     dq: np.ndarray
     tau: np.ndarray
-    frames: dict[str, np.ndarray] = field(default_factory=dict)
-    rotations: dict[str, np.ndarray] = field(default_factory=dict)
-    signals: dict[str, np.ndarray] = field(default_factory=dict)
-    meta: dict[str, Any] = field(default_factory=dict)
+    frames: Mapping[str, np.ndarray] = field(default_factory=dict)
+    rotations: Mapping[str, np.ndarray] = field(default_factory=dict)
+    signals: Mapping[str, np.ndarray] = field(default_factory=dict)
+    meta: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def p(self) -> np.ndarray:
@@ -95,6 +96,11 @@ class Record:
     def stopped(self) -> str | None:
         """None for a run that went the full duration, else the reason it stopped."""
         return self.meta.get("stopped")
+
+    def __post_init__(self) -> None:
+        # a frozen record: its tables cannot be rebound, nor their entries replaced
+        for name in ("frames", "rotations", "signals", "meta"):
+            object.__setattr__(self, name, MappingProxyType(dict(getattr(self, name))))
 
     def _frame(self, name: str, table: Mapping[str, np.ndarray]) -> np.ndarray:
         if name not in table:
@@ -119,7 +125,7 @@ class Record:
             arrays[f"signal:{k}"] = v
             if k not in arrays and k not in ("format", "version", "meta"):
                 arrays[k] = v  # plain names too, for readers that do not know our layout
-        return atomic_savez(path, "primitives.Record", _RECORD_VERSION, arrays, self.meta)
+        return atomic_savez(path, "primitives.Record", _RECORD_VERSION, arrays, dict(self.meta))
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Record:
@@ -264,6 +270,9 @@ class Simulation:
         n = m.nv
         dt = float(m.opt.timestep)
         steps = int(round(positive(duration, "duration") / dt))
+        if steps < 2:
+            raise InvalidParameterError(
+                f"duration must be at least two physics steps ({2 * dt:g} s); got {duration!r}")
         q0 = self.arm.home if q is None else as_vector(q, "q", n)
         dq0 = np.zeros(n) if dq is None else as_vector(dq, "dq", n)
         action = as_action(controller)

@@ -29,7 +29,8 @@ class Trajectory(Superposable, abc.ABC):
 
     Subclasses implement :meth:`_evaluate` on 1-D time arrays; the public methods handle scalar
     times and validation. Trajectories superpose: ``a + b``, ``2.0 * a``, ``sum([a, b, c])``
-    give a :class:`~primitives.trajectory.TrajectorySum` whose position, velocity and acceleration are the sums.
+    give a :class:`~primitives.trajectory.TrajectorySum` whose position, velocity and
+    acceleration are the sums.
     """
 
     @property

@@ -303,7 +303,7 @@ class TaskSpaceInverseDynamics(Action):
         The damping of the damped inverse (0.1 in the paper's example).
     threshold : float
         The exact inverse is refused where ``sigma_min / sigma_max < threshold``; the default
-        1e-3 stops the paper's stretched 2-link run at 0.991 s (the paper: "halted near 0.99 s").
+        1e-3 stops the paper's stretched 2-link run at 0.994 s (the paper: "halted near 0.99 s").
     axes : {"auto", "xy", "xyz", ...} or sequence of int
         Task axes (rows of the position Jacobian); ``"auto"``: x, y for planar arms, else x, y, z.
     gravity : bool

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import importlib
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -80,7 +79,7 @@ class PaperRun:
             "variant": self.variant,
             "space": self.space,
             "duration": float(t[-1] + self.record.meta.get("dt", 0.0)) if len(t) else 0.0,
-            "max_tracking_error": float(err.max()) if len(err) else math.nan,
+            "max_tracking_error": float(err.max()) if len(err) else None,
             "final_error": None,
             "time_to_goal": None,
             "peak_energy": None,

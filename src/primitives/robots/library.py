@@ -82,6 +82,11 @@ class RobotArm:
 
         return Simulation(self, **kwargs)  # type: ignore[arg-type]
 
+    def __post_init__(self) -> None:
+        home = np.array(self.home, dtype=float)
+        home.setflags(write=False)  # the default start of every simulation of this arm
+        object.__setattr__(self, "home", home)
+
     def __repr__(self) -> str:
         return f"RobotArm({self.name!r}, dof={self.dof})"
 

@@ -92,8 +92,14 @@ class MujocoModel(BackendBase):
         return d.xpos[b], d.xmat[b], b
 
     def frame_position(self, frame: str) -> np.ndarray:
-        """Frame origin in world coordinates, shape (3,) [m]."""
-        return self._point(frame)[0].copy()
+        """Frame origin in world coordinates, shape (3,) [m] (read-only, cached per update)."""
+        key = ("p", frame)
+        cache = self._state.values
+        if key not in cache:
+            p = self._point(frame)[0].copy()
+            p.setflags(write=False)
+            cache[key] = p
+        return cache[key]
 
     def frame_rotation(self, frame: str) -> np.ndarray:
         """Rotation from frame to world, shape (3, 3)."""
