@@ -3,7 +3,7 @@ import os
 
 import numpy as np
 import pytest
-from conftest import min_jerk
+from conftest import dmp_ode, min_jerk
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -353,3 +353,24 @@ def test_fit_without_derivatives_equals_numpy_gradient_path(paper_demo):
     r = DMP.rhythmic(2).fit(t, y, period=1.0)
     r2 = DMP.rhythmic(2).fit(t, y, dy, ddy, period=1.0)
     assert np.allclose(r.weights, r2.weights, rtol=1e-9, atol=1e-9)
+
+
+def test_runner_landing_exactly_on_t0_starts_from_the_forcing_at_t0(paper_demo):
+    # a step that ends exactly on t0 must leave "forcing now" = f(t0), not the 0 of the rest
+    t, y, dy, ddy = paper_demo
+    dmp = DMP.discrete(2).fit(t, y, dy, ddy)
+    dt, t0 = 2.0**-10, 0.5  # the clock hits t0 exactly
+    times = np.arange(0.0, 2.0, dt)
+    truth = dmp_ode(dmp, times, [0, 0], [1, 1], t0=t0)
+    run = dmp.start(start=[0, 0], goal=[1, 1], t0=t0)
+    out = [run.position.copy()] + [run.step(dt).copy() for _ in range(times.shape[0] - 1)]
+    assert np.abs(np.array(out) - truth).max() < 2e-6  # was 9.0e-4
+    run = dmp.start(start=[0, 0], goal=[1, 1], t0=t0)
+    run.step(0.5)
+    p = run.step(0.01)
+    assert np.abs(p - dmp_ode(dmp, [0.0, 0.51], [0, 0], [1, 1], t0=t0)[1]).max() < 2e-6
+    # rollout with a coupling term steps online by np.diff(times), landing on t0
+    times = np.arange(0.0, 2.0, 1e-3)
+    on = dmp.rollout(times, start=[0, 0], goal=[1, 1], t0=t0, coupling=lambda t, p, v: [0, 0])
+    truth = dmp_ode(dmp, times, [0, 0], [1, 1], t0=t0)
+    assert np.abs(on.positions - truth).max() < 2e-6  # was 9.2e-4

@@ -820,6 +820,8 @@ class DMPRunner:
             buf[nx] = self._schedule.goals[self._sched_i]
         if t_next <= self.t0:  # resting at the start until the movement begins
             self.time = t_next
+            if t_next == self.t0:  # the next step starts moving from f(t0), not f = 0
+                self._forcing_at(t_next, self._f_now)
             return self.position
         # the two forcing rows alternate between "now" and "next" (no copy per step)
         par = self._par
