@@ -8,6 +8,7 @@ evaluated in, never one fixed at construction.
 from ._common import jacobian_dot_dq_at
 from .ik import TaskSpaceInverseDynamics, joint_reference, numerical_ik, planar2_ik
 from .inverse_dynamics import InverseDynamics, consistent_reference
+from .online import OnlineTaskInverseDynamics
 from .pd import JointPD
 from .sliding_mode import SlidingMode
 
@@ -20,5 +21,6 @@ __all__ = [
     "planar2_ik",
     "numerical_ik",
     "SlidingMode",
+    "OnlineTaskInverseDynamics",
     "jacobian_dot_dq_at",
 ]

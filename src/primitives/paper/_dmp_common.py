@@ -11,8 +11,6 @@ from __future__ import annotations
 import numpy as np
 
 from .. import control, dmp, eda
-from ..actions import Action, BoundAction
-from ..robots.protocol import Robot
 from ..trajectory import Constant, Trajectory
 from ._common import DT, Q_INIT, joint_run, p_i, planar2, task_run, world
 from ._registry import PaperRun
@@ -44,66 +42,6 @@ def _task_controller(ref: Trajectory, **kw: object) -> control.TaskSpaceInverseD
 
 
 # --- example 4: online coupling from the measured state ------------------------------------
-class OnlineObstacleDMP(Action):
-    """A task-space DMP integrated during the run, coupled to the measured end-effector state.
-
-    Every tick: the DMP's current desired position, velocity and acceleration go through the
-    2-link inverse kinematics and inverse dynamics; then the DMP advances one step with the
-    coupling term computed from the measured position and velocity of the end effector.
-    """
-
-    def __init__(
-        self,
-        model: dmp.DMP,
-        start: np.ndarray,
-        goal: np.ndarray,
-        tau: float,
-        coupling: dmp.ObstacleCoupling,
-        frame: str = "ee",
-    ) -> None:
-        self.model, self.start, self.goal, self.tau = model, start, goal, tau
-        self.coupling, self.frame = coupling, frame
-
-    def torque(self, robot: Robot, t: float) -> np.ndarray:
-        """Not available outside a run: the DMP's state lives in the run."""
-        raise NotImplementedError("OnlineObstacleDMP keeps a DMP state: use it in a simulation")
-
-    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
-        """Start the DMP for this run."""
-        return _BoundOnline(self, robot, times)
-
-
-class _BoundOnline(BoundAction):
-    def __init__(self, a: OnlineObstacleDMP, robot: Robot, times: np.ndarray) -> None:
-        self.a, self.robot = a, robot
-        self.runner = a.model.start(
-            start=a.start, goal=a.goal, tau=a.tau, t0=0.0, time=float(times[0])
-        )
-        self.dt = float(times[1] - times[0]) if len(times) > 1 else DT
-        self.rows = np.array([0, 1])
-        self.signals = {"p_ref": np.zeros(3), "coupling": np.zeros(2)}
-
-    def torque(self, k: int, t: float) -> np.ndarray:
-        r, run, rows, frame = self.robot, self.runner, self.rows, self.a.frame
-        # the coupling term of this step, from the measured end-effector state
-        p = r.frame_position(frame)[rows]
-        dp = (r.jacobian(frame) @ r.dq)[rows]
-        c = self.a.coupling(t, p, dp)
-        p_des, dp_des = run.position.copy(), run.velocity.copy()
-        run.step(self.dt, coupling=c)
-        # the acceleration that takes the DMP through this step, coupling included
-        ddp_des = (run.velocity - dp_des) / self.dt
-        q_des = control.planar2_ik(p_des)
-        J = r.frame_jacobian_at(q_des, frame)[rows]
-        dq_des = np.linalg.solve(J, dp_des)
-        ddq_des = np.linalg.solve(
-            J, ddp_des - control.jacobian_dot_dq_at(r, q_des, dq_des, frame, rows)
-        )
-        self.signals["p_ref"][:2] = p_des
-        self.signals["coupling"][:] = c
-        return r.inverse_dynamics(q_des, dq_des, ddq_des)
-
-
 def online_obstacle_dmp(
     obstacle: np.ndarray, goal: np.ndarray, duration: float, run_time: float
 ) -> PaperRun:
@@ -113,7 +51,9 @@ def online_obstacle_dmp(
     coupling = dmp.ObstacleCoupling(
         obstacle[:2], gamma=300.0, beta=3.0, theta_factor=False, rotation=[[0.0, 1.0], [-1.0, 0.0]]
     )
-    action = OnlineObstacleDMP(model, start[:2], goal[:2], duration, coupling)
+    action = control.OnlineTaskInverseDynamics(
+        model, coupling=coupling, ik="planar2", start={"start": start[:2], "goal": goal[:2],
+                                                       "tau": duration, "t0": 0.0})
     record = planar2().simulation().run(action, duration=run_time, q=Q_INIT)
     ref = np.array(record.signals["p_ref"])
     return task_run("obstacle-avoidance", "dmp", record, ref, goal)
