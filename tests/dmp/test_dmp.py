@@ -374,3 +374,33 @@ def test_runner_landing_exactly_on_t0_starts_from_the_forcing_at_t0(paper_demo):
     on = dmp.rollout(times, start=[0, 0], goal=[1, 1], t0=t0, coupling=lambda t, p, v: [0, 0])
     truth = dmp_ode(dmp, times, [0, 0], [1, 1], t0=t0)
     assert np.abs(on.positions - truth).max() < 2e-6  # was 9.2e-4
+
+
+@pytest.mark.parametrize("times, t0", [
+    (np.arange(0.6, 3.0, 1e-3), 0.0),  # starts 0.6 s after t0 (was 0.159 off)
+    (np.arange(0.3, 3.0, 1e-3), 0.0),  # (was 4.5e-3)
+    (np.arange(0.0, 3.0, 0.1), 0.0),  # coarse (was 5.4e-3)
+    (np.arange(0.0, 3.0, 0.1), 0.25),  # coarse, t0 between samples
+    (np.sort(np.random.default_rng(0).uniform(0.0, 3.0, 60)), 0.2),  # non-uniform (was 7e-3)
+    (np.array([0.2, 1.7]), 0.0),  # two samples
+])
+def test_rollout_is_as_accurate_on_any_grid(paper_demo, times, t0):
+    t, y, dy, ddy = paper_demo
+    dmp = DMP.discrete(2).fit(t, y, dy, ddy)
+    r = dmp.rollout(times, start=[0, 0], goal=[1, 1], t0=t0)
+    truth = dmp_ode(dmp, times, [0, 0], [1, 1], t0=t0)
+    assert np.abs(r.positions - truth).max() < 1e-5
+    fine = dmp.rollout(np.arange(0.0, 3.0, 1e-3), start=[0, 0], goal=[1, 1], t0=t0)
+    assert np.allclose(r.velocities, fine.velocity(times), atol=2e-4)
+    # away from the jumps of the forcing window (t0, t0 + tau)
+    smooth = (np.abs(times - t0) > 0.01) & (np.abs(times - t0 - 1.0) > 0.01)
+    assert np.allclose(r.accelerations[smooth], fine.acceleration(times[smooth]), atol=2e-2)
+
+
+def test_rhythmic_rollout_on_a_coarse_grid():
+    t = np.linspace(0, 2, 100)
+    dmp = DMP.rhythmic(1, widths=125.0).fit(t, 0.3 * np.sin(np.pi * t)[:, None], period=2.0)
+    times = np.arange(0.0, 4.0, 0.05)
+    r = dmp.rollout(times, start=[0.0])
+    truth = dmp_ode(dmp, times, [0.0], dmp.goal_position, tau=dmp.tau, window=False)
+    assert np.abs(r.positions - truth).max() < 1e-5

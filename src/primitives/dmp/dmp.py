@@ -32,6 +32,11 @@ Method = Literal["lstsq", "lwr"]
 Coupling = Callable[[float, np.ndarray, np.ndarray], npt.ArrayLike]
 GoalFilter = FirstOrderGoal | SecondOrderGoal
 
+#: Largest integration step of :meth:`DMP.rollout`: a fraction of ``tau`` (discrete: the
+#: duration) or of the period ``2 pi tau`` (rhythmic). A coarser output grid, or the stretch
+#: from ``t0`` to a grid that starts later, is integrated on a finer one.
+MAX_STEP = 1.0 / 400.0
+MAX_STEP_RHYTHMIC = 1.0 / 1000.0
 #: A discrete dimension counts as degenerate (``g == y0``) below this relative size of g - y0.
 DEGENERATE_TOL = 1e-10
 
@@ -484,7 +489,8 @@ class DMP:
         Parameters
         ----------
         times : array_like, shape (m,), [s]
-            Strictly increasing output times (m >= 2); a uniform grid is fastest.
+            Strictly increasing output times (m >= 2), any spacing (see Notes); a uniform
+            grid is fastest.
         start : array_like, shape (n,), optional
             Start ``y0``; the demonstration's by default.
         goal : array_like (n,), GoalSchedule or Trajectory, optional
@@ -518,8 +524,14 @@ class DMP:
         Notes
         -----
         Given the forcing term the transformation system is linear: it is integrated with its
-        exact discretisation, the input (goal and forcing term) linear between samples, and
-        the recurrence runs over all dimensions at once in ``scipy.signal.lfilter``.
+        exact discretisation, the input (goal and forcing term) linear between integration
+        nodes, and the recurrence runs over all dimensions at once in ``scipy.signal.lfilter``.
+        The nodes are ``t0`` and the output times from ``t0`` on, refined so that no step
+        exceeds ``MAX_STEP * tau`` (discrete, ``tau / 400``) or ``MAX_STEP_RHYTHMIC`` of the
+        period (rhythmic, ``2 pi tau / 1000``); outputs are sampled at the requested times.
+        So any strictly increasing grid is as accurate as a fine one (a grid may start after
+        ``t0`` or be coarse); a uniform grid no coarser than that, starting at or before
+        ``t0``, is integrated on itself (the fastest case).
         """
         ts = as_times(times, "times", min_len=2)
         n = self.n_dims
@@ -535,11 +547,6 @@ class DMP:
         goal_traj = self._goal_trajectory(gl, goal_filter, tau_)
         g_ref = goal_traj.position(t0)
         k0 = int(np.searchsorted(ts, t0, side="left"))
-        grid = ts[k0:]
-        pre = 0
-        if grid.shape[0] and grid[0] > t0:
-            grid = np.concatenate(([t0], grid))
-            pre = 1
         m = ts.shape[0]
         pos = np.empty((m, n))
         vel = np.zeros((m, n))
@@ -548,14 +555,20 @@ class DMP:
         goals = goal_traj.position(ts)
         frc = np.zeros((m, n))
         phases = self.canonical.phase(ts, tau_, t0)
-        if grid.shape[0]:
-            gg = goals[k0:] if not pre else goal_traj.position(grid)
+        if k0 < m:
+            # the output grid from t0 on, refined where needed; out[i] is the node of ts[k0 + i]
+            h_max = MAX_STEP * tau_ if self.kind == "discrete" \
+                else MAX_STEP_RHYTHMIC * 2.0 * math.pi * tau_
+            grid, out = _integration_nodes(ts[k0:], t0, h_max)
+            gg = goals[k0:] if out is None else goal_traj.position(grid)
             f = self._forcing_on(grid, st, g_ref, tau_, t0, amp, forcing_window)
             k = self.transformation.stiffness
             u = gg + f / k
             y, v = self.transformation.propagate(grid, u, st, v0, tau_)
             a = (k * (u - y) - self.alpha_z * tau_ * v) / (tau_ * tau_)
-            pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y[pre:], v[pre:], a[pre:], f[pre:]
+            if out is not None:
+                y, v, a, f = y[out], v[out], a[out], f[out]
+            pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y, v, a, f
         if not np.all(np.isfinite(pos[-1])):
             raise InvalidParameterError("the rollout diverged; check the gains and tau")
         return DMPRollout._own(ts.copy(), pos, vel, acc, phases, goals, frc)
@@ -876,6 +889,53 @@ class DMPRunner:
 
     def __repr__(self) -> str:
         return f"DMPRunner(t={self.time:g} s, {self._n} dims)"
+
+
+def _integration_nodes(grid: np.ndarray, t0: float, h_max: float
+                       ) -> tuple[np.ndarray, np.ndarray | slice | None]:
+    """Integration nodes for output times ``grid`` (all ``>= t0``) and each one's index.
+
+    The nodes run from ``t0`` to ``grid[-1]``, hold every time of ``grid`` and are at most
+    ``h_max`` apart (up to one part in 1000). A grid that is already that fine, starting at
+    most ``h_max`` after ``t0``, is used as it is, ``t0`` prepended (the fast path; the
+    index is None when the grid starts at ``t0``). Otherwise a uniform grid is refined
+    uniformly and the stretch from ``t0`` to ``grid[0]`` filled with steps of the same size
+    (the first one, from ``t0``, shorter), so the recurrence stays one filter pass; a
+    non-uniform grid has each interval split into equal steps.
+    """
+    m = grid.shape[0]
+    gap = float(grid[0]) - t0
+    d = np.diff(grid)
+    fine = h_max * (1.0 + 1e-3)
+    if gap <= fine and (m == 1 or float(d.max()) <= fine):
+        if gap > 0:
+            return np.concatenate(([t0], grid)), slice(1, None)
+        return grid, None
+    if m == 1:
+        h, uniform = h_max, True
+    else:
+        h = float(grid[-1] - grid[0]) / (m - 1)
+        uniform = float(np.max(np.abs(d - h))) <= 1e-9 * h + 1e-13 * float(np.abs(grid).max())
+    if uniform:
+        r = max(math.ceil(h / h_max - 1e-3), 1)
+        hs = h / r
+        body = float(grid[0]) + hs * np.arange((m - 1) * r + 1)
+        body[::r] = grid
+        out = np.arange(0, (m - 1) * r + 1, r)
+    else:
+        nsub = np.maximum(np.ceil(d / h_max - 1e-3).astype(int), 1)
+        ends = np.cumsum(nsub)
+        steps = np.repeat(d / nsub, nsub)
+        k = np.arange(ends[-1]) - np.repeat(ends - nsub, nsub)
+        body = np.append(np.repeat(grid[:-1], nsub) + steps * k, grid[-1])
+        body[ends] = grid[1:]
+        out = np.concatenate(([0], ends))
+        hs = min(h_max, float(d[0]))
+    if gap <= 0:
+        return body, out
+    j = max(math.ceil(gap / hs - 1e-3), 1)
+    pre = np.concatenate(([t0], float(grid[0]) - hs * np.arange(j - 1, 0, -1)))
+    return np.concatenate((pre, body)), out + pre.shape[0]
 
 
 def _swap_forcing_columns(m: np.ndarray, nx: int) -> np.ndarray:

@@ -94,29 +94,35 @@ class TransformationSystem:
         if m == 1:
             return y, v
         dts = np.diff(times)
-        k = 0
         # a first interval of another length (e.g. from t0 to the grid) is one exact step
-        uniform_from = 1 if m > 2 and not _close(dts[0], dts[1]) else 0
-        while k < uniform_from:
-            phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, float(dts[k]))
-            x = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[k]) + np.outer(b1, u[k + 1])
-            y[k + 1], v[k + 1] = x
-            k += 1
+        k = 1 if m > 2 and not _close(dts[0], dts[1]) else 0
+        if k:
+            self._uniform_run(float(dts[0]), 0, 1, u, y, v, tau)
         rest = dts[k:]
-        if rest.size == 0:
-            return y, v
         dt = float(rest.mean())
-        if np.max(np.abs(rest - dt)) > 1e-9 * dt + 1e-13 * float(np.abs(times).max()):
-            for j in range(k, m - 1):  # non-uniform grid: exact steps, one at a time
-                phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, float(dts[j]))
-                x = phi @ np.stack([y[j], v[j]]) + np.outer(b0, u[j]) + np.outer(b1, u[j + 1])
-                y[j + 1], v[j + 1] = x
+        eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
+        if np.max(np.abs(rest - dt)) <= 1e-9 * dt + eps:
+            self._uniform_run(dt, k, m - 1, u, y, v, tau)
             return y, v
-        phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
+        # non-uniform grid: runs of equal steps, one filter pass each
+        dl = dts.tolist()
+        a, ref = k, dl[k]
+        for j in range(k + 1, m):
+            if j == m - 1 or abs(dl[j] - ref) > 1e-9 * ref + eps:
+                self._uniform_run(ref if j - a == 1 else float(dts[a:j].mean()), a, j, u, y, v,
+                                  tau)
+                if j < m - 1:
+                    a, ref = j, dl[j]
+        return y, v
+
+    def _uniform_run(self, dt: float, k: int, end: int, u: np.ndarray, y: np.ndarray,
+                     v: np.ndarray, tau: float) -> None:
+        """Steps ``k .. end - 1``, all of length ``dt``, from the state at ``k``, in place."""
+        phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)  # type: ignore[arg-type]
         x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[k]) + np.outer(b1, u[k + 1])
         y[k + 1], v[k + 1] = x1
-        if m - k <= 2:
-            return y, v
+        if end - k < 2:
+            return
         # Cayley-Hamilton: each state component obeys the same 2nd-order recurrence
         # x[j+2] + a1 x[j+1] + a2 x[j] = b2 u[j+2] + b1 u[j+1] + b0 u[j]
         a1 = -float(np.trace(phi))
@@ -124,7 +130,8 @@ class TransformationSystem:
         den = np.array([1.0, a1, a2])
         p = phi + a1 * np.eye(2)
         beta2, beta1, beta0 = b1, b0 + p @ b1, p @ b0
-        ut = np.ascontiguousarray(u[k:].T)  # (n, m - k)
+        ut = np.ascontiguousarray(u[k:end + 1].T)  # (n, end + 1 - k)
+        n = ut.shape[0]
         for c, out in ((0, y), (1, v)):
             num = np.array([beta2[c], beta1[c], beta0[c]])
             xm1, xm2 = out[k + 1], out[k]
@@ -132,8 +139,7 @@ class TransformationSystem:
             zi[:, 0] = num[1] * ut[:, 1] + num[2] * ut[:, 0] - a1 * xm1 - a2 * xm2
             zi[:, 1] = num[2] * ut[:, 1] - a2 * xm1
             res, _ = scipy.signal.lfilter(num, den, ut[:, 2:], axis=-1, zi=zi)
-            out[k + 2:] = res.T
-        return y, v
+            out[k + 2:end + 1] = res.T
 
     def online_matrix(self, tau: float, dt: float,
                       goal_filter: FirstOrderGoal | SecondOrderGoal | None) -> np.ndarray:
