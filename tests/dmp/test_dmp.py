@@ -7,7 +7,7 @@ from conftest import dmp_ode, min_jerk
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from primitives.dmp import DMP, DMPRollout, GoalSchedule, SecondOrderGoal
+from primitives.dmp import DMP, DMPRollout, FirstOrderGoal, GoalSchedule, SecondOrderGoal
 from primitives.errors import FileFormatError, InvalidParameterError, ShapeError
 from primitives.trajectory import SampledTrajectory, Trajectory
 
@@ -404,3 +404,39 @@ def test_rhythmic_rollout_on_a_coarse_grid():
     r = dmp.rollout(times, start=[0.0])
     truth = dmp_ode(dmp, times, [0.0], dmp.goal_position, tau=dmp.tau, window=False)
     assert np.abs(r.positions - truth).max() < 1e-5
+
+
+@pytest.mark.parametrize("goal_filter", [FirstOrderGoal(1.0), SecondOrderGoal(10.0)])
+def test_runner_and_rollout_agree_when_a_filtered_goal_switches_before_t0(paper_demo,
+                                                                           goal_filter):
+    # the filter runs while the system rests, and both paths scale the forcing term with the
+    # filtered goal at t0 (was: frozen filter and the raw goal, 0.33 and 0.41 apart)
+    t, y, dy, ddy = paper_demo
+    dmp = DMP.discrete(2).fit(t, y, dy, ddy)
+    dt, t0 = 2.0**-10, 0.5
+    times = np.arange(0.0, 2.5, dt)
+    sched = GoalSchedule.steps([1.0, 0.5], (0.25, [2.0, 1.0]))
+    r = dmp.rollout(times, start=[0, 0], goal=sched, goal_filter=goal_filter, t0=t0)
+    g_t0 = goal_filter.filtered(sched, dmp.tau).position(t0)
+    assert np.allclose(r.goals[times == t0][0], g_t0, atol=1e-12)
+    assert np.all(np.abs(g_t0 - [1.0, 0.5]) > 0.1)  # the filter has moved by t0
+    # truth: the ODE with the filter's closed form as the attractor, scaled by g(t0) - y0
+    goal_fn = goal_filter.filtered(sched, dmp.tau).position
+    truth = dmp_ode(dmp, times, [0, 0], g_t0, t0=t0, goal_fn=goal_fn, breaks=(0.25,))
+    assert np.abs(r.positions - truth).max() < 2e-6
+    run = dmp.start(start=[0, 0], goal=sched, goal_filter=goal_filter, t0=t0)
+    pos, goals = [run.position.copy()], [run.goal]
+    for _ in range(times.shape[0] - 1):
+        pos.append(run.step(dt).copy())
+        goals.append(run.goal)
+    assert np.abs(np.array(goals) - r.goals).max() < 1e-12
+    assert np.abs(np.array(pos) - r.positions).max() < 1e-6
+    online = dmp.rollout(times, start=[0, 0], goal=sched, goal_filter=goal_filter, t0=t0,
+                         coupling=lambda t, p, v: [0.0, 0.0])
+    assert np.abs(online.positions - r.positions).max() < 1e-6
+    # a goal commanded online while resting counts the same as a scheduled one
+    run = dmp.start(start=[0, 0], goal=[1.0, 0.5], goal_filter=goal_filter, t0=t0)
+    pos = [run.position.copy()]
+    for i in range(1, times.shape[0]):
+        pos.append(run.step(dt, goal=[2.0, 1.0] if times[i - 1] == 0.25 else None).copy())
+    assert np.abs(np.array(pos) - r.positions).max() < 1e-6

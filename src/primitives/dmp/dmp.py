@@ -496,9 +496,11 @@ class DMP:
         goal : array_like (n,), GoalSchedule or Trajectory, optional
             Constant goal, a schedule of goal jumps ``g0(t)`` or any goal trajectory ``g(t)``;
             the demonstration's goal by default. With ``goal_filter`` it is the filter input.
-            The spatial scale of the forcing term, ``g - y0``, is taken once, from the goal at
-            ``t0``: later changes move the attractor and keep the learned shape (as in the
-            paper's sequencing example).
+            The spatial scale of the forcing term, ``g - y0``, is taken once, from the goal
+            ``g(t0)`` the system is attracted to at ``t0`` (with ``goal_filter``, the filter's
+            output at ``t0``, which runs from the start of the schedule even while the system
+            rests): later changes move the attractor and keep the learned shape (as in the
+            paper's sequencing example). :meth:`start` uses the same definition.
         tau : float, optional, [s]
             Time constant; larger is slower (temporal scaling). The fitted one by default.
         t0 : float, [s]
@@ -623,8 +625,10 @@ class DMP:
         """Begin an online run: a mutable :class:`DMPRunner` that you :meth:`~DMPRunner.step`.
 
         Parameters are those of :meth:`rollout`; ``time`` [s] is the runner's clock at the
-        start (it rests at ``start`` while the clock is before ``t0``), ``velocity`` the
-        initial velocity, and ``coupling`` a default coupling term for every step.
+        start (it rests at ``start`` while the clock is before ``t0``, the goal filter
+        running), ``velocity`` the initial velocity, and ``coupling`` a default coupling term
+        for every step. The forcing term is scaled with the goal at ``t0`` as in
+        :meth:`rollout` (including goals commanded by :meth:`DMPRunner.step` before ``t0``).
         """
         st, gl, tau_, amp = self._resolve(start, goal, tau, amplitude)
         v0 = np.zeros(self.n_dims) if velocity is None else as_vector(
@@ -706,6 +710,13 @@ class DMPRunner:
     the coupling term and the commanded goal held. Buffers are preallocated; a step allocates
     nothing but the coupling term's result.
 
+    While the clock is before ``t0`` the system rests at the start, but a goal filter keeps
+    running (its state starts at the closed-form output of the schedule at the runner's
+    ``time``, as in :meth:`DMP.rollout`). The spatial scale ``g - y0`` of a discrete forcing
+    term is taken when the movement begins, from the goal the system is attracted to at
+    ``t0`` (the filter's output if there is a filter, else the commanded goal): the same
+    definition as :meth:`DMP.rollout`, so a run and a rollout agree.
+
     Attributes
     ----------
     time : float, [s]
@@ -718,7 +729,7 @@ class DMPRunner:
                  "_filter", "_schedule", "_sched_i", "_coupling", "_q", "_p", "_psi",
                  "_num", "_wz", "_t_end", "_discrete", "_alpha_s", "_kz", "_az",
                  "position", "velocity", "_f_next", "_f_now", "_cvec", "_par", "_m_swap",
-                 "_blocks", "_views", "_vviews")
+                 "_blocks", "_views", "_vviews", "_amp", "_begun")
 
     def __init__(self, dmp: DMP, start: np.ndarray, velocity: np.ndarray, schedule: GoalSchedule,
                  tau: float, t0: float, time: float, goal_filter: GoalFilter | None,
@@ -731,13 +742,16 @@ class DMPRunner:
         self._schedule = schedule
         self._sched_i = int(np.searchsorted(schedule.times, time, side="right"))
         g0 = schedule.goals[self._sched_i]
-        g_ref = schedule.goals[int(np.searchsorted(schedule.times, t0, side="right"))]
         # rows [x_A (nx), g0, f_a, f_b, C, x_B (nx)]: a step reads one contiguous block that
         # holds a state and the inputs and writes the other state, so nothing is copied
         self._buf = np.zeros((2 * nx + 4, n))
         self._buf[0], self._buf[1] = start, velocity
-        if ng:
-            self._buf[2] = g0
+        goal_traj: Trajectory = schedule
+        if goal_filter is not None:  # the filter's state at `time`, as the rollout's closed form
+            goal_traj = goal_filter.filtered(schedule, tau)
+            self._buf[2] = goal_traj.position(time)
+            if ng == 2:
+                self._buf[3] = goal_traj.velocity(time)
         self._buf[nx] = g0
         self._f_now, self._f_next, self._cvec = (self._buf[nx + 1], self._buf[nx + 2],
                                                  self._buf[nx + 3])
@@ -749,9 +763,8 @@ class DMPRunner:
         for view in self._views + self._vviews:
             view.flags.writeable = False
         self._coupling = coupling
-        scale = dmp._scale(start, g_ref, amplitude)
+        self._amp = amplitude
         self._wz = np.empty((n + 1, dmp.n_basis))
-        self._wz[:n] = dmp.weights * scale[:, None]
         self._wz[n] = 1.0
         c, h = dmp.forcing_term.centers, dmp.forcing_term.widths
         self._discrete = dmp.kind == "discrete"
@@ -769,7 +782,21 @@ class DMPRunner:
         self._m = np.empty((0, 0))
         self.position = self._views[0]
         self.velocity = self._vviews[0]
-        self._forcing_at(time, self._f_now)
+        self._begun = time >= t0
+        if self._begun:  # started late: the goal at t0 is the schedule's (filtered) one
+            self._set_scale(goal_traj.position(t0))
+            self._forcing_at(time, self._f_now)
+
+    def _set_scale(self, goal_ref: np.ndarray) -> None:
+        """Scale the weights by ``g(t0) - y0`` (discrete) or the amplitude (rhythmic)."""
+        scale = self.dmp._scale(self._buf[0], goal_ref, self._amp)
+        np.multiply(self.dmp.weights, scale[:, None], out=self._wz[:self._n])
+
+    def _advance_goal_filter(self, m: np.ndarray) -> None:
+        """Advance the goal filter's state (at rest, block 0) with a step matrix's rows."""
+        nx = self._nx
+        g = self._buf[2:nx]
+        g[:] = m[2:nx, 2:nx] @ g + m[2:nx, nx:nx + 1] * self._buf[nx]
 
     def _forcing_at(self, t: float, out: np.ndarray) -> None:
         if t < self.t0 or t > self._t_end:
@@ -832,18 +859,21 @@ class DMPRunner:
             self._sched_i = int(np.searchsorted(self._schedule.times, t, side="right"))
             buf[nx] = self._schedule.goals[self._sched_i]
         if t_next <= self.t0:  # resting at the start until the movement begins
+            if self._filter:
+                self._advance_goal_filter(self._m)
             self.time = t_next
-            if t_next == self.t0:  # the next step starts moving from f(t0), not f = 0
-                self._forcing_at(t_next, self._f_now)
             return self.position
         # the two forcing rows alternate between "now" and "next" (no copy per step)
         par = self._par
         m = self._m_swap if par else self._m
-        if t < self.t0:  # the movement begins inside this step
-            m = self._matrix(t_next - self.t0)
-            if par:
-                m = _swap_forcing_columns(m, nx)
-            self._forcing_at(self.t0, self._f_now)
+        if not self._begun:  # the movement begins at max(t, t0), inside or at the start
+            if t < self.t0:  # of this step (still at rest: par == 0)
+                if self._filter:
+                    self._advance_goal_filter(self._matrix(self.t0 - t))
+                m = self._matrix(t_next - self.t0)
+            self._set_scale(buf[2] if self._filter else buf[nx])
+            self._forcing_at(max(t, self.t0), self._f_now)
+            self._begun = True
         c = self._coupling if coupling is None else coupling
         if c is not None:
             val = c(t, self.position, self.velocity) if callable(c) else c
