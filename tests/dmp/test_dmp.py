@@ -440,3 +440,26 @@ def test_runner_and_rollout_agree_when_a_filtered_goal_switches_before_t0(paper_
     for i in range(1, times.shape[0]):
         pos.append(run.step(dt, goal=[2.0, 1.0] if times[i - 1] == 0.25 else None).copy())
     assert np.abs(np.array(pos) - r.positions).max() < 1e-6
+
+
+def test_runner_step_validates_the_coupling_term(paper_demo):
+    t, y, dy, ddy = paper_demo
+    run = DMP.discrete(2).fit(t, y, dy, ddy).start(start=[0, 0], goal=[1, 1])
+    run.step(1e-3, coupling=np.array([0.1, -0.1]))
+    before = (run.time, run.position.copy(), run.velocity.copy())
+    bad = [np.array([np.nan, 0.0]), np.array([np.inf, -np.inf]), [0.0, np.nan],
+           lambda t, p, v: np.array([0.0, np.nan])]
+    for c in bad:
+        with pytest.raises(InvalidParameterError, match="coupling must be finite"):
+            run.step(1e-3, coupling=c)
+    for c in (np.zeros(3), np.zeros((2, 1)), [1.0], lambda t, p, v: np.zeros(3)):
+        with pytest.raises(ShapeError, match=r"coupling must have shape \(2,\)"):
+            run.step(1e-3, coupling=c)
+    with pytest.raises(InvalidParameterError, match="coupling must be numeric"):
+        run.step(1e-3, coupling=["a", "b"])
+    assert run.time == before[0]  # a rejected step leaves the state as it was
+    assert np.array_equal(run.position, before[1]) and np.array_equal(run.velocity, before[2])
+    huge = np.array([1e300, -1e300])  # finite: accepted (the cheap check falls back)
+    run.step(1e-3, coupling=huge)
+    assert np.allclose(run.forcing - run.dmp.forcing([run.time], start=[0, 0], goal=[1, 1])[0],
+                       huge, rtol=1e-12)

@@ -877,6 +877,12 @@ class DMPRunner:
         c = self._coupling if coupling is None else coupling
         if c is not None:
             val = c(t, self.position, self.velocity) if callable(c) else c
+            if type(val) is np.ndarray and val.shape == self._cvec.shape:
+                # cheap check (a sum of a few floats); as_vector names the problem
+                if not math.isfinite(sum(val.tolist())):
+                    val = as_vector(val, "coupling", self._n)
+            else:
+                val = as_vector(val, "coupling", self._n)
             self._cvec[:] = val
         else:
             self._cvec.fill(0.0)
