@@ -83,3 +83,32 @@ def test_dmp_rollout_goes_around_the_obstacle(paper_demo):
     assert np.linalg.norm(avoid.positions - o, axis=1).min() > 0.05
     assert np.all(np.isfinite(avoid.positions))
     assert np.linalg.norm(avoid.positions[-1] - g) < 0.05
+
+
+def test_non_finite_state_is_rejected_naming_it():
+    # min/max swallowed NaN: p = (NaN, 0) gave a finite coupling term
+    for c in (ObstacleCoupling([0.0, 1.0], 300.0, 3.0),
+              ObstacleCoupling([0.0, 1.0], 300.0, 3.0, theta_factor=False,
+                               rotation=[[0, 1], [-1, 0]]),
+              ObstacleCoupling([0.0, 1.0, 0.5], 300.0, 3.0)):
+        d = c.n_dims
+        ok = np.zeros(d)
+        v = np.eye(d)[1]
+        for bad in (np.nan, np.inf, -np.inf):
+            with pytest.raises(InvalidParameterError, match=r"^p must be finite"):
+                c(0.0, np.r_[bad, ok[1:]], v)
+            with pytest.raises(InvalidParameterError, match=r"^dp must be finite"):
+                c(0.0, ok, np.r_[bad, v[1:]])
+            with pytest.raises(InvalidParameterError, match=r"^p must be finite"):
+                c(0.0, np.r_[bad, ok[1:]], ok)  # also with zero velocity
+        assert np.all(np.isfinite(c(0.0, np.full(d, 0.3), v)))
+
+
+def test_fixed_rotation_must_be_a_rotation():
+    for rot in ([[1.0, 0.0], [0.0, 2.0]], [[1.0, 0.0], [0.0, -1.0]], [[0.0, 1.0], [1.0, 0.0]],
+                np.diag([1.0, 1.0, -1.0]), 2 * np.eye(3)):
+        with pytest.raises(InvalidParameterError, match="rotation must be a rotation"):
+            ObstacleCoupling(np.zeros(len(rot)), rotation=rot)
+    ObstacleCoupling([0.0, 0.0], rotation=[[0.0, 1.0], [-1.0, 0.0]])
+    ObstacleCoupling(np.zeros(3), rotation=rotation_about([0.0, 0.6, 0.8], 1.2))
+    ObstacleCoupling([0.0, 0.0], rotation=np.round(rotation_about([0, 0, 1], 0.3)[:2, :2], 8))

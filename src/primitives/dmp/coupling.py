@@ -13,6 +13,9 @@ from ..errors import InvalidParameterError, ShapeError
 
 __all__ = ["ObstacleCoupling", "rotation_about"]
 
+#: Tolerance for accepting a fixed ``rotation`` (``max |R R^T - I|``), as for quaternion DMPs.
+ROTATION_TOL = 1e-6
+
 
 def rotation_about(axis: npt.ArrayLike, angle: float) -> np.ndarray:
     r"""Rodrigues' formula ``I + sin(a) [r] + (1 - cos(a)) [r]^2`` for a unit ``axis``, (3, 3)."""
@@ -48,14 +51,18 @@ class ObstacleCoupling:
     ----------
     obstacle : array_like, shape (2,) or (3,), [m]
         Obstacle point ``o``.
-    gamma : float
-        Amplitude ``gamma`` [1/s] (the term is an acceleration times ``tau^2``).
-    beta : float
-        Decay rate ``beta`` [1/rad].
+    gamma : float, [s]
+        Amplitude ``gamma``. ``C`` enters ``tau^2 d^2p/dt^2 = alpha_z beta_z (g - p) -
+        alpha_z tau dp/dt + f + C``, so it is a length [m] (an acceleration times ``tau^2``);
+        ``R`` and ``theta`` are dimensionless and ``dp`` is in m/s, so ``gamma`` is in
+        seconds.
+    beta : float, [1/rad]
+        Decay rate ``beta``.
     theta_factor : bool
         Include the factor ``theta`` (the paper's form) or not (the figures' variant).
     rotation : array_like, shape (d, d), optional
-        A fixed rotation used instead of the ``+-90`` degree rotation about ``r``.
+        A fixed rotation (orthonormal, determinant +1, to ``1e-6``) used instead of the
+        ``+-90`` degree rotation about ``r``.
     sign : {+1, -1}
         ``+90`` or ``-90`` degrees about ``r``.
     """
@@ -78,6 +85,12 @@ class ObstacleCoupling:
             raise InvalidParameterError(f"sign must be +1 or -1; got {self.sign!r}")
         if self.rotation is not None:
             r = as_matrix(self.rotation, "rotation", (o.shape[0], o.shape[0]))
+            err = float(np.abs(r @ r.T - np.eye(r.shape[0])).max())
+            det = float(np.linalg.det(r))
+            if err > ROTATION_TOL or det < 0.0:
+                raise InvalidParameterError(
+                    f"rotation must be a rotation matrix (orthonormal, det +1): "
+                    f"|R R^T - I| = {err:.3g}, det = {det:.6g}")
             object.__setattr__(self, "rotation", readonly(r.copy()))
 
     @property
@@ -86,7 +99,13 @@ class ObstacleCoupling:
         return int(self.obstacle.shape[0])
 
     def __call__(self, t: float, p: npt.ArrayLike, dp: npt.ArrayLike) -> np.ndarray:
-        """Coupling term at position ``p`` [m] and velocity ``dp`` [m/s], shape (d,)."""
+        """Coupling term at position ``p`` [m] and velocity ``dp`` [m/s], shape (d,) [m].
+
+        Raises
+        ------
+        ShapeError, InvalidParameterError
+            ``p`` or ``dp`` of the wrong shape, or not finite.
+        """
         p = np.asarray(p, dtype=float)
         v = np.asarray(dp, dtype=float)
         if p.shape != (self.n_dims,) or v.shape != (self.n_dims,):
@@ -95,6 +114,10 @@ class ObstacleCoupling:
             )
         d = self.obstacle - p
         nd, nv = math.sqrt(float(d @ d)), math.sqrt(float(v @ v))
+        if not (math.isfinite(nd) and math.isfinite(nv)):  # NaN would pass min/max below
+            for name, a in (("p", p), ("dp", v)):
+                if not np.all(np.isfinite(a)):
+                    raise InvalidParameterError(f"{name} must be finite; got {a.tolist()}")
         if nd == 0.0 or nv == 0.0:
             return np.zeros(self.n_dims)
         cos = min(1.0, max(-1.0, float(d @ v) / (nd * nv)))
