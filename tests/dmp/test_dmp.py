@@ -463,3 +463,28 @@ def test_runner_step_validates_the_coupling_term(paper_demo):
     run.step(1e-3, coupling=huge)
     assert np.allclose(run.forcing - run.dmp.forcing([run.time], start=[0, 0], goal=[1, 1])[0],
                        huge, rtol=1e-12)
+
+
+def test_online_rollout_builds_the_step_matrix_once_per_step_size(paper_demo, monkeypatch):
+    # np.diff of a uniform grid differs in the last bits: each step rebuilt (and copied) the
+    # step matrix
+    from primitives.dmp import dmp as dmp_module
+
+    t, y, dy, ddy = paper_demo
+    dmp = DMP.discrete(2).fit(t, y, dy, ddy)
+    times = np.arange(0.0, 3.0, 1e-3)
+    assert np.unique(np.diff(times)).size > 1
+    calls = []
+    swap = dmp_module._swap_forcing_columns
+    monkeypatch.setattr(dmp_module, "_swap_forcing_columns",
+                        lambda m, nx: calls.append(1) or swap(m, nx))
+    c = lambda t, p, v: np.zeros(2)  # noqa: E731
+    on = dmp.rollout(times, start=[0, 0], goal=[1, 1], t0=0.3, coupling=c)
+    assert len(calls) <= 2  # the grid's step (and none per step)
+    off = dmp.rollout(times, start=[0, 0], goal=[1, 1], t0=0.3)
+    assert np.abs(on.positions - off.positions).max() < 1e-9
+    run = dmp.start()
+    with pytest.raises(InvalidParameterError, match="dt"):
+        run.step(float("nan"))
+    with pytest.raises(InvalidParameterError, match="dt"):
+        run.step(0.0)

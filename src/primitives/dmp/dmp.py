@@ -842,7 +842,10 @@ class DMPRunner:
         goal : array_like, shape (n,), optional
             A new commanded goal ``g0`` from now on (filtered if the run has a goal filter).
         """
-        if dt != self._dt:
+        if dt != self._dt and not (isinstance(dt, float)
+                                   and abs(dt - self._dt) <= 1e-9 * self._dt):
+            # a new step size; one equal up to rounding (np.diff of a uniform grid differs
+            # in the last bits) reuses the step matrix, as the clock still advances by dt
             dt = positive(dt, "dt")
             self._m = self._matrix(dt)
             self._m_swap = _swap_forcing_columns(self._m, self._nx)
