@@ -488,3 +488,22 @@ def test_online_rollout_builds_the_step_matrix_once_per_step_size(paper_demo, mo
         run.step(float("nan"))
     with pytest.raises(InvalidParameterError, match="dt"):
         run.step(0.0)
+
+
+@pytest.mark.parametrize("field, value", [
+    ("tau", np.array([1.0, 2.0])),  # was TypeError
+    ("alpha_z", np.array("ten")),  # was ValueError
+    ("weights", np.array([["a"] * 50] * 2)),
+    ("kind", np.array("wavy")),
+    ("goal_position", np.ones(3)),
+])
+def test_load_rejects_malformed_fields_as_file_format_errors(tmp_path, paper_demo, field,
+                                                             value):
+    t, y, dy, ddy = paper_demo
+    path = DMP.discrete(2).fit(t, y, dy, ddy).save(tmp_path / "a.npz")
+    with np.load(path) as z:
+        d = dict(z)
+    d[field] = value
+    np.savez(tmp_path / "bad.npz", **d)
+    with pytest.raises(FileFormatError, match="not a valid DMP file"):
+        DMP.load(tmp_path / "bad.npz")

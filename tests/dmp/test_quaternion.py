@@ -416,3 +416,15 @@ def test_dmp_package_imports_neither_eda_nor_the_backends():
             "'pinocchio'))]\n"
             "assert not bad, bad\n")
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+
+
+@pytest.mark.parametrize("field, value", [("tau", np.array([1.0, 2.0])),
+                                          ("alpha_z", np.array("ten"))])
+def test_load_rejects_malformed_fields_as_file_format_errors(tmp_path, fitted, field, value):
+    path = fitted.save(tmp_path / "a.npz")
+    with np.load(path) as z:
+        d = dict(z)
+    d[field] = value
+    np.savez(tmp_path / "bad.npz", **d)
+    with pytest.raises(FileFormatError, match="not a valid quaternion DMP file"):
+        QuaternionDMP.load(tmp_path / "bad.npz")

@@ -694,7 +694,8 @@ class DMP:
             return cls(cs, ft, ts, d["weights"], float(d["tau"]), d["start_position"],
                        d["goal_position"],
                        d["amplitude"], d["scaled"])
-        except (KeyError, InvalidParameterError) as exc:
+        except (KeyError, TypeError, ValueError) as exc:  # missing, malformed (e.g. a
+            # scalar of shape (2,): TypeError) or invalid (InvalidParameterError) fields
             raise FileFormatError(f"{os.fspath(path)!r} is not a valid DMP file: {exc}") from exc
 
     def __repr__(self) -> str:

@@ -746,7 +746,8 @@ class QuaternionDMP:
                     raise InvalidParameterError(f"{k} is not a unit quaternion")
                 object.__setattr__(obj, k, readonly(np.array(v)))
             return obj
-        except (KeyError, InvalidParameterError) as exc:
+        except (KeyError, TypeError, ValueError) as exc:  # missing, malformed (e.g. a
+            # scalar of shape (2,): TypeError) or invalid (InvalidParameterError) fields
             raise FileFormatError(
                 f"{os.fspath(path)!r} is not a valid quaternion DMP file: {exc}") from exc
 
