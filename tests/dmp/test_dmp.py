@@ -507,3 +507,26 @@ def test_load_rejects_malformed_fields_as_file_format_errors(tmp_path, paper_dem
     np.savez(tmp_path / "bad.npz", **d)
     with pytest.raises(FileFormatError, match="not a valid DMP file"):
         DMP.load(tmp_path / "bad.npz")
+
+
+def test_the_fit_cache_is_documented_and_never_changes_a_result(paper_demo):
+    t, y, *_ = paper_demo
+    assert "_cache" in DMP.__doc__ and "never changes a result beyond rounding" in DMP.__doc__
+    proto = DMP.discrete(2)
+    assert proto._cache == {}
+    for method in ("lstsq", "lwr"):
+        cold = proto.fit(t, y, method=method)  # fills the cache
+        assert proto._cache
+        warm = proto.fit(t, y, method=method)  # uses it (the derivative-folded path)
+        fresh = DMP.discrete(2).fit(t, y, method=method)
+        scale = np.abs(cold.weights).max()
+        assert np.abs(warm.weights - cold.weights).max() < 1e-11 * scale
+        assert np.array_equal(fresh.weights, cold.weights)
+        assert cold._cache == {} and cold._cache is not proto._cache
+    for k in range(12):  # bounded
+        proto.fit(t * (1 + 0.1 * k), y)
+    assert len(proto._cache) <= 8
+    assert "_cache" not in repr(proto)
+    with pytest.raises(TypeError):
+        DMP(proto.canonical, proto.forcing_term, proto.transformation, proto.weights,
+            _cache={})  # type: ignore[call-arg]

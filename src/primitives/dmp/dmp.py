@@ -129,6 +129,19 @@ class DMP:
         Rhythmic amplitude ``r`` of the forcing term (ones by default; unused if discrete).
     scaled : array_like of bool, shape (n,)
         Discrete only: which dimensions scale their forcing term with ``g - y0``.
+
+    Notes
+    -----
+    **The cache.** Immutable as it is, a DMP holds one mutable field, ``_cache``: a small
+    dict (at most 8 entries, cleared when full) of the regression operators that
+    :meth:`fit` and :meth:`fit_batch` build, keyed by method, ``tau`` and the demonstration's
+    time grid. Each entry is a pure function of the basis, the gains and that grid, so the
+    cache never changes a result beyond rounding: it only makes refitting demonstrations
+    sampled alike one matrix product (from the second fit on a grid without given
+    derivatives, the numerical differentiation is folded into the operator; the weights
+    agree with a cold fit to about 1e-12 relative). Every DMP (a fitted one included)
+    starts with an empty cache of its own (it is not a constructor argument); it is not
+    saved and not part of ``repr``.
     """
 
     canonical: CanonicalSystem
@@ -140,7 +153,7 @@ class DMP:
     goal_position: np.ndarray | None = None
     amplitude: np.ndarray | None = None
     scaled: np.ndarray | None = None
-    _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+    _cache: dict[Any, Any] = field(default_factory=dict, repr=False, init=False)
 
     def __post_init__(self) -> None:
         if self.canonical.kind != self.forcing_term.kind:
