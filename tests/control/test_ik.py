@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import DT, Q_INIT, minimum_jerk, ticks
+from control_support import DT, Q_INIT, minimum_jerk, ticks
 
 import primitives as pm
 from primitives.control import (

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import DT, minimum_jerk, ticks
+from control_support import DT, minimum_jerk, ticks
 
 import primitives as pm
 from primitives.actions import FunctionAction, Superposition

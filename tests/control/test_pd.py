@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import minimum_jerk, ticks
+from control_support import minimum_jerk, ticks
 
 import primitives as pm
 from primitives.control import JointPD

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import Q_INIT
+from control_support import Q_INIT
 
 import primitives as pm
 

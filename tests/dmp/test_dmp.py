@@ -3,7 +3,7 @@ import os
 
 import numpy as np
 import pytest
-from conftest import dmp_ode, min_jerk
+from dmp_support import dmp_ode, min_jerk
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
