@@ -7,7 +7,7 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -19,6 +19,7 @@ from .._io import atomic_savez, load_npz
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import FileFormatError, InvalidParameterError, ShapeError
 from ..trajectory import SampledTrajectory, Trajectory
+from ._base import DMPBase
 from .canonical_system import CanonicalSystem
 from .forcing_term import EXPONENT_FLOOR, ForcingTerm
 from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
@@ -91,7 +92,7 @@ class DMPRollout(SampledTrajectory):
 
 
 @dataclass(frozen=True, eq=False)
-class DMP:
+class DMP(DMPBase):
     r"""A Dynamic Movement Primitive: one canonical system driving ``n`` transformation systems.
 
     .. math::
@@ -154,6 +155,9 @@ class DMP:
     amplitude: np.ndarray | None = None
     scaled: np.ndarray | None = None
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False, init=False)
+    _FIELDS: ClassVar[tuple[str, ...]] = (
+        "canonical", "forcing_term", "transformation", "weights", "tau", "start_position",
+        "goal_position", "amplitude", "scaled")
 
     def __post_init__(self) -> None:
         if self.canonical.kind != self.forcing_term.kind:
@@ -182,19 +186,6 @@ class DMP:
         for k, v in vals.items():
             object.__setattr__(self, k, readonly(np.array(v)))
         object.__setattr__(self, "tau", positive(self.tau, "tau"))
-
-    @classmethod
-    def _fast(cls, proto: DMP, **fields: Any) -> DMP:
-        """Copy of ``proto`` with fields replaced, trusting already validated arrays."""
-        obj = object.__new__(cls)
-        for k in ("canonical", "forcing_term", "transformation", "weights", "tau",
-                  "start_position", "goal_position", "amplitude", "scaled"):
-            v = fields.get(k, getattr(proto, k))
-            if isinstance(v, np.ndarray) and v.flags.writeable:
-                v.setflags(write=False)
-            object.__setattr__(obj, k, v)
-        object.__setattr__(obj, "_cache", {})
-        return obj
 
     # --- constructors ---------------------------------------------------------------------
     @classmethod
@@ -258,26 +249,6 @@ class DMP:
     def n_dims(self) -> int:
         """Number of dimensions ``n``."""
         return int(self.weights.shape[0])
-
-    @property
-    def n_basis(self) -> int:
-        """Number of basis functions ``N``."""
-        return self.forcing_term.n_basis
-
-    @property
-    def alpha_z(self) -> float:
-        """Damping gain."""
-        return self.transformation.alpha_z
-
-    @property
-    def beta_z(self) -> float:
-        """Stiffness gain."""
-        return self.transformation.beta_z  # type: ignore[return-value]
-
-    @property
-    def alpha_s(self) -> float:
-        """Phase decay rate (discrete)."""
-        return self.canonical.alpha_s
 
     # --- learning -------------------------------------------------------------------------
     def fit(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
@@ -428,7 +399,7 @@ class DMP:
         weights = np.ascontiguousarray(w.T.reshape(b, n, self.n_basis))
         tau_v = float(tau)
         return tuple(
-            DMP._fast(self, weights=weights[i], tau=tau_v, start_position=np.array(y0[i]),
+            self._copy_with(weights=weights[i], tau=tau_v, start_position=np.array(y0[i]),
                       goal_position=np.array(g[i]), amplitude=np.array(amplitude[i]),
                       scaled=np.array(scaled[i]))
             for i in range(b)

@@ -24,7 +24,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -34,6 +34,7 @@ from .._io import atomic_savez, load_npz
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import FileFormatError, InvalidParameterError, ShapeError
 from ..orientation import OrientationTrajectory
+from ._base import DMPBase
 from .canonical_system import CanonicalSystem
 from .dmp import DMP, DMPRollout, _count, _lstsq_operator
 from .forcing_term import ForcingTerm
@@ -340,7 +341,7 @@ class QuaternionRollout(OrientationTrajectory):
 
 # --- the quaternion DMP --------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
-class QuaternionDMP:
+class QuaternionDMP(DMPBase):
     r"""A discrete unit-quaternion DMP: an orientation attractor shaped by a learned forcing term.
 
     .. math::
@@ -405,6 +406,9 @@ class QuaternionDMP:
     goal_orientation: np.ndarray | None = None
     scaling: str = "similarity"
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+    _FIELDS: ClassVar[tuple[str, ...]] = (
+        "canonical", "forcing_term", "transformation", "weights", "tau", "start_orientation",
+        "goal_orientation", "scaling")
 
     def __post_init__(self) -> None:
         if not isinstance(self.canonical, CanonicalSystem) or self.canonical.kind != "discrete":
@@ -429,17 +433,6 @@ class QuaternionDMP:
         for k, v in (("weights", w), ("start_orientation", q0), ("goal_orientation", g)):
             object.__setattr__(self, k, readonly(np.array(v)))
         object.__setattr__(self, "tau", positive(self.tau, "tau"))
-
-    def _replace(self, **fields: Any) -> QuaternionDMP:
-        obj = object.__new__(type(self))
-        for k in ("canonical", "forcing_term", "transformation", "weights", "tau",
-                  "start_orientation", "goal_orientation", "scaling"):
-            v = fields.get(k, getattr(self, k))
-            if isinstance(v, np.ndarray) and v.flags.writeable:
-                v.setflags(write=False)
-            object.__setattr__(obj, k, v)
-        object.__setattr__(obj, "_cache", {})
-        return obj
 
     @classmethod
     def discrete(cls, n_basis: int = 50, alpha_z: float = 10.0, beta_z: float | None = None,
@@ -470,26 +463,6 @@ class QuaternionDMP:
                    tau, scaling=scaling)
 
     # --- properties -----------------------------------------------------------------------
-    @property
-    def n_basis(self) -> int:
-        """Number of basis functions ``N``."""
-        return self.forcing_term.n_basis
-
-    @property
-    def alpha_z(self) -> float:
-        """Damping gain."""
-        return self.transformation.alpha_z
-
-    @property
-    def beta_z(self) -> float:
-        """Stiffness gain."""
-        return self.transformation.beta_z  # type: ignore[return-value]
-
-    @property
-    def alpha_s(self) -> float:
-        """Phase decay rate."""
-        return self.canonical.alpha_s
-
     # --- learning -------------------------------------------------------------------------
     def fit(self, t: npt.ArrayLike, orientations: npt.ArrayLike,
             angular_velocities: npt.ArrayLike | None = None,
@@ -558,7 +531,7 @@ class QuaternionDMP:
                 self._cache.clear()
             self._cache[key] = op
         weights = np.ascontiguousarray((op @ f).T)
-        return self._replace(weights=weights, tau=tau, start_orientation=q0,
+        return self._copy_with(weights=weights, tau=tau, start_orientation=q0,
                              goal_orientation=g)
 
     # --- generation -----------------------------------------------------------------------
@@ -958,7 +931,7 @@ class PoseDMP:
                 f"{self.position.tau!r} and {self.orientation.tau!r}")
         if self.orientation.canonical is not self.position.canonical:
             object.__setattr__(self, "orientation",
-                               self.orientation._replace(canonical=self.position.canonical))
+                               self.orientation._copy_with(canonical=self.position.canonical))
 
     @classmethod
     def discrete(cls, n_basis: int = 50, alpha_z: float = 10.0, beta_z: float | None = None,
