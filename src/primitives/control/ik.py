@@ -405,8 +405,11 @@ class _BoundTaskID(BoundAction):
         if res is not None:
             self._feedforward()
         m = rows.size
-        self.signals = {"p_ref": np.zeros(m), "p_error": np.zeros(m), "q_ref": np.zeros(n),
-                        "q_error": np.zeros(n), "sigma_ratio": np.zeros(())}
+        # the signal buffers, kept typed: signals' values are float | ndarray in general
+        self._p_ref, self._p_error = np.zeros(m), np.zeros(m)
+        self._q_ref, self._q_error, self._sigma_ratio = np.zeros(n), np.zeros(n), np.zeros(())
+        self.signals = {"p_ref": self._p_ref, "p_error": self._p_error, "q_ref": self._q_ref,
+                        "q_error": self._q_error, "sigma_ratio": self._sigma_ratio}
 
     def _feedforward(self) -> None:
         res, robot = self.res, self.robot
@@ -429,17 +432,17 @@ class _BoundTaskID(BoundAction):
             self.res = _resolve(self.robot, self.a.trajectory, self.times, self.robot.q,
                                 self.a.frame, self.rows, self.a.ik, self.a._inverse())
             self._feedforward()
-        res, r, s = self.res, self.robot, self.signals
+        res, r = self.res, self.robot
         assert self.tau is not None
         if res.stop is not None and k >= res.stop:
             raise _singular(res, self.times, res.stop, self.a.threshold)
         qd = res.q[k]
-        np.subtract(qd, r.q, out=s["q_error"])
-        s["q_ref"][:] = qd
-        s["p_ref"][:] = res.p[k]
-        np.subtract(res.p[k], r.frame_position(self.a.frame)[res.rows], out=s["p_error"])
-        s["sigma_ratio"][()] = res.ratio[k]
+        np.subtract(qd, r.q, out=self._q_error)
+        self._q_ref[:] = qd
+        self._p_ref[:] = res.p[k]
+        np.subtract(res.p[k], r.frame_position(self.a.frame)[res.rows], out=self._p_error)
+        self._sigma_ratio[()] = res.ratio[k]
         tau = self.tau[k].copy()
         if self.K is not None:
-            tau += self.K @ s["q_error"] + self.B @ (res.dq[k] - r.dq)
+            tau += self.K @ self._q_error + self.B @ (res.dq[k] - r.dq)
         return tau

@@ -146,11 +146,12 @@ class _BoundFeedforward(BoundAction):
     def __init__(self, robot: Robot, Q: np.ndarray, DQ: np.ndarray, tau: np.ndarray) -> None:
         self.robot, self.Q, self.DQ, self.tau = robot, Q, DQ, tau
         n = robot.dof
-        self.signals = {"q_ref": np.zeros(n), "dq_ref": np.zeros(n), "q_error": np.zeros(n)}
+        # the signal buffers, kept typed: signals' values are float | ndarray in general
+        self._q_ref, self._dq_ref, self._q_error = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.signals = {"q_ref": self._q_ref, "dq_ref": self._dq_ref, "q_error": self._q_error}
 
     def torque(self, k: int, t: float) -> np.ndarray:
-        s = self.signals
-        s["q_ref"][:] = self.Q[k]
-        s["dq_ref"][:] = self.DQ[k]
-        np.subtract(self.Q[k], self.robot.q, out=s["q_error"])
+        self._q_ref[:] = self.Q[k]
+        self._dq_ref[:] = self.DQ[k]
+        np.subtract(self.Q[k], self.robot.q, out=self._q_error)
         return self.tau[k].copy()

@@ -122,7 +122,9 @@ class _BoundOnline(BoundAction):
             self.solve = a.ik  # type: ignore[assignment]
         self.inverse = JacobianInverse(a.inverse, a.damping, a.threshold)
         self.q_guess = q
-        self.signals = {"p_ref": np.zeros(m), "coupling": np.zeros(m)}
+        # the signal buffers, kept typed: signals' values are float | ndarray in general
+        self._p_ref, self._coupling = np.zeros(m), np.zeros(m)
+        self.signals = {"p_ref": self._p_ref, "coupling": self._coupling}
 
     def torque(self, k: int, t: float) -> np.ndarray:
         r, run, rows, frame = self.robot, self.runner, self.rows, self.a.frame
@@ -142,6 +144,6 @@ class _BoundOnline(BoundAction):
         dq_des = J_inv @ dp_des
         ddq_des = J_inv @ (ddp_des - jacobian_dot_dq_at(r, q_des, dq_des, frame, rows))
         self.q_guess = q_des + self.dt * dq_des
-        self.signals["p_ref"][:] = p_des
-        self.signals["coupling"][:] = c
+        self._p_ref[:] = p_des
+        self._coupling[:] = c
         return r.inverse_dynamics(q_des, dq_des, ddq_des)

@@ -76,11 +76,13 @@ class _BoundPD(BoundAction):
                  DQ: np.ndarray) -> None:
         self.robot, self.K, self.B, self.Q, self.DQ = robot, K, B, Q, DQ
         n = robot.dof
-        self.signals = {"q_ref": np.zeros(n), "q_error": np.zeros(n)}
+        # the signal buffers, kept typed: signals' values are float | ndarray in general
+        self._q_ref, self._q_error = np.zeros(n), np.zeros(n)
+        self.signals = {"q_ref": self._q_ref, "q_error": self._q_error}
 
     def torque(self, k: int, t: float) -> np.ndarray:
         r = self.robot
-        e = self.signals["q_error"]
+        e = self._q_error
         np.subtract(self.Q[k], r.q, out=e)
-        self.signals["q_ref"][:] = self.Q[k]
+        self._q_ref[:] = self.Q[k]
         return self.K @ e + self.B @ (self.DQ[k] - r.dq)

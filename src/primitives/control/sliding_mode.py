@@ -141,11 +141,14 @@ class _BoundSlidingMode(BoundAction):
         self.inv = JacobianInverse(a.inverse, a.damping, a.threshold)
         n, m = robot.dof, rows.size
         self.eye = np.eye(n)
-        self.signals = {"p_ref": np.zeros(m), "p_error": np.zeros(m), "dq_r": np.zeros(n),
-                        "sigma_ratio": np.zeros(())}
+        # the signal buffers, kept typed: signals' values are float | ndarray in general
+        self._p_ref, self._p_error, self._dq_r = np.zeros(m), np.zeros(m), np.zeros(n)
+        self._sigma_ratio = np.zeros(())
+        self.signals = {"p_ref": self._p_ref, "p_error": self._p_error, "dq_r": self._dq_r,
+                        "sigma_ratio": self._sigma_ratio}
 
     def torque(self, k: int, t: float) -> np.ndarray:
-        r, a, rows, s = self.robot, self.a, self.rows, self.signals
+        r, a, rows = self.robot, self.a, self.rows
         dq = r.dq
         J = r.jacobian(a.frame)[rows]
         Jinv, ratio = self.inv(J)
@@ -155,7 +158,7 @@ class _BoundSlidingMode(BoundAction):
                 f"threshold {a.threshold:g} at q = "
                 f"{np.array2string(r.q, precision=6, separator=', ')} rad; "
                 "use inverse='damped' to pass it", time=t, q=r.q, dq=dq)
-        e = s["p_error"]
+        e = self._p_error
         np.subtract(self.P[k], r.frame_position(a.frame)[rows], out=e)
         dq_r = Jinv @ (self.DP[k] + self.L1 @ e)
         if a.null_space is not None:
@@ -166,7 +169,7 @@ class _BoundSlidingMode(BoundAction):
         tau = r.mass_matrix() @ ddq_r + r.coriolis_matrix() @ dq_r - self.L2 @ (dq - dq_r)
         if a.gravity:
             tau += r.gravity()
-        s["p_ref"][:] = self.P[k]
-        s["dq_r"][:] = dq_r
-        s["sigma_ratio"][()] = ratio
+        self._p_ref[:] = self.P[k]
+        self._dq_r[:] = dq_r
+        self._sigma_ratio[()] = ratio
         return tau
