@@ -129,7 +129,7 @@ class TrajectorySum(Trajectory):
         return sum_repr(self.terms, self.weights)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class SampledTrajectory(Trajectory):
     """A trajectory given by samples on a time grid (a DMP rollout, a recording).
 
@@ -144,23 +144,27 @@ class SampledTrajectory(Trajectory):
         Strictly increasing sample times [s].
     positions, velocities, accelerations : array_like, shape (m, n)
         Samples; velocities and accelerations default to finite differences.
+
+    All four are stored as read-only float arrays, velocities and accelerations always present.
     """
 
     times: np.ndarray
     positions: np.ndarray
-    velocities: np.ndarray | None = None
-    accelerations: np.ndarray | None = None
+    velocities: np.ndarray
+    accelerations: np.ndarray
 
-    def __post_init__(self) -> None:
-        t = as_times(self.times, "times", min_len=2)
-        p = np.asarray(self.positions, dtype=float)
+    def __init__(self, times: npt.ArrayLike, positions: npt.ArrayLike,
+                 velocities: npt.ArrayLike | None = None,
+                 accelerations: npt.ArrayLike | None = None) -> None:
+        t = as_times(times, "times", min_len=2)
+        p = np.asarray(positions, dtype=float)
         if p.ndim == 1:
             p = p[:, None]
         p = as_matrix(p, "positions", (t.shape[0], None))
-        v = (np.gradient(p, t, axis=0) if self.velocities is None
-             else as_matrix(np.reshape(self.velocities, p.shape), "velocities", p.shape))
-        a = (np.gradient(v, t, axis=0) if self.accelerations is None
-             else as_matrix(np.reshape(self.accelerations, p.shape), "accelerations", p.shape))
+        v = (np.gradient(p, t, axis=0) if velocities is None
+             else as_matrix(np.reshape(velocities, p.shape), "velocities", p.shape))
+        a = (np.gradient(v, t, axis=0) if accelerations is None
+             else as_matrix(np.reshape(accelerations, p.shape), "accelerations", p.shape))
         for name, arr in (("times", t), ("positions", p), ("velocities", v), ("accelerations", a)):
             object.__setattr__(self, name, readonly(np.array(arr, dtype=float)))
 

@@ -42,7 +42,7 @@ MAX_STEP_RHYTHMIC = 1.0 / 1000.0
 DEGENERATE_TOL = 1e-10
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class DMPRollout(SampledTrajectory):
     """A DMP rollout: a sampled trajectory, plus the phase, goal and forcing term on its grid.
 
@@ -65,12 +65,14 @@ class DMPRollout(SampledTrajectory):
     goals: np.ndarray | None = None
     forcing: np.ndarray | None = None
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        for name in ("phases", "goals", "forcing"):
-            a = getattr(self, name)
-            if a is not None:
-                object.__setattr__(self, name, readonly(np.array(a, dtype=float)))
+    def __init__(self, times: npt.ArrayLike, positions: npt.ArrayLike,
+                 velocities: npt.ArrayLike | None = None,
+                 accelerations: npt.ArrayLike | None = None, phases: npt.ArrayLike | None = None,
+                 goals: npt.ArrayLike | None = None, forcing: npt.ArrayLike | None = None) -> None:
+        super().__init__(times, positions, velocities, accelerations)
+        for name, a in (("phases", phases), ("goals", goals), ("forcing", forcing)):
+            object.__setattr__(self, name,
+                               None if a is None else readonly(np.array(a, dtype=float)))
 
     @classmethod
     def _own(cls, times: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
