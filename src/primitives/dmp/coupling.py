@@ -24,7 +24,7 @@ def rotation_about(axis: npt.ArrayLike, angle: float) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class ObstacleCoupling:
     r"""Hoffmann et al.'s obstacle-avoidance coupling term (paper Eq. 13).
 
@@ -74,17 +74,22 @@ class ObstacleCoupling:
     rotation: np.ndarray | None = None
     sign: int = 1
 
-    def __post_init__(self) -> None:
-        o = as_vector(self.obstacle, "obstacle")
+    def __init__(self, obstacle: npt.ArrayLike, gamma: float = 1000.0,
+                 beta: float = 20.0 / math.pi, theta_factor: bool = True,
+                 rotation: npt.ArrayLike | None = None, sign: int = 1) -> None:
+        o = as_vector(obstacle, "obstacle")
         if o.shape[0] not in (2, 3):
             raise ShapeError(f"obstacle must have shape (2,) or (3,); got {o.shape}")
         object.__setattr__(self, "obstacle", readonly(o.copy()))
-        object.__setattr__(self, "gamma", positive(self.gamma, "gamma", allow_zero=True))
-        object.__setattr__(self, "beta", positive(self.beta, "beta", allow_zero=True))
+        object.__setattr__(self, "gamma", positive(gamma, "gamma", allow_zero=True))
+        object.__setattr__(self, "beta", positive(beta, "beta", allow_zero=True))
+        object.__setattr__(self, "theta_factor", theta_factor)
+        object.__setattr__(self, "rotation", None)
+        object.__setattr__(self, "sign", sign)
         if self.sign not in (1, -1):
             raise InvalidParameterError(f"sign must be +1 or -1; got {self.sign!r}")
-        if self.rotation is not None:
-            r = as_matrix(self.rotation, "rotation", (o.shape[0], o.shape[0]))
+        if rotation is not None:
+            r = as_matrix(rotation, "rotation", (o.shape[0], o.shape[0]))
             err = float(np.abs(r @ r.T - np.eye(r.shape[0])).max())
             det = float(np.linalg.det(r))
             if err > ROTATION_TOL or det < 0.0:

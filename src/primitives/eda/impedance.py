@@ -15,6 +15,7 @@ trajectory is evaluated once on the grid, and the constant part of the spring-da
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -83,7 +84,7 @@ def _linear_velocity(robot: Robot, frame: str) -> np.ndarray:
 
 
 # --- joint space ------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class JointImpedance(Action):
     r"""First-order joint-space impedance (paper Eq. of the joint-space impedance controller).
 
@@ -108,12 +109,13 @@ class JointImpedance(Action):
     damping: np.ndarray
     virtual: Trajectory
 
-    def __post_init__(self) -> None:
-        tr = as_trajectory(self.virtual, "virtual")
+    def __init__(self, stiffness: npt.ArrayLike, damping: npt.ArrayLike,
+                 virtual: Trajectory | Sequence[float] | np.ndarray) -> None:
+        tr = as_trajectory(virtual, "virtual")
         n = tr.n_dims
         object.__setattr__(self, "virtual", tr)
-        object.__setattr__(self, "stiffness", readonly(as_gain(self.stiffness, "stiffness", n)))
-        object.__setattr__(self, "damping", readonly(as_gain(self.damping, "damping", n)))
+        object.__setattr__(self, "stiffness", readonly(as_gain(stiffness, "stiffness", n)))
+        object.__setattr__(self, "damping", readonly(as_gain(damping, "damping", n)))
 
     def torque(self, robot: Robot, t: float) -> np.ndarray:
         """Joint torques [N m], shape (n,), at the robot's current state and time ``t`` [s]."""
@@ -211,7 +213,7 @@ class _BoundGravity(BoundAction):
 
 
 # --- task space -------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class TaskImpedance(TaskSpaceAction):
     r"""First-order translational task-space impedance (paper Eq. of the task-space controller).
 
@@ -237,10 +239,12 @@ class TaskImpedance(TaskSpaceAction):
     virtual: Trajectory
     frame: str = "ee"
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "virtual", as_trajectory(self.virtual, "virtual", 3))
-        object.__setattr__(self, "stiffness", readonly(as_gain(self.stiffness, "stiffness", 3)))
-        object.__setattr__(self, "damping", readonly(as_gain(self.damping, "damping", 3)))
+    def __init__(self, stiffness: npt.ArrayLike, damping: npt.ArrayLike,
+                 virtual: Trajectory | Sequence[float] | np.ndarray, frame: str = "ee") -> None:
+        object.__setattr__(self, "virtual", as_trajectory(virtual, "virtual", 3))
+        object.__setattr__(self, "stiffness", readonly(as_gain(stiffness, "stiffness", 3)))
+        object.__setattr__(self, "damping", readonly(as_gain(damping, "damping", 3)))
+        object.__setattr__(self, "frame", frame)
         if not isinstance(self.frame, str):
             raise InvalidParameterError(f"frame must be a frame name; got {self.frame!r}")
 
@@ -285,7 +289,7 @@ class _BoundTaskImpedance(BoundTaskAction):
         return self.F0[k] - self.G.dot(x)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class RotationalImpedance(TaskSpaceAction):
     r"""Rotational task-space impedance with the orientation error on SO(3).
 
@@ -316,11 +320,14 @@ class RotationalImpedance(TaskSpaceAction):
     virtual_orientation: OrientationTrajectory
     frame: str = "ee"
 
-    def __post_init__(self) -> None:
+    def __init__(self, stiffness: npt.ArrayLike, damping: npt.ArrayLike,
+                 virtual_orientation: OrientationTrajectory | npt.ArrayLike,
+                 frame: str = "ee") -> None:
         object.__setattr__(self, "virtual_orientation", as_orientation_trajectory(
-            self.virtual_orientation, "virtual_orientation"))
-        object.__setattr__(self, "stiffness", readonly(as_gain(self.stiffness, "stiffness", 3)))
-        object.__setattr__(self, "damping", readonly(as_gain(self.damping, "damping", 3)))
+            virtual_orientation, "virtual_orientation"))
+        object.__setattr__(self, "stiffness", readonly(as_gain(stiffness, "stiffness", 3)))
+        object.__setattr__(self, "damping", readonly(as_gain(damping, "damping", 3)))
+        object.__setattr__(self, "frame", frame)
 
     def force(self, robot: Robot, t: float) -> np.ndarray:
         """Zero force and the moment [N m] on the frame, shape (6,), world axes."""
@@ -357,7 +364,7 @@ class _BoundRotationalImpedance(BoundTaskAction):
         return self._out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Repeller(TaskSpaceAction):
     r"""A point repeller, the paper's potential barrier around an obstacle ``o``.
 
@@ -390,11 +397,13 @@ class Repeller(TaskSpaceAction):
     frame: str = "ee"
     epsilon: float = 1e-3
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "obstacle", as_trajectory(self.obstacle, "obstacle", 3))
-        object.__setattr__(self, "k", positive(self.k, "k"))
-        object.__setattr__(self, "n", positive(self.n, "n"))
-        object.__setattr__(self, "epsilon", positive(self.epsilon, "epsilon", allow_zero=True))
+    def __init__(self, obstacle: Trajectory | Sequence[float] | np.ndarray, k: float, n: float,
+                 frame: str = "ee", epsilon: float = 1e-3) -> None:
+        object.__setattr__(self, "obstacle", as_trajectory(obstacle, "obstacle", 3))
+        object.__setattr__(self, "k", positive(k, "k"))
+        object.__setattr__(self, "n", positive(n, "n"))
+        object.__setattr__(self, "frame", frame)
+        object.__setattr__(self, "epsilon", positive(epsilon, "epsilon", allow_zero=True))
 
     def _force(self, o: np.ndarray, p: np.ndarray) -> np.ndarray:
         d = p - o
@@ -439,7 +448,7 @@ class _BoundRepeller(BoundTaskAction):
 
 
 # --- actuator limits ----------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class TorqueLimit(Action):
     """Saturate an action's torque to actuator limits: ``clip(tau, -limits, limits)``.
 
@@ -457,12 +466,14 @@ class TorqueLimit(Action):
     action: Action
     limits: np.ndarray | None = None
 
-    def __post_init__(self) -> None:
+    def __init__(self, action: Action, limits: npt.ArrayLike | None = None) -> None:
+        object.__setattr__(self, "action", action)
+        object.__setattr__(self, "limits", None)
         if not isinstance(self.action, Action):
             raise InvalidParameterError(
                 f"action must be an Action; got {type(self.action).__name__}")
-        if self.limits is not None:
-            lim = np.asarray(self.limits, dtype=float)
+        if limits is not None:
+            lim = np.asarray(limits, dtype=float)
             if np.any(np.isnan(lim)) or np.any(lim <= 0.0):
                 raise InvalidParameterError(f"limits must be positive; got {lim.tolist()}")
             object.__setattr__(self, "limits", readonly(np.array(lim)))

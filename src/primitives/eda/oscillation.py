@@ -36,7 +36,7 @@ def _broadcast(values: dict[str, npt.ArrayLike]) -> dict[str, np.ndarray]:
     return {k: readonly(as_vector(np.broadcast_to(a, (n,)).copy(), k)) for k, a in arrays.items()}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Oscillation(Trajectory):
     """A sinusoid per dimension: ``offset + amplitude * sin(frequency * t + phase)``.
 
@@ -69,12 +69,13 @@ class Oscillation(Trajectory):
 
     amplitude: np.ndarray
     frequency: np.ndarray
-    phase: np.ndarray = 0.0  # type: ignore[assignment]
-    offset: np.ndarray = 0.0  # type: ignore[assignment]
+    phase: np.ndarray
+    offset: np.ndarray
 
-    def __post_init__(self) -> None:
-        arrays = _broadcast({"amplitude": self.amplitude, "frequency": self.frequency,
-                             "phase": self.phase, "offset": self.offset})
+    def __init__(self, amplitude: npt.ArrayLike, frequency: npt.ArrayLike,
+                 phase: npt.ArrayLike = 0.0, offset: npt.ArrayLike = 0.0) -> None:
+        arrays = _broadcast({"amplitude": amplitude, "frequency": frequency,
+                             "phase": phase, "offset": offset})
         if np.any(arrays["frequency"] <= 0.0):
             raise InvalidParameterError(
                 f"frequency must be positive [rad/s]; got {arrays['frequency'].tolist()}")
