@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, TypeVar
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
@@ -19,7 +19,7 @@ class DMPBase:
     canonical: CanonicalSystem
     forcing_term: ForcingTerm
     transformation: TransformationSystem
-    _FIELDS: tuple[str, ...] = ()
+    _FIELDS: ClassVar[tuple[str, ...]] = ()
 
     @property
     def n_basis(self) -> int:

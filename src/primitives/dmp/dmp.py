@@ -93,7 +93,7 @@ class DMPRollout(SampledTrajectory):
                 f"t in [{self.times[0]:g}, {self.times[-1]:g}] s)")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class DMP(DMPBase):
     r"""A Dynamic Movement Primitive: one canonical system driving ``n`` transformation systems.
 
@@ -151,22 +151,32 @@ class DMP(DMPBase):
     forcing_term: ForcingTerm
     transformation: TransformationSystem
     weights: np.ndarray
-    tau: float = 1.0
-    start_position: np.ndarray | None = None
-    goal_position: np.ndarray | None = None
-    amplitude: np.ndarray | None = None
-    scaled: np.ndarray | None = None
+    tau: float
+    start_position: np.ndarray
+    goal_position: np.ndarray
+    amplitude: np.ndarray
+    scaled: np.ndarray
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False, init=False)
     _FIELDS: ClassVar[tuple[str, ...]] = (
         "canonical", "forcing_term", "transformation", "weights", "tau", "start_position",
         "goal_position", "amplitude", "scaled")
 
-    def __post_init__(self) -> None:
+    def __init__(self, canonical: CanonicalSystem, forcing_term: ForcingTerm,
+                 transformation: TransformationSystem, weights: npt.ArrayLike,
+                 tau: float = 1.0, start_position: npt.ArrayLike | None = None,
+                 goal_position: npt.ArrayLike | None = None,
+                 amplitude: npt.ArrayLike | None = None,
+                 scaled: npt.ArrayLike | None = None) -> None:
+        # Stored: read-only arrays, the optional ones filled in (zeros, ones, all True).
+        object.__setattr__(self, "canonical", canonical)
+        object.__setattr__(self, "forcing_term", forcing_term)
+        object.__setattr__(self, "transformation", transformation)
+        object.__setattr__(self, "_cache", {})
         if self.canonical.kind != self.forcing_term.kind:
             raise InvalidParameterError(
                 f"forcing_term is {self.forcing_term.kind} but canonical is {self.canonical.kind}"
             )
-        w = np.asarray(self.weights, dtype=float)
+        w = np.asarray(weights, dtype=float)
         w = as_matrix(w, "weights", (None, self.forcing_term.n_basis))
         n = w.shape[0]
         if n < 1:
@@ -174,20 +184,20 @@ class DMP(DMPBase):
         z = np.zeros(n)
         vals = {
             "weights": w,
-            "start_position": z if self.start_position is None
-            else as_vector(self.start_position, "start_position", n),
-            "goal_position": z if self.goal_position is None
-            else as_vector(self.goal_position, "goal_position", n),
-            "amplitude": np.ones(n) if self.amplitude is None
-            else as_vector(self.amplitude, "amplitude", n, broadcast=True),
+            "start_position": z if start_position is None
+            else as_vector(start_position, "start_position", n),
+            "goal_position": z if goal_position is None
+            else as_vector(goal_position, "goal_position", n),
+            "amplitude": np.ones(n) if amplitude is None
+            else as_vector(amplitude, "amplitude", n, broadcast=True),
         }
-        sc = np.ones(n, dtype=bool) if self.scaled is None else np.asarray(self.scaled, dtype=bool)
+        sc = np.ones(n, dtype=bool) if scaled is None else np.asarray(scaled, dtype=bool)
         if sc.shape != (n,):
             raise ShapeError(f"scaled must have shape ({n},); got {sc.shape}")
         vals["scaled"] = sc
         for k, v in vals.items():
             object.__setattr__(self, k, readonly(np.array(v)))
-        object.__setattr__(self, "tau", positive(self.tau, "tau"))
+        object.__setattr__(self, "tau", positive(tau, "tau"))
 
     # --- constructors ---------------------------------------------------------------------
     @classmethod

@@ -340,7 +340,7 @@ class QuaternionRollout(OrientationTrajectory):
 
 
 # --- the quaternion DMP --------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class QuaternionDMP(DMPBase):
     r"""A discrete unit-quaternion DMP: an orientation attractor shaped by a learned forcing term.
 
@@ -401,16 +401,26 @@ class QuaternionDMP(DMPBase):
     forcing_term: ForcingTerm
     transformation: TransformationSystem
     weights: np.ndarray
-    tau: float = 1.0
-    start_orientation: np.ndarray | None = None
-    goal_orientation: np.ndarray | None = None
+    tau: float
+    start_orientation: np.ndarray
+    goal_orientation: np.ndarray
     scaling: str = "similarity"
-    _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+    _cache: dict[Any, Any] = field(default_factory=dict, repr=False)
     _FIELDS: ClassVar[tuple[str, ...]] = (
         "canonical", "forcing_term", "transformation", "weights", "tau", "start_orientation",
         "goal_orientation", "scaling")
 
-    def __post_init__(self) -> None:
+    def __init__(self, canonical: CanonicalSystem, forcing_term: ForcingTerm,
+                 transformation: TransformationSystem, weights: npt.ArrayLike,
+                 tau: float = 1.0, start_orientation: npt.ArrayLike | None = None,
+                 goal_orientation: npt.ArrayLike | None = None, scaling: str = "similarity",
+                 _cache: dict[Any, Any] | None = None) -> None:
+        # Stored: read-only arrays, quaternions (w, x, y, z), identity by default.
+        object.__setattr__(self, "canonical", canonical)
+        object.__setattr__(self, "forcing_term", forcing_term)
+        object.__setattr__(self, "transformation", transformation)
+        object.__setattr__(self, "scaling", scaling)
+        object.__setattr__(self, "_cache", {} if _cache is None else _cache)
         if not isinstance(self.canonical, CanonicalSystem) or self.canonical.kind != "discrete":
             raise InvalidParameterError(
                 f"canonical must be a discrete CanonicalSystem; got {self.canonical!r}")
@@ -424,15 +434,15 @@ class QuaternionDMP(DMPBase):
         if self.scaling not in SCALINGS:
             raise InvalidParameterError(
                 f"scaling must be one of {list(SCALINGS)}; got {self.scaling!r}")
-        w = as_matrix(self.weights, "weights", (3, self.forcing_term.n_basis))
+        w = as_matrix(weights, "weights", (3, self.forcing_term.n_basis))
         ident = np.array([1.0, 0.0, 0.0, 0.0])
-        q0 = ident if self.start_orientation is None else _orientation(
-            self.start_orientation, "start_orientation")
-        g = ident if self.goal_orientation is None else _orientation(
-            self.goal_orientation, "goal_orientation")
+        q0 = ident if start_orientation is None else _orientation(
+            start_orientation, "start_orientation")
+        g = ident if goal_orientation is None else _orientation(
+            goal_orientation, "goal_orientation")
         for k, v in (("weights", w), ("start_orientation", q0), ("goal_orientation", g)):
             object.__setattr__(self, k, readonly(np.array(v)))
-        object.__setattr__(self, "tau", positive(self.tau, "tau"))
+        object.__setattr__(self, "tau", positive(tau, "tau"))
 
     @classmethod
     def discrete(cls, n_basis: int = 50, alpha_z: float = 10.0, beta_z: float | None = None,
