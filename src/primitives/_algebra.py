@@ -28,7 +28,7 @@ def scalar_weight(x: object) -> float | None:
     return w
 
 
-def flatten(sum_type: type, items: Sequence[tuple[float, Any]]
+def flatten(sum_type: type[Any], items: Sequence[tuple[float, Any]]
             ) -> tuple[tuple[Any, ...], tuple[float, ...]]:
     """Terms and weights of a weighted sum of ``items``, with nested sums expanded."""
     terms: list[Any] = []
@@ -55,8 +55,8 @@ class Superposable:
     as ``_SUM(terms, weights)``).
     """
 
-    _KIND: ClassVar[type]
-    _SUM: ClassVar[type]
+    _KIND: ClassVar[type[Any]]
+    _SUM: ClassVar[type[Any]]
 
     def __add__(self, other: object) -> Any:
         if not isinstance(other, self._KIND):
