@@ -195,7 +195,7 @@ class _BoundSum(BoundAction):
     def _merge_signals(self) -> None:
         # Terms own their signal dicts and update them in place; the sum shows their union,
         # suffixing a repeated name with the term's index.
-        self._sources: list[tuple[str, Mapping[str, object], str]] = []
+        self._sources: list[tuple[str, Mapping[str, float | np.ndarray], str]] = []
         seen: set[str] = set()
         for i, b in enumerate(self.bound):
             for name in b.signals:
@@ -216,16 +216,17 @@ class _BoundSum(BoundAction):
                 if w != 1.0:
                     x = w * x
                 f = x if f is None else f + x
+            assert f is not None  # every group has at least one member
             x = f.dot(self.robot.jacobian(frame))  # J^T f, a new array
             tau = x if tau is None else tau + x
-        for w, b in self.joint:
-            x = b.torque(k, t)
+        for w, bj in self.joint:
+            x = bj.torque(k, t)
             if tau is None:
                 tau = w * x  # a new array, even for w = 1
             else:
                 tau += x if w == 1.0 else w * x
         for key, src, name in self._sources:
-            self.signals[key] = src[name]  # type: ignore[assignment]
+            self.signals[key] = src[name]
         return np.zeros(self.robot.dof) if tau is None else tau
 
 
