@@ -111,7 +111,7 @@ class _EnergyBase:
         self.robot, self.L = robot, e.max_energy
         self.K, self.B = np.array(z.stiffness), np.array(z.damping)
         self.x0, self.v0 = s.positions, s.velocities
-        self.signals = dict.fromkeys(_SIGNALS, 0.0)
+        self.signals: dict[str, float | np.ndarray] = dict.fromkeys(_SIGNALS, 0.0)
         self.signals["lambda"] = 1.0
 
     def _modulated(self, k: int, x: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -129,6 +129,7 @@ class _EnergyBase:
 class _BoundEnergyTask(_EnergyBase, BoundTaskAction):
     def __init__(self, e: EnergyLimited, robot: Robot, times: np.ndarray) -> None:
         self._setup(e, robot, times)
+        assert isinstance(e.impedance, TaskImpedance)  # EnergyLimited.bind checked
         self.frame = e.impedance.frame
         self._out = np.zeros(6)
 
