@@ -325,8 +325,9 @@ class Simulation:
                 except PrimitivesError as exc:
                     raise stop(exc, f"{type(exc).__name__} at t = {t:.3f} s: {exc}") from None
                 except Exception as exc:
-                    err = ControllerError(f"the controller raised at t = {t:.4f} s: {exc!r}",
-                                          time=t, q=d.qpos, dq=d.qvel)
+                    err: PrimitivesError = ControllerError(
+                        f"the controller raised at t = {t:.4f} s: {exc!r}",
+                        time=t, q=d.qpos, dq=d.qvel)
                     raise stop(err, str(err)) from exc
                 # one dot product checks finiteness (NaN and inf propagate into it)
                 if tau.shape != (n,) or not math.isfinite(tau.dot(tau)):
