@@ -28,7 +28,7 @@ class Runner(Protocol):
 class Startable(Protocol):
     """What starts a run of a :class:`Runner` (such as a ``DMP``): ``start(time=..., ...)``."""
 
-    def start(self, **kwargs: Any) -> Runner: ...
+    def start(self, *args: Any, **kwargs: Any) -> Runner: ...
 
 
 Coupling = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
