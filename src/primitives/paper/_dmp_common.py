@@ -121,6 +121,7 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
         record = arm.simulation().run(
             control.InverseDynamics(ref, reference="euler"), duration=run_time, q=q_i, dq=dq
         )
+        assert ref.goals is not None  # a DMP rollout records its goals
         return joint_run(
             "discrete-rhythmic", variant, record, ref, goal=None, g=ref.goals[: len(record.t)]
         )
@@ -134,6 +135,7 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
     arm.model.update(q0, np.zeros(2))
     dq0 = np.linalg.solve(arm.model.jacobian("ee")[:2], v0)
     record = arm.simulation().run(_task_controller(ref), duration=run_time, q=q0, dq=dq0)
+    assert ref.goals is not None  # a DMP rollout records its goals
     return task_run(
         "discrete-rhythmic",
         variant,

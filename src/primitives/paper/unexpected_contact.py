@@ -37,10 +37,10 @@ def _eda(variant: str, modulated: bool) -> PaperRun:
     Z = eda.TaskImpedance(60, 20, virtual=p0, frame="ee")
     action = eda.EnergyLimited(Z, max_energy=2.5) if modulated else Z
     record = simulation().run(action, duration=DURATION, q=Q_INIT)
-    extra = {}
     if modulated:
-        extra = {"lam": record.signals["lambda"], "energy": record.signals["energy"]}
-    return task_run("unexpected-contact", variant, record, p0, goal(), **extra)
+        return task_run("unexpected-contact", variant, record, p0, goal(),
+                        lam=record.signals["lambda"], energy=record.signals["energy"])
+    return task_run("unexpected-contact", variant, record, p0, goal())
 
 
 def _dmp(variant: str, pd: bool) -> PaperRun:
