@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -42,7 +42,8 @@ def _link_points(run: PaperRun, q: np.ndarray) -> np.ndarray:
     return np.array([arm.forward_kinematics(q, frame=f) for f in names if f in arm.frames])
 
 
-def stick_figure(ax: Axes, run: PaperRun, times: Sequence[float], color: str) -> None:
+def stick_figure(ax: Axes, run: PaperRun, times: Sequence[float] | np.ndarray, color: str
+                 ) -> None:
     """Draw the planar arm at the given times, fading from light to dark."""
     t = run.record.t
     for i, ti in enumerate(times):
@@ -176,7 +177,9 @@ def render_videos(runs: Sequence[PaperRun], folder: Path, fps: int = 30) -> Iter
             frames.append(Image.fromarray(renderer.render()))
         renderer.close()
         path = folder / f"{run.variant}.gif"
-        atomic_write(path, lambda fh, frames=frames: frames[0].save(
-            fh, format="GIF", save_all=True, append_images=frames[1:], duration=1000 // fps,
-            loop=0))
+        def write_gif(fh: IO[bytes], frames: list[Any] = frames) -> None:
+            frames[0].save(fh, format="GIF", save_all=True, append_images=frames[1:],
+                           duration=1000 // fps, loop=0)
+
+        atomic_write(path, write_gif)
         yield f"video: {path}"
