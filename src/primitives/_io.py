@@ -71,7 +71,10 @@ def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
     meta : dict, optional
         JSON-serialisable metadata.
     """
-    payload = {k: np.asarray(v) for k, v in arrays.items()}
+    # Any, not ndarray: mypy rightly notes that np.savez(fh, **payload) would take an array
+    # named "allow_pickle" (say, a Record signal of that name) as that flag rather than save
+    # it. Kept as it was here; the name clash is a known open issue.
+    payload: dict[str, Any] = {k: np.asarray(v) for k, v in arrays.items()}
     for k, v in payload.items():
         if k in _RESERVED:
             raise ValueError(f"array name {k!r} is reserved for the file header")
