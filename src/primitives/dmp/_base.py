@@ -34,7 +34,7 @@ class DMPBase:
     @property
     def beta_z(self) -> float:
         """Stiffness gain."""
-        return self.transformation.beta_z  # type: ignore[return-value]
+        return self.transformation.beta_z
 
     @property
     def alpha_s(self) -> float:

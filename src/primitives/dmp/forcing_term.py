@@ -48,7 +48,7 @@ def default_widths(kind: Kind, centers: np.ndarray) -> np.ndarray:
     return np.append(h, h[-1])
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class ForcingTerm:
     r"""Normalised radial basis functions of the phase, weighted per dimension.
 
@@ -81,15 +81,17 @@ class ForcingTerm:
     centers: np.ndarray
     widths: np.ndarray
 
-    def __post_init__(self) -> None:
+    def __init__(self, kind: Kind, centers: npt.ArrayLike, widths: npt.ArrayLike) -> None:
+        # Stored: read-only float arrays of shape (N,), the widths broadcast.
+        object.__setattr__(self, "kind", kind)
         if self.kind not in ("discrete", "rhythmic"):
             raise InvalidParameterError(
                 f"kind must be one of ['discrete', 'rhythmic']; got {self.kind!r}"
             )
-        c = as_vector(self.centers, "centers")
+        c = as_vector(centers, "centers")
         if c.shape[0] < 1:
             raise InvalidParameterError("centers needs at least one basis function")
-        h = as_vector(self.widths, "widths", c.shape[0], broadcast=True)
+        h = as_vector(widths, "widths", c.shape[0], broadcast=True)
         if np.any(h <= 0):
             raise InvalidParameterError(f"widths must be positive; got minimum {h.min()!r}")
         object.__setattr__(self, "centers", readonly(c.copy()))
@@ -104,7 +106,7 @@ class ForcingTerm:
         c = default_centers("discrete", n, positive(alpha_s, "alpha_s")) if centers is None \
             else as_vector(centers, "centers", n)
         h = default_widths("discrete", c) if widths is None else widths
-        return cls("discrete", c, h)  # type: ignore[arg-type]
+        return cls("discrete", c, h)
 
     @classmethod
     def von_mises(cls, n_basis: int = 50, centers: npt.ArrayLike | None = None,
@@ -113,7 +115,7 @@ class ForcingTerm:
         n = _count(n_basis)
         c = default_centers("rhythmic", n) if centers is None else as_vector(centers, "centers", n)
         h = default_widths("rhythmic", c) if widths is None else widths
-        return cls("rhythmic", c, h)  # type: ignore[arg-type]
+        return cls("rhythmic", c, h)
 
     @property
     def n_basis(self) -> int:

@@ -21,7 +21,7 @@ from .goal import FirstOrderGoal, SecondOrderGoal
 __all__ = ["TransformationSystem"]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class TransformationSystem:
     r"""The second-order system shared by all dimensions of a DMP (paper Eq. 4).
 
@@ -38,20 +38,22 @@ class TransformationSystem:
         Damping gain.
     beta_z : float, optional, [-]
         Stiffness gain; ``alpha_z / 4`` (critically damped for ``f = 0``) when omitted.
+
+    Both are stored as floats, ``beta_z`` filled in.
     """
 
-    alpha_z: float = 10.0
-    beta_z: float | None = None
+    alpha_z: float
+    beta_z: float
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "alpha_z", positive(self.alpha_z, "alpha_z"))
-        b = self.alpha_z / 4.0 if self.beta_z is None else self.beta_z
+    def __init__(self, alpha_z: float = 10.0, beta_z: float | None = None) -> None:
+        object.__setattr__(self, "alpha_z", positive(alpha_z, "alpha_z"))
+        b = self.alpha_z / 4.0 if beta_z is None else beta_z
         object.__setattr__(self, "beta_z", positive(b, "beta_z"))
 
     @property
     def stiffness(self) -> float:
         """``alpha_z beta_z`` [-]."""
-        return self.alpha_z * self.beta_z  # type: ignore[operator]
+        return self.alpha_z * self.beta_z
 
     def acceleration(self, y: np.ndarray, dy: np.ndarray, goal: np.ndarray, forcing: np.ndarray,
                      tau: float) -> np.ndarray:
@@ -118,7 +120,7 @@ class TransformationSystem:
     def _uniform_run(self, dt: float, k: int, end: int, u: np.ndarray, y: np.ndarray,
                      v: np.ndarray, tau: float) -> None:
         """Steps ``k .. end - 1``, all of length ``dt``, from the state at ``k``, in place."""
-        phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)  # type: ignore[arg-type]
+        phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
         x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[k]) + np.outer(b1, u[k + 1])
         y[k + 1], v[k + 1] = x1
         if end - k < 2:
@@ -148,7 +150,7 @@ class TransformationSystem:
         Returns ``M`` of shape (k, k + 4) with ``x_next = M @ [x; g0; f_now; f_next; C]``:
         ``g0`` and the coupling ``C`` are held over the step, ``f`` is linear in it.
         """
-        return _online(self.alpha_z, self.beta_z, float(tau), float(dt), goal_filter)  # type: ignore[arg-type]
+        return _online(self.alpha_z, self.beta_z, float(tau), float(dt), goal_filter)
 
     def __repr__(self) -> str:
         return f"TransformationSystem(alpha_z={self.alpha_z:g}, beta_z={self.beta_z:g})"
