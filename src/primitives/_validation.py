@@ -134,7 +134,7 @@ def positive(x: object, name: str, *, allow_zero: bool = False) -> float:
     if isinstance(x, bool) or not isinstance(x, numbers.Real | np.ndarray):
         raise InvalidParameterError(f"{name} must be a real number; got {x!r}")
     try:
-        v = float(x)  # type: ignore[arg-type]
+        v = float(x)
     except (TypeError, ValueError) as exc:
         raise InvalidParameterError(f"{name} must be a real number; got {x!r}") from exc
     if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):

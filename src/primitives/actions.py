@@ -249,7 +249,7 @@ def as_action(controller: object) -> Action:
     if isinstance(controller, Action):
         return controller
     if callable(controller):
-        return FunctionAction(controller)  # type: ignore[arg-type]
+        return FunctionAction(controller)
     raise InvalidParameterError(
         "controller must be an Action or a callable f(robot, t) -> tau; "
         f"got {type(controller).__name__}"

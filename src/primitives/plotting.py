@@ -23,7 +23,7 @@ __all__ = ["COLORS", "example_figure", "save_figure", "stick_figure", "render_vi
 COLORS = {"dmp": "#1f77b4", "eda": "#ff7f0e"}
 
 
-def _pyplot():  # type: ignore[no-untyped-def]
+def _pyplot() -> Any:
     import matplotlib
 
     if "MPLBACKEND" not in os.environ and not os.environ.get("DISPLAY"):

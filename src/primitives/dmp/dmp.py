@@ -467,7 +467,7 @@ class DMP(DMPBase):
         tau_ = self.tau if tau is None else positive(tau, "tau")
         amp = self.amplitude if amplitude is None else as_vector(
             amplitude, "amplitude", n, broadcast=True)
-        return st, gl, tau_, amp  # type: ignore[return-value]
+        return st, gl, tau_, amp
 
     def rollout(self, times: npt.ArrayLike, *, start: npt.ArrayLike | None = None,
                 goal: npt.ArrayLike | GoalSchedule | Trajectory | None = None,

@@ -242,7 +242,7 @@ def as_schedule(goal: object, n: int, name: str = "goal") -> GoalSchedule:
     if isinstance(goal, GoalSchedule):
         sch = goal
     else:
-        sch = GoalSchedule.constant(np.atleast_1d(np.asarray(goal, dtype=float)))  # type: ignore[arg-type]
+        sch = GoalSchedule.constant(np.atleast_1d(np.asarray(goal, dtype=float)))
     if sch.n_dims != n:
         raise ShapeError(f"{name} must have {n} dimensions; got {sch.n_dims}")
     return sch
