@@ -146,7 +146,7 @@ class FirstOrderGoal:
         return FilteredGoal(schedule, self, positive(tau, "tau"))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class SecondOrderGoal:
     r"""Second-order goal system ``tau^2 g'' = alpha (beta (g0 - g) - tau g')`` (example 6).
 
@@ -161,23 +161,24 @@ class SecondOrderGoal:
         Time constant; None uses the DMP's ``tau``.
     """
 
-    alpha_z: float = 10.0
-    beta_z: float | None = None
-    tau: float | None = None
+    alpha_z: float
+    beta_z: float
+    tau: float | None
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "alpha_z", positive(self.alpha_z, "alpha_z"))
-        b = self.alpha_z / 4.0 if self.beta_z is None else self.beta_z
+    def __init__(self, alpha_z: float = 10.0, beta_z: float | None = None,
+                 tau: float | None = None) -> None:
+        # Stored: floats, beta_z filled in.
+        object.__setattr__(self, "alpha_z", positive(alpha_z, "alpha_z"))
+        b = self.alpha_z / 4.0 if beta_z is None else beta_z
         object.__setattr__(self, "beta_z", positive(b, "beta_z"))
-        if self.tau is not None:
-            object.__setattr__(self, "tau", positive(self.tau, "tau"))
+        object.__setattr__(self, "tau", None if tau is None else positive(tau, "tau"))
 
     n_states = 2
 
     def continuous(self, tau: float) -> tuple[np.ndarray, np.ndarray]:
         """State matrix and input vector of the filter state ``[g, dg/dt]`` driven by ``g0``."""
         tg = self.tau or tau
-        k = self.alpha_z * self.beta_z / tg**2  # type: ignore[operator]
+        k = self.alpha_z * self.beta_z / tg**2
         return np.array([[0.0, 1.0], [-k, -self.alpha_z / tg]]), np.array([0.0, k])
 
     def step_response(self, t: np.ndarray, tau: float) -> tuple[np.ndarray, ...]:

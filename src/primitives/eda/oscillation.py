@@ -147,7 +147,7 @@ class Oscillation(Trajectory):
                 f"phase={_fmt(self.phase)}, offset={_fmt(self.offset)})")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class FourierSeries(Trajectory):
     r"""A general periodic trajectory: a truncated Fourier series of fundamental ``frequency``.
 
@@ -166,18 +166,20 @@ class FourierSeries(Trajectory):
     frequency: float
     cosines: np.ndarray
     sines: np.ndarray
-    offset: np.ndarray = 0.0  # type: ignore[assignment]
+    offset: np.ndarray
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "frequency", positive(self.frequency, "frequency"))
-        a = np.asarray(self.cosines, dtype=float)
+    def __init__(self, frequency: float, cosines: npt.ArrayLike, sines: npt.ArrayLike,
+                 offset: npt.ArrayLike = 0.0) -> None:
+        # Stored: read-only float arrays, cosines and sines (K, n), offset (n,).
+        object.__setattr__(self, "frequency", positive(frequency, "frequency"))
+        a = np.asarray(cosines, dtype=float)
         a = a[:, None] if a.ndim == 1 else a
         a = as_matrix(a, "cosines", (None, None))
-        b = np.asarray(self.sines, dtype=float)
+        b = np.asarray(sines, dtype=float)
         b = as_matrix(b[:, None] if b.ndim == 1 else b, "sines", a.shape)
         if a.shape[0] < 1:
             raise InvalidParameterError("a FourierSeries needs at least one harmonic")
-        c = as_vector(np.asarray(self.offset, dtype=float), "offset", a.shape[1], broadcast=True)
+        c = as_vector(np.asarray(offset, dtype=float), "offset", a.shape[1], broadcast=True)
         for k, v in (("cosines", a), ("sines", b), ("offset", c)):
             object.__setattr__(self, k, readonly(np.array(v)))
 
