@@ -175,3 +175,26 @@ def test_a_run_needs_two_steps_and_its_record_is_read_only() -> None:
     arm = pm.robots.load("planar2")
     with pytest.raises(ValueError):
         arm.home[0] = 1.0
+
+
+def test_signals_named_like_savez_arguments_are_saved(tmp_path: Path) -> None:
+    # np.savez(file, allow_pickle=..., **arrays) would take these names as its own arguments
+    class Named(pm.Action):
+        def torque(self, robot, t):  # type: ignore[no-untyped-def]
+            return np.zeros(2)
+
+        def bind(self, robot, times):  # type: ignore[no-untyped-def]
+            class Bound(pm.actions.BoundAction):
+                signals = {"file": 1.0, "allow_pickle": 2.0}
+
+                def torque(self, k, t):  # type: ignore[no-untyped-def]
+                    return np.zeros(2)
+
+            return Bound()
+
+    run = pm.robots.load("planar2").simulation().run(Named(), duration=0.01)
+    back = pm.Record.load(run.save(tmp_path / "r.npz"))
+    np.testing.assert_array_equal(back.signals["file"], np.ones(10))
+    np.testing.assert_array_equal(back.signals["allow_pickle"], 2 * np.ones(10))
+    with np.load(tmp_path / "r.npz", allow_pickle=False) as f:   # plain numpy reads it too
+        assert float(f["allow_pickle"][0]) == 2.0

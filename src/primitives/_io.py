@@ -71,10 +71,7 @@ def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
     meta : dict, optional
         JSON-serialisable metadata.
     """
-    # Any, not ndarray: mypy rightly notes that np.savez(fh, **payload) would take an array
-    # named "allow_pickle" (say, a Record signal of that name) as that flag rather than save
-    # it. Kept as it was here; the name clash is a known open issue.
-    payload: dict[str, Any] = {k: np.asarray(v) for k, v in arrays.items()}
+    payload = {k: np.asarray(v) for k, v in arrays.items()}
     for k, v in payload.items():
         if k in _RESERVED:
             raise ValueError(f"array name {k!r} is reserved for the file header")
@@ -82,7 +79,16 @@ def atomic_savez(path: str | os.PathLike[str], kind: str, version: int,
             raise TypeError(f"array {k!r} has dtype object; only plain arrays are saved")
     payload.update(format=np.array(kind), version=np.array(int(version)),
                    meta=np.array(json.dumps(meta or {})))
-    return atomic_write(path, lambda fh: np.savez(fh, **payload))
+    return atomic_write(path, lambda fh: _write_npz(fh, payload))
+
+
+def _write_npz(fh: IO[bytes], arrays: dict[str, np.ndarray]) -> None:
+    # What np.savez does, without passing the names as keyword arguments: an array called
+    # "file" or "allow_pickle" (a user's signal, say) would collide with savez's own.
+    with zipfile.ZipFile(fh, mode="w", compression=zipfile.ZIP_STORED, allowZip64=True) as zf:
+        for name, a in arrays.items():
+            with zf.open(f"{name}.npy", "w", force_zip64=True) as entry:
+                np.lib.format.write_array(entry, a, allow_pickle=False)
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:

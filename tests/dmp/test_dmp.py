@@ -304,7 +304,7 @@ def test_load_rejects_other_versions_and_truncated_files(tmp_path, paper_demo):
         DMP.load(tmp_path / "other.npz")
 
 
-@pytest.mark.parametrize("fail", ["replace", "savez"])
+@pytest.mark.parametrize("fail", ["replace", "write"])
 def test_interrupted_save_leaves_the_old_file_intact(tmp_path, monkeypatch, paper_demo, fail):
     t, y, dy, ddy = paper_demo
     old = DMP.discrete(2).fit(t, y, dy, ddy)
@@ -317,8 +317,8 @@ def test_interrupted_save_leaves_the_old_file_intact(tmp_path, monkeypatch, pape
 
     if fail == "replace":
         monkeypatch.setattr(os, "replace", boom)
-    else:
-        monkeypatch.setattr(np, "savez", boom)
+    else:  # the disk fills up while the arrays are being written
+        monkeypatch.setattr(np.lib.format, "write_array", boom)
     with pytest.raises(OSError, match="disk full"):
         new.save(path)
     monkeypatch.undo()
