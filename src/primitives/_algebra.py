@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import InvalidParameterError
 
-__all__ = ["Superposable", "scalar_weight", "flatten", "sum_repr"]
+__all__ = ["Superposable", "scalar_weight", "flatten", "sum_terms", "sum_repr"]
 
 
 def scalar_weight(x: object) -> float | None:
@@ -41,6 +41,22 @@ def flatten(sum_type: type[Any], items: Sequence[tuple[float, Any]]
             terms.append(item)
             weights.append(w)
     return tuple(terms), tuple(weights)
+
+
+def sum_terms(terms: Sequence[object], weights: Sequence[float], kind: type
+              ) -> tuple[tuple[Any, ...], tuple[float, ...]]:
+    """Validated terms and weights of a sum node: every term a ``kind``, one weight each."""
+    terms = tuple(terms)
+    article = "an" if kind.__name__[0] in "AEIOU" else "a"
+    for i, term in enumerate(terms):
+        if not isinstance(term, kind):
+            raise InvalidParameterError(
+                f"terms[{i}] must be {article} {kind.__name__}; got {type(term).__name__}")
+    weights = tuple(float(w) for w in weights) or (1.0,) * len(terms)
+    if len(weights) != len(terms):
+        raise InvalidParameterError(
+            f"weights must have one entry per term ({len(terms)}); got {len(weights)}")
+    return terms, weights
 
 
 def sum_repr(terms: Sequence[object], weights: Sequence[float]) -> str:

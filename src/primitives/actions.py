@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._algebra import Superposable, flatten, sum_repr
+from ._algebra import Superposable, flatten, sum_repr, sum_terms
 from .errors import InvalidParameterError
 from .robots.protocol import Robot
 
@@ -137,16 +137,7 @@ class Superposition(Action):
     weights: tuple[float, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        terms = tuple(self.terms)
-        for i, term in enumerate(terms):
-            if not isinstance(term, Action):
-                raise InvalidParameterError(
-                    f"terms[{i}] must be an Action; got {type(term).__name__}")
-        weights = tuple(float(w) for w in self.weights) or (1.0,) * len(terms)
-        if len(weights) != len(terms):
-            raise InvalidParameterError(
-                f"weights must have one entry per term ({len(terms)}); got {len(weights)}"
-            )
+        terms, weights = sum_terms(self.terms, self.weights, Action)
         object.__setattr__(self, "terms", terms)
         object.__setattr__(self, "weights", weights)
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ._algebra import Superposable, flatten, sum_repr
+from ._algebra import Superposable, flatten, sum_repr, sum_terms
 from ._validation import as_matrix, as_times, as_vector, readonly
 from .errors import InvalidParameterError, ShapeError
 
@@ -87,14 +87,9 @@ class TrajectorySum(Trajectory):
     weights: tuple[float, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        terms = tuple(self.terms)
+        terms, weights = sum_terms(self.terms, self.weights, Trajectory)
         if not terms:
             raise InvalidParameterError("a TrajectorySum needs at least one term")
-        weights = tuple(float(w) for w in self.weights) or (1.0,) * len(terms)
-        if len(weights) != len(terms):
-            raise InvalidParameterError(
-                f"weights must have one entry per term ({len(terms)}); got {len(weights)}"
-            )
         dims = {tr.n_dims for tr in terms}
         if len(dims) != 1:
             raise ShapeError(
