@@ -46,7 +46,8 @@ __all__ = [
     "FileFormatError",
 ]
 
-_SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting"}
+_SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
+               "orientation", "simulation", "errors"}
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",
