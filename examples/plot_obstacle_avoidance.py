@@ -48,13 +48,26 @@ assert np.allclose(record.q, runs["eda"].record.q)
 print(Z)
 
 # %%
-# The DMP's coupling term is :class:`~primitives.dmp.ObstacleCoupling`; the figures' variant is
-# ``ObstacleCoupling(o[:2], gamma=300, beta=3, theta_factor=False, rotation=[[0, 1], [-1, 0]])``
-# and the paper's formula is the default (``theta_factor=True``, rotation about
-# ``(o - p) x dp``). Because it is computed from the measured state, the DMP is integrated
-# during the run, one step per control tick; ``paper.run`` does that with a small action.
-print(pm.dmp.ObstacleCoupling(o[:2], gamma=300.0, beta=3.0, theta_factor=False,
-                              rotation=[[0.0, 1.0], [-1.0, 0.0]]))
+# The DMP, written with the public API
+# ------------------------------------
+# The coupling term is :class:`~primitives.dmp.ObstacleCoupling`; the figures' variant is
+# ``theta_factor=False`` with the fixed rotation, the paper's formula is the default
+# (``theta_factor=True``, rotation about ``(o - p) x dp``). Because it is computed from the
+# *measured* hand state, the DMP is integrated during the run, one step per control tick:
+# :class:`~primitives.control.OnlineTaskInverseDynamics` steps it with the coupling of that
+# tick, then maps its desired state through the 2-link inverse kinematics and inverse dynamics.
+t_demo = np.linspace(0.0, 1.0, 100)
+demo = pm.eda.Submovement(start=p_i[:2], goal=goal[:2], duration=1.0)
+dmp = pm.dmp.DMP.discrete(n_dims=2, n_basis=50).fit(
+    t_demo, demo.position(t_demo), demo.velocity(t_demo), demo.acceleration(t_demo))
+coupling = pm.dmp.ObstacleCoupling(o[:2], gamma=300.0, beta=3.0, theta_factor=False,
+                                   rotation=[[0.0, 1.0], [-1.0, 0.0]])
+controller = pm.control.OnlineTaskInverseDynamics(
+    dmp, coupling=coupling, ik="planar2",
+    start={"start": p_i[:2], "goal": goal[:2], "tau": 1.0})
+dmp_record = arm.simulation().run(controller, duration=3.0, q=q_init)
+assert np.allclose(dmp_record.q, runs["dmp"].record.q)
+print(coupling)
 
 # %%
 # The paper's figure
