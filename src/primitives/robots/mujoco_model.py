@@ -95,11 +95,13 @@ class MujocoModel(BackendBase):
         """Frame origin in world coordinates, shape (3,) [m] (read-only, cached per update)."""
         key = ("p", frame)
         cache = self._state.values
-        if key not in cache:
-            p = self._point(frame)[0].copy()
-            p.setflags(write=False)
+        p = cache.get(key)
+        if p is None:
+            i = check_frame(frame, self._frames)
+            p = (self._d.site_xpos[i] if i >= 0 else self._d.xpos[-1 - i]).copy()
+            p.flags.writeable = False
             cache[key] = p
-        return cache[key]
+        return p
 
     def frame_rotation(self, frame: str) -> np.ndarray:
         """Rotation from frame to world, shape (3, 3)."""
@@ -109,13 +111,17 @@ class MujocoModel(BackendBase):
         """World-aligned Jacobian, shape (6, n): linear rows then angular."""
         key = ("J", frame)
         cache = self._state.values
-        if key not in cache:
-            p, _, body = self._point(frame)
-            J = np.zeros((6, self._n))
-            mujoco.mj_jac(self._m, self._d, J[:3], J[3:], p, body)
-            J.setflags(write=False)
+        J = cache.get(key)
+        if J is None:
+            i = check_frame(frame, self._frames)
+            J = np.empty((6, self._n))
+            if i >= 0:  # sites and bodies have their own, cheaper Jacobian calls
+                mujoco.mj_jacSite(self._m, self._d, J[:3], J[3:], i)
+            else:
+                mujoco.mj_jacBody(self._m, self._d, J[:3], J[3:], -1 - i)
+            J.flags.writeable = False
             cache[key] = J
-        return cache[key]
+        return J
 
     def jacobian_dot_dq(self, frame: str) -> np.ndarray:
         """``dJ/dt dq``, shape (6,)."""

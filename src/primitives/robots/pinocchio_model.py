@@ -105,11 +105,12 @@ class PinocchioModel(BackendBase):
         """Frame origin in world coordinates, shape (3,) [m] (read-only, cached per update)."""
         key = ("p", frame)
         cache = self._state.values
-        if key not in cache:
+        p = cache.get(key)
+        if p is None:
             fid = check_frame(frame, self._frames)
             self._kinematics()
-            cache[key] = _ro(self._data.oMf[fid].translation.copy())
-        return cache[key]
+            p = cache[key] = _ro(self._data.oMf[fid].translation.copy())
+        return p
 
     def frame_rotation(self, frame: str) -> np.ndarray:
         """Rotation from frame to world, shape (3, 3)."""
@@ -121,11 +122,12 @@ class PinocchioModel(BackendBase):
         """World-aligned Jacobian, shape (6, n): linear rows then angular."""
         key = ("J", frame)
         cache = self._state.values
-        if key not in cache:
+        J = cache.get(key)
+        if J is None:
             fid = check_frame(frame, self._frames)
             self._kinematics()
-            cache[key] = _ro(pin.getFrameJacobian(self._model, self._data, fid, _WORLD))
-        return cache[key]
+            J = cache[key] = _ro(pin.getFrameJacobian(self._model, self._data, fid, _WORLD))
+        return J
 
     def jacobian_dot_dq(self, frame: str) -> np.ndarray:
         """``dJ/dt dq``, shape (6,): the classical frame acceleration at ``ddq = 0``."""
