@@ -7,7 +7,9 @@ import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
-os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering without a display
+from primitives.plotting import select_offscreen_gl  # noqa: E402
+
+select_offscreen_gl()  # offscreen rendering without a display, where the machine has one
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402

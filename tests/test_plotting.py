@@ -36,3 +36,18 @@ def test_videos_are_rendered_offscreen_or_skipped_with_a_message(get, tmp_path: 
         assert gif.read_bytes()[:6] in (b"GIF87a", b"GIF89a")
     else:
         assert message.startswith("video skipped") and "OpenGL" in message
+
+
+def test_offscreen_gl_is_only_named_when_its_library_exists(monkeypatch) -> None:
+    import ctypes.util
+
+    from primitives.plotting import select_offscreen_gl
+
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    monkeypatch.setattr(ctypes.util, "find_library", lambda name: None)
+    assert select_offscreen_gl() is None and "MUJOCO_GL" not in os.environ
+    monkeypatch.setattr(ctypes.util, "find_library",
+                        lambda name: "libOSMesa.so" if name == "OSMesa" else None)
+    assert select_offscreen_gl() == "osmesa" and os.environ["MUJOCO_GL"] == "osmesa"
+    monkeypatch.setenv("MUJOCO_GL", "glfw")        # the user's choice is kept
+    assert select_offscreen_gl() == "glfw"

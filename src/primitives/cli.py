@@ -176,9 +176,9 @@ def main(argv: list[str] | None = None) -> int:
         return _list()
     if args.command == "reproduce":
         if args.video:  # MuJoCo picks its OpenGL backend when it is first imported
-            import os
+            from .plotting import select_offscreen_gl
 
-            os.environ.setdefault("MUJOCO_GL", "egl")
+            select_offscreen_gl()
         return _reproduce(args)
     _parser().print_help()
     return 0

@@ -17,7 +17,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .paper import Example, PaperRun
 
-__all__ = ["COLORS", "example_figure", "save_figure", "stick_figure", "render_videos"]
+__all__ = ["COLORS", "example_figure", "save_figure", "stick_figure", "render_videos",
+           "select_offscreen_gl"]
 
 #: The paper's colours: DMP blue, EDA orange.
 COLORS = {"dmp": "#1f77b4", "eda": "#ff7f0e"}
@@ -141,13 +142,31 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Pa
         plt.close(fig)
 
 
+def select_offscreen_gl() -> str | None:
+    """Point ``MUJOCO_GL`` at an offscreen OpenGL that this machine has; return its name.
+
+    Call it before MuJoCo is first imported (MuJoCo picks its backend then). A value the user
+    set is kept. EGL is preferred, then OSMesa; with neither library installed nothing is set
+    (naming a missing one would make ``import mujoco`` itself fail) and None is returned.
+    """
+    import ctypes.util
+
+    if os.environ.get("MUJOCO_GL"):
+        return os.environ["MUJOCO_GL"]
+    for backend, library in (("egl", "EGL"), ("osmesa", "OSMesa")):
+        if ctypes.util.find_library(library):
+            os.environ["MUJOCO_GL"] = backend
+            return backend
+    return None
+
+
 def render_videos(runs: Sequence[PaperRun], folder: Path, fps: int = 30) -> Iterator[str]:
     """Render each run offscreen with MuJoCo into ``folder/VARIANT.gif``; yields messages.
 
     Needs an offscreen OpenGL (``MUJOCO_GL=egl`` or ``osmesa``); without one each run is
     skipped with a message.
     """
-    os.environ.setdefault("MUJOCO_GL", "egl")
+    select_offscreen_gl()  # effective only if MuJoCo has not been imported yet
     try:
         import mujoco
         from PIL import Image
