@@ -468,7 +468,7 @@ def test_runner_step_validates_the_coupling_term(paper_demo):
 def test_online_rollout_builds_the_step_matrix_once_per_step_size(paper_demo, monkeypatch):
     # np.diff of a uniform grid differs in the last bits: each step rebuilt (and copied) the
     # step matrix
-    from primitives.dmp import dmp as dmp_module
+    from primitives.dmp import runner as dmp_module
 
     t, y, dy, ddy = paper_demo
     dmp = DMP.discrete(2).fit(t, y, dy, ddy)

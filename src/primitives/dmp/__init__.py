@@ -5,20 +5,18 @@ Importing this package loads neither MuJoCo nor Pinocchio: a DMP rollout is a pl
 (quaternions w, x, y, z), and :class:`PoseDMP`, position and orientation on one phase.
 """
 
+from ..rotations import quaternion_from_rotation, rotation_from_quaternion
 from .canonical_system import CanonicalSystem
 from .coupling import ObstacleCoupling, rotation_about
-from .dmp import DMP, FORMAT_VERSION, DMPRollout, DMPRunner
+from .dmp import DMP
 from .forcing_term import ForcingTerm, default_centers, default_widths
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal
-from .quaternion import (
-    QUATERNION_FORMAT_VERSION,
-    PoseDMP,
-    PoseRollout,
-    QuaternionDMP,
-    QuaternionRollout,
-    quaternion_from_rotation,
-    rotation_from_quaternion,
-)
+from .persistence import FORMAT_VERSION, QUATERNION_FORMAT_VERSION
+from .pose import PoseDMP, PoseRollout
+from .quaternion import QuaternionDMP
+from .quaternion_rollout import QuaternionRollout
+from .rollout import DMPRollout
+from .runner import DMPRunner
 from .transformation_system import TransformationSystem
 
 __all__ = [

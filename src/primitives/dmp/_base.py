@@ -2,15 +2,22 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
+from ..errors import InvalidParameterError
 from .canonical_system import CanonicalSystem
 from .forcing_term import ForcingTerm
+from .goal import FirstOrderGoal, SecondOrderGoal
 from .transformation_system import TransformationSystem
 
 T = TypeVar("T", bound="DMPBase")
+#: A coupling term ``C(t, y, dy) -> (n,)``, added to ``tau dz/dt``.
+Coupling = Callable[[float, np.ndarray, np.ndarray], npt.ArrayLike]
+GoalFilter = FirstOrderGoal | SecondOrderGoal
 
 
 class DMPBase:
@@ -51,3 +58,9 @@ class DMPBase:
             object.__setattr__(obj, k, v)
         object.__setattr__(obj, "_cache", {})
         return obj
+
+
+def _count(x: object, name: str) -> int:
+    if isinstance(x, bool) or not isinstance(x, int | np.integer) or x < 1:
+        raise InvalidParameterError(f"{name} must be a positive integer; got {x!r}")
+    return int(x)

@@ -1,0 +1,238 @@
+"""Rolling a DMP out on a time grid: exact discretisation between integration nodes.
+
+Given the forcing term the transformation system is linear, so :func:`rollout_dmp`
+integrates it exactly (:meth:`TransformationSystem.propagate`) on nodes that hold the output
+times and are fine enough for the forcing term (:func:`integration_nodes`). With a coupling
+term the system depends on its own state: :func:`rollout_online` steps a
+:class:`~primitives.dmp.DMPRunner` instead.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .._validation import as_vector, readonly
+from ..errors import InvalidParameterError, ShapeError
+from ..trajectory import SampledTrajectory, Trajectory
+from ._base import Coupling, GoalFilter
+from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
+
+if TYPE_CHECKING:
+    from .dmp import DMP
+
+__all__ = ["DMPRollout", "rollout_dmp", "rollout_online", "integration_nodes", "forcing_on",
+           "goal_trajectory", "MAX_STEP", "MAX_STEP_RHYTHMIC"]
+
+#: Largest integration step of :meth:`DMP.rollout`: a fraction of ``tau`` (discrete: the
+#: duration) or of the period ``2 pi tau`` (rhythmic). A coarser output grid, or the stretch
+#: from ``t0`` to a grid that starts later, is integrated on a finer one.
+MAX_STEP = 1.0 / 400.0
+MAX_STEP_RHYTHMIC = 1.0 / 1000.0
+
+
+@dataclass(frozen=True, eq=False, init=False)
+class DMPRollout(SampledTrajectory):
+    """A DMP rollout: a sampled trajectory, plus the phase, goal and forcing term on its grid.
+
+    It is a :class:`~primitives.trajectory.SampledTrajectory`, so it can be tracked by a
+    controller or used as the virtual trajectory of an impedance.
+
+    Parameters
+    ----------
+    times, positions, velocities, accelerations
+        As for :class:`~primitives.trajectory.SampledTrajectory`, shapes (m,) and (m, n).
+    phases : ndarray, shape (m,)
+        Canonical-system phase ``s`` at ``times``.
+    goals : ndarray, shape (m, n)
+        Goal ``g(t)`` that the transformation system was attracted to.
+    forcing : ndarray, shape (m, n)
+        Forcing term ``f`` (plus coupling term) at ``times``.
+    """
+
+    phases: np.ndarray | None = None
+    goals: np.ndarray | None = None
+    forcing: np.ndarray | None = None
+
+    def __init__(self, times: npt.ArrayLike, positions: npt.ArrayLike,
+                 velocities: npt.ArrayLike | None = None,
+                 accelerations: npt.ArrayLike | None = None, phases: npt.ArrayLike | None = None,
+                 goals: npt.ArrayLike | None = None, forcing: npt.ArrayLike | None = None) -> None:
+        super().__init__(times, positions, velocities, accelerations)
+        for name, a in (("phases", phases), ("goals", goals), ("forcing", forcing)):
+            object.__setattr__(self, name,
+                               None if a is None else readonly(np.array(a, dtype=float)))
+
+    @classmethod
+    def _own(cls, times: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
+             accelerations: np.ndarray, phases: np.ndarray, goals: np.ndarray,
+             forcing: np.ndarray) -> DMPRollout:
+        """Wrap arrays this module just computed (no copies, no re-validation)."""
+        obj = object.__new__(cls)
+        for name, a in (("times", times), ("positions", positions), ("velocities", velocities),
+                        ("accelerations", accelerations), ("phases", phases), ("goals", goals),
+                        ("forcing", forcing)):
+            if a.base is not None or not a.flags.owndata:
+                a = np.array(a)
+            object.__setattr__(obj, name, readonly(a))
+        return obj
+
+    def __repr__(self) -> str:
+        return (f"DMPRollout({self.times.shape[0]} samples, {self.n_dims} dims, "
+                f"t in [{self.times[0]:g}, {self.times[-1]:g}] s)")
+
+
+
+def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, t0: float,
+                v0: np.ndarray, goal_filter: GoalFilter | None, amp: np.ndarray,
+                forcing_window: bool) -> DMPRollout:
+    """The batch rollout of :meth:`DMP.rollout` (no coupling), arguments validated."""
+    n = dmp.n_dims
+    goal_traj = goal_trajectory(n, gl, goal_filter, tau_)
+    g_ref = goal_traj.position(t0)
+    k0 = int(np.searchsorted(ts, t0, side="left"))
+    m = ts.shape[0]
+    pos = np.empty((m, n))
+    vel = np.zeros((m, n))
+    acc = np.zeros((m, n))
+    pos[:k0] = st
+    goals = goal_traj.position(ts)
+    frc = np.zeros((m, n))
+    phases = dmp.canonical.phase(ts, tau_, t0)
+    if k0 < m:
+        # the output grid from t0 on, refined where needed; out[i] is the node of ts[k0 + i]
+        h_max = MAX_STEP * tau_ if dmp.kind == "discrete" \
+            else MAX_STEP_RHYTHMIC * 2.0 * math.pi * tau_
+        grid, out = integration_nodes(ts[k0:], t0, h_max)
+        gg = goals[k0:] if out is None else goal_traj.position(grid)
+        f = forcing_on(dmp, grid, st, g_ref, tau_, t0, amp, forcing_window)
+        k = dmp.transformation.stiffness
+        u = gg + f / k
+        y, v = dmp.transformation.propagate(grid, u, st, v0, tau_)
+        a = (k * (u - y) - dmp.alpha_z * tau_ * v) / (tau_ * tau_)
+        if out is not None:
+            y, v, a, f = y[out], v[out], a[out], f[out]
+        pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y, v, a, f
+    if not np.all(np.isfinite(pos[-1])):
+        raise InvalidParameterError("the rollout diverged; check the gains and tau")
+    return DMPRollout._own(ts.copy(), pos, vel, acc, phases, goals, frc)
+
+
+def forcing_on(dmp: DMP, ta: np.ndarray, start: np.ndarray, goal_ref: np.ndarray, tau: float,
+               t0: float, amplitude: np.ndarray, window: bool) -> np.ndarray:
+    """The forcing term (m, n) at increasing times ``ta``: zero outside its window."""
+    n = dmp.n_dims
+    out = np.zeros((ta.shape[0], n))
+    active = ta >= t0
+    if dmp.kind == "discrete" and window:
+        active &= ta <= t0 + tau
+    if not np.any(active):
+        return out
+    i0 = int(np.argmax(active))
+    i1 = ta.shape[0] - int(np.argmax(active[::-1]))
+    sl = slice(i0, i1)  # active samples are contiguous for increasing times
+    s = dmp.canonical.phase(ta[sl], tau, t0)
+    scale = dmp._scale(start, goal_ref, amplitude)
+    wz = np.empty((dmp.n_basis, n + 1))
+    wz[:, :n] = (dmp.weights * scale[:, None]).T
+    wz[:, n] = 1.0
+    out[sl] = dmp.forcing_term.evaluate_fast(s, wz)
+    out[sl][~active[sl]] = 0.0
+    return out
+
+
+def goal_trajectory(n: int, goal: Any, goal_filter: GoalFilter | None, tau: float
+                    ) -> Trajectory:
+    """The goal ``g(t)`` of an ``n``-dimensional rollout: constant, a trajectory or filtered."""
+    if goal_filter is not None:
+        if not isinstance(goal_filter, FirstOrderGoal | SecondOrderGoal):
+            raise InvalidParameterError(
+                f"goal_filter must be a FirstOrderGoal or SecondOrderGoal; got {goal_filter!r}"
+            )
+        return goal_filter.filtered(as_schedule(goal, n), tau)
+    if isinstance(goal, Trajectory):
+        if goal.n_dims != n:
+            raise ShapeError(f"goal must have {n} dimensions; got {goal.n_dims}")
+        return goal
+    return GoalSchedule.constant(as_vector(goal, "goal", n, broadcast=True))
+
+
+def rollout_online(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau: float, t0: float,
+                   v0: np.ndarray, goal_filter: GoalFilter | None, amp: np.ndarray,
+                   coupling: Coupling, window: bool) -> DMPRollout:
+    """The rollout of :meth:`DMP.rollout` with a coupling term: a runner stepped on ``ts``."""
+    if isinstance(gl, Trajectory) and not isinstance(gl, GoalSchedule):
+        raise InvalidParameterError(
+            "goal must be constant or a GoalSchedule when a coupling term is given"
+        )
+    t_begin = min(float(ts[0]), t0)
+    run = dmp.start(start=st, goal=gl, tau=tau, t0=t0, time=t_begin, velocity=v0,
+                    goal_filter=goal_filter, amplitude=amp, coupling=coupling,
+                    forcing_window=window)
+    if ts[0] > t_begin:
+        run.step(float(ts[0]) - t_begin)
+    m, n = ts.shape[0], dmp.n_dims
+    pos, vel, acc = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
+    goals, frc = np.empty((m, n)), np.empty((m, n))
+    dts = np.diff(ts)
+    for i in range(m):
+        if i:
+            run.step(float(dts[i - 1]))
+        pos[i], vel[i] = run.position, run.velocity
+        acc[i] = run.acceleration
+        goals[i] = run.goal
+        frc[i] = run.forcing
+    return DMPRollout(ts, pos, vel, acc, phases=dmp.canonical.phase(ts, tau, t0),
+                      goals=goals, forcing=frc)
+
+
+def integration_nodes(grid: np.ndarray, t0: float, h_max: float
+                      ) -> tuple[np.ndarray, np.ndarray | slice | None]:
+    """Integration nodes for output times ``grid`` (all ``>= t0``) and each one's index.
+
+    The nodes run from ``t0`` to ``grid[-1]``, hold every time of ``grid`` and are at most
+    ``h_max`` apart (up to one part in 1000). A grid that is already that fine, starting at
+    most ``h_max`` after ``t0``, is used as it is, ``t0`` prepended (the fast path; the
+    index is None when the grid starts at ``t0``). Otherwise a uniform grid is refined
+    uniformly and the stretch from ``t0`` to ``grid[0]`` filled with steps of the same size
+    (the first one, from ``t0``, shorter), so the recurrence stays one filter pass; a
+    non-uniform grid has each interval split into equal steps.
+    """
+    m = grid.shape[0]
+    gap = float(grid[0]) - t0
+    d = np.diff(grid)
+    fine = h_max * (1.0 + 1e-3)
+    if gap <= fine and (m == 1 or float(d.max()) <= fine):
+        if gap > 0:
+            return np.concatenate(([t0], grid)), slice(1, None)
+        return grid, None
+    if m == 1:
+        h, uniform = h_max, True
+    else:
+        h = float(grid[-1] - grid[0]) / (m - 1)
+        uniform = float(np.max(np.abs(d - h))) <= 1e-9 * h + 1e-13 * float(np.abs(grid).max())
+    if uniform:
+        r = max(math.ceil(h / h_max - 1e-3), 1)
+        hs = h / r
+        body = float(grid[0]) + hs * np.arange((m - 1) * r + 1)
+        body[::r] = grid
+        out = np.arange(0, (m - 1) * r + 1, r)
+    else:
+        nsub = np.maximum(np.ceil(d / h_max - 1e-3).astype(int), 1)
+        ends = np.cumsum(nsub)
+        steps = np.repeat(d / nsub, nsub)
+        k = np.arange(ends[-1]) - np.repeat(ends - nsub, nsub)
+        body = np.append(np.repeat(grid[:-1], nsub) + steps * k, grid[-1])
+        body[ends] = grid[1:]
+        out = np.concatenate(([0], ends))
+        hs = min(h_max, float(d[0]))
+    if gap <= 0:
+        return body, out
+    j = max(math.ceil(gap / hs - 1e-3), 1)
+    pre = np.concatenate(([t0], float(grid[0]) - hs * np.arange(j - 1, 0, -1)))
+    return np.concatenate((pre, body)), out + pre.shape[0]
+
