@@ -35,6 +35,7 @@ API_MODULES = [
     "primitives",
     "primitives.actions",
     "primitives.trajectory",
+    "primitives.rotations",
     "primitives.robots",
     "primitives.eda",
     "primitives.dmp",

@@ -28,6 +28,7 @@ __all__ = [
     "eda",
     "control",
     "paper",
+    "rotations",
     "Action",
     "Superposition",
     "Trajectory",
@@ -47,7 +48,7 @@ __all__ = [
 ]
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
-               "orientation", "simulation", "errors"}
+               "orientation", "simulation", "errors", "rotations"}
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",
@@ -60,7 +61,7 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:  # pragma: no cover
-    from . import control, dmp, eda, paper, robots
+    from . import control, dmp, eda, paper, robots, rotations
     from .actions import Action, Superposition
     from .orientation import OrientationTrajectory
     from .simulation import Record, Simulation

@@ -9,7 +9,15 @@ comes from a logarithm.
 
 The public functions follow pytransform3d's ``<to>_from_<from>`` names. The private kernels
 (``_qmul``, ``_log2``, ``_exp_half``, ...) are vectorised over leading axes and used by the
-quaternion DMP; they stay written out because they are the inner loop of its fit and rollout.
+quaternion DMP's fit and rollout.
+
+**Why some kernels are written out.** :class:`scipy.spatial.transform.Rotation` is used where
+it is as fast for our shapes (batches of matrices to quaternions in a fit); one 3x3 per control
+tick is not such a shape. Measured (Python 3.11, 1 BLAS thread, one rotation): logarithm
+hand-written 4.1 us, ``Rotation.from_matrix(R).as_rotvec()`` 44 us, Pinocchio ``log3``
+0.37 us; exponential 6.7 us, 11.7 us, 0.19 us. Pinocchio would be fastest, but the families
+(``dmp``, ``eda``, ``promp``), which use these functions, must not depend on a backend, so the
+per-tick kernels stay in NumPy.
 """
 
 from __future__ import annotations
@@ -22,8 +30,14 @@ from .errors import InvalidParameterError, ShapeError
 
 __all__ = [
     "ROTATION_TOL",
+    "hat",
+    "as_rotation",
+    "rotation_from_rotvec",
+    "rotvec_from_rotation",
     "rotation_from_quaternion",
     "quaternion_from_rotation",
+    "quaternion_from_rotvec",
+    "rotvec_from_quaternion",
 ]
 
 #: Tolerances for accepting a rotation matrix (``|R R^T - I|``) or a quaternion (``||q| - 1|``).
@@ -62,6 +76,43 @@ def _exp_half(r: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         k = np.where(a > 1e-9, np.sin(half) / np.where(a > 1e-9, a, 1.0), 0.5 - a * a / 48.0)
     return np.concatenate([np.cos(half)[..., None], k[..., None] * r], axis=-1)
+
+
+def quaternion_from_rotvec(rotvec: npt.ArrayLike) -> np.ndarray:
+    """Unit quaternions ``(w, x, y, z)`` of rotation vectors: ``exp(r / 2)``.
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (3,) or (m, 3), [rad]
+
+    Returns
+    -------
+    ndarray, shape (4,) or (m, 4)
+    """
+    r = np.asarray(rotvec, dtype=float)
+    if r.shape[-1:] != (3,) or r.ndim not in (1, 2):
+        raise ShapeError(f"rotvec must have shape (3,) or (m, 3); got shape {r.shape}")
+    return _exp_half(r)
+
+
+def rotvec_from_quaternion(q: npt.ArrayLike) -> np.ndarray:
+    """Rotation vectors ``theta * axis`` (``theta`` in [0, pi]) of quaternions ``(w, x, y, z)``.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (m, 4)
+        Unit quaternions (normalised here); ``q`` and ``-q`` give the same rotation vector.
+
+    Returns
+    -------
+    ndarray, shape (3,) or (m, 3), [rad]
+    """
+    a = np.asarray(q, dtype=float)
+    if a.shape[-1:] != (4,) or a.ndim not in (1, 2):
+        raise ShapeError(f"q must have shape (4,) or (m, 4); got shape {a.shape}")
+    a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+    a = a * np.where(a[..., :1] < 0.0, -1.0, 1.0)  # w >= 0: the shorter way round
+    return _log2(a)
 
 
 def rotation_from_quaternion(q: npt.ArrayLike) -> np.ndarray:
@@ -179,3 +230,60 @@ def _minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     axis /= np.linalg.norm(axis)
     return 2.0 * np.outer(axis, axis) - np.eye(3)  # half turn about an axis normal to a
 
+
+
+# --- rotation matrices and rotation vectors (SO(3) exp and log, one rotation) ---------------
+def hat(w: npt.ArrayLike) -> np.ndarray:
+    """The skew-symmetric matrix ``[w]_x`` of a 3-vector, shape (3, 3): ``[w]_x v = w x v``."""
+    w = np.asarray(w, dtype=float)
+    if w.shape != (3,):
+        raise ShapeError(f"w must have shape (3,); got shape {w.shape}")
+    return _hat(w)
+
+
+def _hat(w: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def rotation_from_rotvec(rotvec: npt.ArrayLike) -> np.ndarray:
+    """Return the SO(3) exponential: rotation by ``|rotvec|`` [rad] about it, shape (3, 3)."""
+    w = np.asarray(rotvec, dtype=float)
+    theta = float(np.sqrt(w @ w))
+    W = _hat(w)
+    if theta < 1e-8:  # Taylor expansion to second order
+        return np.eye(3) + W + 0.5 * (W @ W)
+    return np.eye(3) + (np.sin(theta) / theta) * W + ((1.0 - np.cos(theta)) / theta**2) * (W @ W)
+
+
+def rotvec_from_rotation(R: np.ndarray) -> np.ndarray:
+    """Return the SO(3) logarithm, the rotation vector ``theta * axis`` with ``theta`` in [0, pi].
+
+    Accurate near the identity and near a half turn (where ``sin theta`` vanishes and the axis
+    is read from the symmetric part instead). ``R`` is not checked: this is the per-tick kernel
+    of the rotational impedance (validate once with :func:`as_rotation`).
+    """
+    cos = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    v = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])  # sin(th) axis
+    sin = float(np.sqrt(v @ v))
+    theta = float(np.arctan2(sin, cos))
+    if theta < 1e-6:
+        return v * (1.0 + theta * theta / 6.0)
+    if theta < np.pi - 1e-4:
+        return v * (theta / sin)
+    # Near pi: R + I = 2 cos^2(th/2) I + ... ; use the column of the symmetric part with the
+    # largest diagonal, then fix the sign of the axis with the antisymmetric part.
+    S = 0.5 * (R + R.T) - cos * np.eye(3)  # = (1 - cos) a a^T
+    i = int(np.argmax(np.diag(S)))
+    axis = S[:, i] / np.sqrt(max(S[i, i], 1e-300))
+    axis /= np.linalg.norm(axis)
+    if axis @ v < 0.0:
+        axis = -axis
+    return theta * axis
+
+
+def as_rotation(R: npt.ArrayLike, name: str) -> np.ndarray:
+    """Check a rotation matrix (orthonormal, determinant +1) and return it as a float array."""
+    a = as_matrix(R, name, (3, 3))
+    if not np.allclose(a @ a.T, np.eye(3), atol=1e-6) or np.linalg.det(a) < 0.0:
+        raise InvalidParameterError(f"{name} must be a rotation matrix (orthonormal, det +1)")
+    return a

@@ -1,7 +1,9 @@
-"""Virtual orientations: rotations as functions of time, and the SO(3) exponential and logarithm.
+"""Virtual orientations of the EDA family: a fixed rotation and a rotational submovement.
 
 Rotations are ``(3, 3)`` matrices (frame to world). Angular velocities are in world axes, so
-that they compare directly with the angular rows of the robot's world-aligned Jacobian.
+that they compare directly with the angular rows of the robot's world-aligned Jacobian. The
+SO(3) exponential and logarithm live in :mod:`primitives.rotations` (re-exported here and in
+:mod:`primitives.eda` under their old names).
 """
 
 from __future__ import annotations
@@ -11,9 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_matrix, as_vector, positive, readonly
-from ..errors import InvalidParameterError
+from .._validation import as_vector, positive, readonly
 from ..orientation import OrientationTrajectory
+from ..rotations import as_rotation, rotation_from_rotvec, rotvec_from_rotation
 from ._format import fmt as _fmt
 from .submovement import Profile, as_profile
 
@@ -26,53 +28,6 @@ __all__ = [
     "OrientationSubmovement",
     "as_orientation_trajectory",
 ]
-
-
-def _hat(w: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
-def rotation_from_rotvec(rotvec: npt.ArrayLike) -> np.ndarray:
-    """Return the SO(3) exponential: rotation by ``|rotvec|`` [rad] about it, shape (3, 3)."""
-    w = np.asarray(rotvec, dtype=float)
-    theta = float(np.sqrt(w @ w))
-    W = _hat(w)
-    if theta < 1e-8:  # Taylor expansion to second order
-        return np.eye(3) + W + 0.5 * (W @ W)
-    return np.eye(3) + (np.sin(theta) / theta) * W + ((1.0 - np.cos(theta)) / theta**2) * (W @ W)
-
-
-def rotvec_from_rotation(R: np.ndarray) -> np.ndarray:
-    """Return the SO(3) logarithm, the rotation vector ``theta * axis`` with ``theta`` in [0, pi].
-
-    Accurate near the identity and near a half turn (where ``sin theta`` vanishes and the axis
-    is read from the symmetric part instead).
-    """
-    cos = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    v = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])  # sin(th) axis
-    sin = float(np.sqrt(v @ v))
-    theta = float(np.arctan2(sin, cos))
-    if theta < 1e-6:
-        return v * (1.0 + theta * theta / 6.0)
-    if theta < np.pi - 1e-4:
-        return v * (theta / sin)
-    # Near pi: R + I = 2 cos^2(th/2) I + ... ; use the column of the symmetric part with the
-    # largest diagonal, then fix the sign of the axis with the antisymmetric part.
-    S = 0.5 * (R + R.T) - cos * np.eye(3)  # = (1 - cos) a a^T
-    i = int(np.argmax(np.diag(S)))
-    axis = S[:, i] / np.sqrt(max(S[i, i], 1e-300))
-    axis /= np.linalg.norm(axis)
-    if axis @ v < 0.0:
-        axis = -axis
-    return theta * axis
-
-
-def as_rotation(R: npt.ArrayLike, name: str) -> np.ndarray:
-    """Check a rotation matrix (orthonormal, determinant +1) and return it as a float array."""
-    a = as_matrix(R, name, (3, 3))
-    if not np.allclose(a @ a.T, np.eye(3), atol=1e-6) or np.linalg.det(a) < 0.0:
-        raise InvalidParameterError(f"{name} must be a rotation matrix (orthonormal, det +1)")
-    return a
 
 
 @dataclass(frozen=True, eq=False)
