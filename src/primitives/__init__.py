@@ -48,6 +48,7 @@ __all__ = [
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
                "orientation", "simulation", "errors"}
+_SUBMODULES |= {"demonstrations"}
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",
