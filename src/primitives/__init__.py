@@ -49,6 +49,7 @@ __all__ = [
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
                "orientation", "simulation", "errors", "rotations"}
+_SUBMODULES |= {"demonstrations"}
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",
