@@ -19,6 +19,7 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "FitWarning",
 ]
 
 
@@ -89,3 +90,12 @@ class ControllerError(_RunError):
 
 class FileFormatError(PrimitivesError, ValueError):
     """A file is not a `primitives` file, is truncated, or has another format version."""
+
+
+class FitWarning(UserWarning):
+    """A fit succeeded but should not be trusted as is: ill-conditioned, or a large residual.
+
+    Raised through :func:`warnings.warn`; the fitted object reports the numbers
+    (e.g. ``DMP.fit_report``). Turn it into an error with
+    ``warnings.simplefilter("error", FitWarning)``.
+    """

@@ -21,10 +21,11 @@ from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
 from ._base import Coupling, DMPBase, GoalFilter, _count
 from .canonical_system import CanonicalSystem
+from .fit_report import FitReport
 from .forcing_term import ForcingTerm
 from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
 from .persistence import FORMAT_VERSION, load_dmp, save_dmp
-from .regression import Method, fit_dmp
+from .regression import FitMethod, fit_dmp
 from .rollout import DMPRollout, forcing_on, rollout_dmp, rollout_online
 from .runner import DMPRunner
 from .transformation_system import TransformationSystem
@@ -202,9 +203,15 @@ class DMP(DMPBase):
         return int(self.weights.shape[0])
 
     # --- learning -------------------------------------------------------------------------
+    @property
+    def fit_report(self) -> FitReport | None:
+        """The residual and conditioning of the fit that made this DMP (None if not fitted)."""
+        rep: FitReport | None = self.__dict__.get("_fit_report")
+        return rep
+
     def fit(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
-            ddy: npt.ArrayLike | None = None, *, method: Method = "lstsq",
-            period: float | None = None) -> DMP:
+            ddy: npt.ArrayLike | None = None, *, method: FitMethod = "auto",
+            period: float | None = None, ridge: float | None = None) -> DMP:
         """Imitation learning from one demonstration; returns a new, fitted DMP.
 
         Discrete: ``tau = t[-1] - t[0]``, ``y0 = y[0]``, ``g = y[-1]``. Rhythmic: ``tau`` is the
@@ -217,10 +224,21 @@ class DMP(DMPBase):
         y : array_like, shape (P, n) (or (P,) when n = 1)
             Demonstrated positions.
         dy, ddy : array_like, shape (P, n), optional
-            Velocities and accelerations; numerically differentiated (second order) if omitted.
-        method : {"lstsq", "lwr"}
-            Linear least squares over all basis functions (needs ``P >= N``), or the paper's
-            locally weighted regression ``w_i = a^T Phi_i f / a^T Phi_i a``.
+            Velocities and accelerations. When both are omitted a discrete DMP is fitted from
+            the positions alone, differentiating nothing (``method="positions"``, see
+            :mod:`~primitives.dmp.position_regression`); otherwise a missing one is
+            differentiated numerically (second order) and the paper's ``f_target`` is fitted.
+        method : {"auto", "positions", "lstsq", "lwr"}
+            ``"auto"``: ``"positions"`` for a discrete DMP given positions only, else
+            ``"lstsq"``. ``"positions"``: least squares of the rollout's reproduction error at
+            the samples (robust to noise and irregular time stamps). ``"lstsq"``: linear least
+            squares of ``f_target`` over all basis functions (needs ``P >= N``). ``"lwr"``: the
+            paper's locally weighted regression ``w_i = a^T Phi_i f / a^T Phi_i a``.
+        ridge : float, optional
+            Relative ridge ``rho >= 0``: ``rho tr(X^T X) / N`` is added to the normal
+            matrix. Default: ``1e-6`` for ``"positions"`` (chosen by measurement, see
+            :mod:`~primitives.dmp.position_regression`), none (exact least squares, as the
+            paper) for ``"lstsq"``; ignored by ``"lwr"``.
         period : float, optional, [s]
             Rhythmic only: the period. If omitted it is estimated from the autocorrelation of
             the demonstration; a demonstration shorter than two periods is taken to span
@@ -231,17 +249,24 @@ class DMP(DMPBase):
         ------
         InvalidParameterError, ShapeError
             NaN or infinite samples, too few samples, time stamps not increasing, shapes that
-            do not match, an unknown method, a non-positive period.
+            do not match, an unknown method, a non-positive period, a negative ridge.
+
+        Warns
+        -----
+        FitWarning
+            The regression is ill-conditioned or the residual is large (above 5 % of a
+            dimension's excursion); the numbers are in the result's :attr:`fit_report`.
 
         References
         ----------
         Paper, Section "Imitation Learning" (f_target and Eq. 6).
         """
-        return fit_dmp(self, t, y, dy, ddy, method, period, batch=False)[0]
+        return fit_dmp(self, t, y, dy, ddy, method, period, batch=False, ridge=ridge)[0]
 
     def fit_batch(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
-                  ddy: npt.ArrayLike | None = None, *, method: Method = "lstsq",
-                  period: float | None = None) -> tuple[DMP, ...]:
+                  ddy: npt.ArrayLike | None = None, *, method: FitMethod = "auto",
+                  period: float | None = None, ridge: float | None = None
+                  ) -> tuple[DMP, ...]:
         """Fit ``B`` demonstrations sampled at the same times in one call.
 
         The regression matrix is the same for every demonstration, so all ``B n`` right-hand
@@ -253,14 +278,14 @@ class DMP(DMPBase):
             Common sample times.
         y : array_like, shape (B, P, n)
             Demonstrations; ``dy``, ``ddy`` likewise (optional).
-        method, period
+        method, period, ridge
             As for :meth:`fit` (a rhythmic period, if given, is shared).
 
         Returns
         -------
         tuple of DMP, length B
         """
-        return fit_dmp(self, t, y, dy, ddy, method, period, batch=True)
+        return fit_dmp(self, t, y, dy, ddy, method, period, batch=True, ridge=ridge)
 
     # --- generation -----------------------------------------------------------------------
     def _scale(self, start: np.ndarray, goal_ref: np.ndarray, amplitude: np.ndarray

@@ -19,44 +19,60 @@ import scipy.sparse
 
 from .._validation import as_matrix, as_times, positive
 from ..errors import InvalidParameterError
+from .fit_report import FitReport, degenerate_mask, relative_residual
 from .forcing_term import ForcingTerm
 from .period import estimate_period
+from .position_regression import DEFAULT_RIDGE, position_operator
 
 if TYPE_CHECKING:
     from .dmp import DMP
 
-__all__ = ["Method", "cached_operator", "fit_dmp", "gradient_matrix", "lstsq_operator",
-           "lwr_operator"]
+__all__ = ["FitMethod", "Method", "cached_operator", "fit_dmp", "gradient_matrix",
+           "lstsq_operator", "lwr_operator"]
 
 Method = Literal["lstsq", "lwr"]
-#: A discrete dimension counts as degenerate (``g == y0``) below this relative size of g - y0.
-DEGENERATE_TOL = 1e-10
+#: The methods of :meth:`DMP.fit`: ``"auto"`` is ``"positions"`` for a discrete DMP fitted
+#: from positions alone, else ``"lstsq"``.
+FitMethod = Literal["auto", "positions", "lstsq", "lwr"]
+METHODS = ("auto", "positions", "lstsq", "lwr")
 
 
 def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None,
-            ddy: npt.ArrayLike | None, method: str, period: float | None, batch: bool
-            ) -> tuple[DMP, ...]:
+            ddy: npt.ArrayLike | None, method: str, period: float | None, batch: bool,
+            ridge: float | None = None) -> tuple[DMP, ...]:
     """Fit ``dmp`` to one (``batch=False``) or ``B`` demonstrations; see :meth:`DMP.fit`."""
-    if method not in ("lstsq", "lwr"):
-        raise InvalidParameterError(f"method must be one of ['lstsq', 'lwr']; got {method!r}")
+    if method not in METHODS:
+        raise InvalidParameterError(f"method must be one of {list(METHODS)}; got {method!r}")
     ts = as_times(t, "t", min_len=3)
     p, n = ts.shape[0], dmp.n_dims
-    if method == "lstsq" and p < dmp.n_basis:
+    if ridge is not None:
+        ridge = float(ridge)
+        if not (np.isfinite(ridge) and ridge >= 0.0):
+            raise InvalidParameterError(f"ridge must be a finite number >= 0; got {ridge!r}")
+    given = dy is not None or ddy is not None
+    if method == "auto":
+        method = "positions" if dmp.kind == "discrete" and not given else "lstsq"
+    if method == "positions" and (dmp.kind != "discrete" or given):
         raise InvalidParameterError(
-            f"y needs at least n_basis = {dmp.n_basis} samples for method='lstsq'; got {p} "
+            "method='positions' fits a discrete DMP from positions only (no dy, ddy)")
+    if method in ("lstsq", "positions") and p < dmp.n_basis:
+        raise InvalidParameterError(
+            f"y needs at least n_basis = {dmp.n_basis} samples for method={method!r}; got {p} "
             "(use fewer basis functions or method='lwr')"
         )
     shape = (None, p, n) if batch else (p, n)
     ya = samples(y, "y", shape, n)
-    derived = dy is None and ddy is None  # the whole fit is then linear in y: one product
+    if not batch:
+        ya = ya[None]
+    if method == "positions":
+        return _fit_positions(dmp, ts, ya, DEFAULT_RIDGE if ridge is None else ridge)
+    derived = not given and ridge is None  # the whole fit is then linear in y: one product
     dya = ddya = ya
     if not derived:
         dya = np.gradient(ya, ts, axis=-2, edge_order=2) if dy is None \
-            else samples(dy, "dy", ya.shape, n)
+            else samples(dy, "dy", shape, n).reshape(ya.shape)
         ddya = np.gradient(dya, ts, axis=-2, edge_order=2) if ddy is None \
-            else samples(ddy, "ddy", ya.shape, n)
-    if not batch:
-        ya, dya, ddya = ya[None], dya[None], ddya[None]
+            else samples(ddy, "ddy", shape, n).reshape(ya.shape)
     b = ya.shape[0]
     ts0 = ts - ts[0]
     tr = dmp.transformation
@@ -64,8 +80,7 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
         tau = float(ts0[-1])
         y0, g = ya[:, 0, :], ya[:, -1, :]
         s = np.exp(-dmp.alpha_s / tau * ts0)
-        tol = DEGENERATE_TOL * np.maximum(1.0, np.abs(ya).max(axis=1))
-        scaled = np.abs(g - y0) > tol
+        scaled = degenerate_mask(ya, y0, g)
         scale = np.where(scaled, g - y0, 1.0)
         amplitude = np.broadcast_to(dmp.amplitude, (b, n))
     else:
@@ -79,14 +94,20 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
         scale = amplitude
     # the regression operator depends only on the time grid: keep the last few, so that
     # fitting many demonstrations sampled alike solves one matrix product each
-    key = (method, tau, ts0.tobytes())
+    a = s if dmp.kind == "discrete" else np.ones(p)
+    key = (method, tau, ridge, ts0.tobytes())
     seen = key in dmp._cache
-    op = cached_operator(dmp._cache, key, method, dmp.forcing_term, s,
-                         s if dmp.kind == "discrete" else np.ones(p))
+    op = cached_operator(dmp._cache, key, method, dmp.forcing_term, s, a, ridge)
+    xkey = ("design", key)
+    x = dmp._cache.get(xkey)
+    if x is None:
+        x = dmp.forcing_term.design_matrix(s)  # the forcing model, whatever the method
+        dmp._cache[xkey] = x
     if derived and not seen:  # first fit on this grid: differentiate, build no operator
         dya = np.gradient(ya, ts, axis=-2, edge_order=2)
         ddya = np.gradient(dya, ts, axis=-2, edge_order=2)
         derived = False
+    f = None
     if derived:
         # W = op (tau^2 D^2 + alpha tau D + alpha beta I) y - alpha beta (op 1) g, with D the
         # (second-order, as numpy.gradient) differentiation matrix of the grid
@@ -98,27 +119,89 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
                 + tr.stiffness * scipy.sparse.identity(p, format="csr")
             # full is banded: a sparse product costs O(N P), not O(N P^2)
             folded = np.asarray((full.T @ op.T).T)
-            lin = (folded, tr.stiffness * op.sum(axis=1))
+            lin = (folded, tr.stiffness * op.sum(axis=1), full)
             dmp._cache[dkey] = lin
         yflat = np.moveaxis(ya, 1, 0).reshape(p, b * n)
         w = lin[0] @ yflat - np.outer(lin[1], g.reshape(-1))
+        rhs = (np.asarray(lin[2] @ yflat) - tr.stiffness * g.reshape(-1)) / scale.reshape(-1)
         w = w / scale.reshape(-1)
     else:
         f = tr.forcing_target(ya, dya, ddya, g[:, None, :], tau)  # (B, P, n)
         rhs = np.moveaxis(f / scale[:, None, :], 1, 0).reshape(p, b * n)
         w = op @ rhs
+    # residual of the forcing regression, as a shift of the attractor [units of y]
+    res = ((x @ w - rhs) * scale.reshape(-1)) / tr.stiffness
+    rms = np.sqrt(np.mean(res * res, axis=0)).reshape(b, n)
     weights = np.ascontiguousarray(w.T.reshape(b, n, dmp.n_basis))
-    tau_v = float(tau)
-    return tuple(
-        dmp._copy_with(weights=weights[i], tau=tau_v, start_position=np.array(y0[i]),
-                       goal_position=np.array(g[i]), amplitude=np.array(amplitude[i]),
-                       scaled=np.array(scaled[i]))
-        for i in range(b)
-    )
+    cond = dmp._cache.get(("condition", key))
+    if cond is None:
+        cond = condition_estimate(x, ridge)
+        dmp._cache[("condition", key)] = cond
+    return _finish(dmp, weights, float(tau), y0, g, amplitude, scaled, ya, rms, cond,
+                   0.0 if ridge is None else ridge, method)
+
+
+def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float) -> tuple[DMP, ...]:
+    """The fit from positions alone: see :mod:`~primitives.dmp.position_regression`."""
+    b, p, n = ya.shape
+    ts0 = ts - ts[0]
+    tau = float(ts0[-1])
+    key = ("positions", tau, ridge, ts0.tobytes())
+    ops = dmp._cache.get(key)
+    if ops is None:
+        ops = position_operator(dmp.forcing_term, dmp.transformation, dmp.alpha_s, ts0, ridge)
+        if len(dmp._cache) >= 8:
+            dmp._cache.clear()
+        dmp._cache[key] = ops
+    op, resp, free_start, free_goal, cond = ops
+    y0, g = ya[:, 0, :], ya[:, -1, :]
+    scaled = degenerate_mask(ya, y0, g)
+    scale = np.where(scaled, g - y0, 1.0)                          # (B, n)
+    free = free_start[None, :, None] * y0[:, None, :] + free_goal[None, :, None] * g[:, None, :]
+    rhs = np.moveaxis((ya - free) / scale[:, None, :], 1, 0).reshape(p, b * n)
+    w = op @ rhs                                                    # (N, B n)
+    res = (resp @ w - rhs) * scale.reshape(-1)
+    rms = np.sqrt(np.mean(res * res, axis=0)).reshape(b, n)
+    weights = np.ascontiguousarray(w.T.reshape(b, n, dmp.n_basis))
+    amplitude = np.broadcast_to(dmp.amplitude, (b, n))
+    return _finish(dmp, weights, tau, y0, g, amplitude, scaled, ya, rms, cond, ridge,
+                   "positions")
+
+
+def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.ndarray,
+            amplitude: np.ndarray, scaled: np.ndarray, ya: np.ndarray, rms: np.ndarray,
+            cond: float, ridge: float, method: str) -> tuple[DMP, ...]:
+    """The fitted DMPs, each with its :class:`FitReport`; warns once for the batch."""
+    out = []
+    reports = []
+    rel = relative_residual(rms, ya)
+    for i in range(weights.shape[0]):
+        d = dmp._copy_with(weights=weights[i], tau=tau, start_position=np.array(y0[i]),
+                           goal_position=np.array(g[i]), amplitude=np.array(amplitude[i]),
+                           scaled=np.array(scaled[i]))
+        rep = FitReport(rms[i], rel[i], cond, ridge, method, rms[i][None])
+        object.__setattr__(d, "_fit_report", rep)
+        out.append(d)
+        reports.append(rep)
+    reports[int(np.argmax(rel.max(axis=1)))].warn(stacklevel=5)
+    return tuple(out)
+
+
+def condition_estimate(x: np.ndarray, ridge: float | None) -> float:
+    """Condition number of ``x^T x`` (plus the relative ridge), estimated from Cholesky."""
+    gram = x.T @ x
+    if ridge:
+        gram[np.diag_indices_from(gram)] += ridge * float(np.trace(gram)) / gram.shape[0]
+    try:
+        c = np.linalg.cholesky(gram)
+    except np.linalg.LinAlgError:
+        return math.inf
+    d = np.abs(np.diag(c))
+    return math.inf if d.min() == 0.0 else float((d.max() / d.min()) ** 2)
 
 
 def cached_operator(cache: dict[Any, Any], key: Any, method: str, forcing_term: ForcingTerm,
-                    s: np.ndarray, a: np.ndarray) -> np.ndarray:
+                    s: np.ndarray, a: np.ndarray, ridge: float | None = None) -> np.ndarray:
     """The regression operator (N, P) for phases ``s`` and phase factor ``a``, from ``cache``.
 
     Built and stored under ``key`` when missing; the cache holds at most 8 entries (it is
@@ -127,7 +210,7 @@ def cached_operator(cache: dict[Any, Any], key: Any, method: str, forcing_term: 
     op = cache.get(key)
     if op is None:
         if method == "lstsq":
-            op = lstsq_operator(forcing_term.design_matrix(s))
+            op = lstsq_operator(forcing_term.design_matrix(s), ridge)
         else:
             op = lwr_operator(forcing_term.basis(s), a)  # basis (P, N)
         if len(cache) >= 8:
@@ -176,9 +259,16 @@ def gradient_matrix(t: np.ndarray) -> scipy.sparse.csr_matrix:
     return scipy.sparse.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(p, p))
 
 
-def lstsq_operator(x: np.ndarray) -> np.ndarray:
-    """``pinv(x)``, shape (N, P): Cholesky of the normal equations when well conditioned."""
-    c, w, info = scipy.linalg.lapack.dposv(x.T @ x, np.ascontiguousarray(x.T))
+def lstsq_operator(x: np.ndarray, ridge: float | None = None) -> np.ndarray:
+    """``pinv(x)``, shape (N, P): Cholesky of the normal equations when well conditioned.
+
+    With a ``ridge`` ``rho``, ``(x^T x + lambda I)^-1 x^T`` with ``lambda = rho tr(x^T x) / N``.
+    """
+    gram = x.T @ x
+    if ridge:
+        gram[np.diag_indices_from(gram)] += ridge * float(np.trace(gram)) / gram.shape[0]
+        return np.linalg.solve(gram, x.T)
+    c, w, info = scipy.linalg.lapack.dposv(gram, np.ascontiguousarray(x.T))
     if info == 0:
         d = np.abs(np.diag(c))
         if d.min() > 1e-5 * d.max():  # cond(x) below ~1e5: the normal equations lose nothing
