@@ -287,6 +287,40 @@ class DMP(DMPBase):
         """
         return fit_dmp(self, t, y, dy, ddy, method, period, batch=True, ridge=ridge)
 
+    def fit_many(self, demos: Any, *, align: str | None = None, ridge: float | None = None
+                 ) -> DMP:
+        """One discrete DMP from several demonstrations of different durations and time stamps.
+
+        Each demonstration is time-normalised (optionally aligned to a reference's timing by
+        dynamic time warping first) and all are fitted together from their positions; see
+        :mod:`~primitives.dmp.fit_many`. ``tau`` is the mean duration, the start and goal the
+        mean start and goal; ``fit_report.per_demonstration`` holds each demonstration's RMS
+        reproduction error.
+
+        Parameters
+        ----------
+        demos : sequence of (t, y) pairs or Demonstration
+            ``t`` of shape (P_k,) [s], strictly increasing, any spacing; ``y`` (P_k, n).
+        align : {None, "dtw"}
+            Temporal alignment before the fit.
+        ridge : float, optional
+            Relative ridge, as for :meth:`fit`.
+
+        Raises
+        ------
+        InvalidParameterError, ShapeError
+            A demonstration that is not valid (named by index), a rhythmic DMP, an unknown
+            ``align``.
+
+        Warns
+        -----
+        FitWarning
+            As :meth:`fit`.
+        """
+        from .fit_many import fit_many
+
+        return fit_many(self, demos, align, ridge)
+
     # --- generation -----------------------------------------------------------------------
     def _scale(self, start: np.ndarray, goal_ref: np.ndarray, amplitude: np.ndarray
                ) -> np.ndarray:

@@ -52,7 +52,8 @@ class FitReport:
         The relative ridge ``rho`` (``lambda = rho tr(Y^T Y) / N`` added to the diagonal;
         0 for none).
     method : str
-        ``"positions"`` (no differentiation), ``"lstsq"`` or ``"lwr"`` on ``f_target``.
+        ``"positions"`` (no differentiation), ``"lstsq"`` or ``"lwr"`` on ``f_target``,
+        ``"many"`` (:meth:`DMP.fit_many`: positions of several demonstrations).
     per_demonstration : ndarray, shape (B, n), [units of y]
         For :meth:`DMP.fit_many`: each demonstration's RMS residual; else shape (1, n).
     """

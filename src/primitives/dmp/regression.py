@@ -165,12 +165,12 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float) -> tu
     weights = np.ascontiguousarray(w.T.reshape(b, n, dmp.n_basis))
     amplitude = np.broadcast_to(dmp.amplitude, (b, n))
     return _finish(dmp, weights, tau, y0, g, amplitude, scaled, ya, rms, cond, ridge,
-                   "positions")
+                   "positions", stacklevel=6)
 
 
 def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.ndarray,
             amplitude: np.ndarray, scaled: np.ndarray, ya: np.ndarray, rms: np.ndarray,
-            cond: float, ridge: float, method: str) -> tuple[DMP, ...]:
+            cond: float, ridge: float, method: str, stacklevel: int = 5) -> tuple[DMP, ...]:
     """The fitted DMPs, each with its :class:`FitReport`; warns once for the batch."""
     out = []
     reports = []
@@ -183,7 +183,7 @@ def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.nda
         object.__setattr__(d, "_fit_report", rep)
         out.append(d)
         reports.append(rep)
-    reports[int(np.argmax(rel.max(axis=1)))].warn(stacklevel=5)
+    reports[int(np.argmax(rel.max(axis=1)))].warn(stacklevel=stacklevel)
     return tuple(out)
 
 
