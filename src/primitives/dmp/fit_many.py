@@ -21,7 +21,7 @@ from ..demonstrations import Demonstration, as_demonstrations
 from ..errors import InvalidParameterError
 from .alignment import align_to_reference
 from .fit_report import FitReport, degenerate_mask
-from .position_regression import DEFAULT_RIDGE, position_operator
+from .position_regression import DEFAULT_RIDGE, shared_position_operator
 
 if TYPE_CHECKING:
     from .dmp import DMP
@@ -62,13 +62,8 @@ def fit_many(dmp: DMP, demos: Any, align: str | None, ridge: float | None) -> DM
     parts = []
     for idx in groups.values():
         u = phases[idx[0]]
-        key = ("positions", 1.0, 0.0, u.tobytes())
-        ops = dmp._cache.get(key)
-        if ops is None:
-            ops = position_operator(dmp.forcing_term, dmp.transformation, dmp.alpha_s, u, 0.0)
-            if len(dmp._cache) >= 8:
-                dmp._cache.clear()
-            dmp._cache[key] = ops
+        ops = shared_position_operator(dmp.forcing_term, dmp.transformation, dmp.alpha_s, u,
+                                       0.0)
         _, resp, fs, fg, _ = ops
         r = np.stack([(np.asarray(ds[k].positions) - fs[:, None] * y0[k] - fg[:, None] * g[k])
                       / scale[k] for k in idx])                            # (b, P, n)

@@ -49,18 +49,52 @@ within the sensor noise of the true goal.
 
 from __future__ import annotations
 
+from collections import OrderedDict
+from typing import Any
+
 import numpy as np
 import scipy.linalg.lapack
 
 from .forcing_term import ForcingTerm
 from .transformation_system import TransformationSystem
 
-__all__ = ["DEFAULT_RIDGE", "position_operator", "MIN_NODES"]
+__all__ = ["DEFAULT_RIDGE", "MIN_NODES", "position_operator", "shared_position_operator"]
 
 #: The relative ridge ``rho`` of a fit from positions (see the module docstring).
 DEFAULT_RIDGE = 1e-6
 #: The response grid has at least this many intervals over ``tau`` (the rollout's step).
 MIN_NODES = 400
+#: Operators kept for the whole process (least recently used dropped first).
+SHARED_SIZE = 8
+_SHARED: OrderedDict[Any, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]] = \
+    OrderedDict()
+
+
+def shared_position_operator(forcing_term: ForcingTerm, transformation: TransformationSystem,
+                             alpha_s: float, t0: np.ndarray, ridge: float
+                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    """:func:`position_operator`, kept for the process by value of everything it depends on.
+
+    The operator is a pure function of the basis (centres, widths), the gains, ``alpha_s``,
+    the normalised time grid and the ridge, so any DMP built alike (a new skill learned from
+    a new recording by the same sensor) reuses it: a freshly constructed DMP then costs one
+    matrix product to fit, as a refit does. The cache holds ``SHARED_SIZE`` entries (a 7-DOF
+    entry with 100 basis functions and 1000 samples is 1.6 MB); the arrays are read-only.
+    """
+    key = (forcing_term.centers.tobytes(), forcing_term.widths.tobytes(),
+           transformation.alpha_z, transformation.beta_z, float(alpha_s), t0.tobytes(),
+           float(ridge))
+    hit = _SHARED.get(key)
+    if hit is not None:
+        _SHARED.move_to_end(key)
+        return hit
+    out = position_operator(forcing_term, transformation, alpha_s, t0, ridge)
+    for a in out[:4]:
+        a.setflags(write=False)  # type: ignore[union-attr]
+    _SHARED[key] = out
+    if len(_SHARED) > SHARED_SIZE:
+        _SHARED.popitem(last=False)
+    return out
 
 
 def position_operator(forcing_term: ForcingTerm, transformation: TransformationSystem,

@@ -22,7 +22,7 @@ from ..errors import InvalidParameterError
 from .fit_report import FitReport, degenerate_mask, relative_residual
 from .forcing_term import ForcingTerm
 from .period import estimate_period
-from .position_regression import DEFAULT_RIDGE, position_operator
+from .position_regression import DEFAULT_RIDGE, shared_position_operator
 
 if TYPE_CHECKING:
     from .dmp import DMP
@@ -146,13 +146,8 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float) -> tu
     b, p, n = ya.shape
     ts0 = ts - ts[0]
     tau = float(ts0[-1])
-    key = ("positions", tau, ridge, ts0.tobytes())
-    ops = dmp._cache.get(key)
-    if ops is None:
-        ops = position_operator(dmp.forcing_term, dmp.transformation, dmp.alpha_s, ts0, ridge)
-        if len(dmp._cache) >= 8:
-            dmp._cache.clear()
-        dmp._cache[key] = ops
+    ops = shared_position_operator(dmp.forcing_term, dmp.transformation, dmp.alpha_s, ts0,
+                                   ridge)
     op, resp, free_start, free_goal, cond = ops
     y0, g = ya[:, 0, :], ya[:, -1, :]
     scaled = degenerate_mask(ya, y0, g)
