@@ -6,7 +6,11 @@ The peers are optional and are not project dependencies: a missing one is skippe
 message (``pip install movement_primitives pytransform3d pydmps`` to include them).
 Rows: the paper's 2-DOF case (N=50, P=100; rollout of 3000 steps at 1 ms), a 7-DOF case
 (N=100, P=1000 over 10 s; rollout of 10 s at 1 ms), 1000 demonstrations fitted in one call,
-and one online step of a 7-DOF DMP. Times are medians; ratios are peer / ours.
+and one online step of a 7-DOF DMP. Fits are from positions only, as the peers do: "refit"
+fits one DMP object again, "new DMP" constructs and fits a new one each time (what a new
+skill costs; ours reuses the process-wide operator of a DMP built alike), "first in process"
+is the cold cost of a basis and grid never seen before. Times are medians; ratios are
+peer / ours.
 """
 
 from __future__ import annotations
@@ -55,6 +59,68 @@ def demo(n_dims, n_samples, duration, rng):
     return t, y
 
 
+def fresh_fit_row(t, y, n_basis, number):
+    """A DMP constructed and fitted from positions each time: what a new skill costs.
+
+    Ours reuses the process-wide operator of a previous DMP built alike (same basis, gains
+    and normalised grid); the first fit of such a DMP in a process is the "cold" row.
+    """
+    n = y.shape[1]
+    dt = float(t[1] - t[0])
+    row = {"name": f"fit {n}-DOF (N={n_basis}, P={t.size}), new DMP",
+           "ours": median_time(lambda: DMP.discrete(n, n_basis=n_basis).fit(t, y),
+                               number=number[0])}
+    if MPDMP is not None:
+        row["mp"] = median_time(lambda: MPDMP(n_dims=n, execution_time=float(t[-1]), dt=dt,
+                                              n_weights_per_dim=n_basis).imitate(t, y),
+                                number=number[1])
+    if DMPs_discrete is not None:
+        row["pydmps"] = median_time(lambda: DMPs_discrete(n_dmps=n, n_bfs=n_basis, dt=dt)
+                                    .imitate_path(y.T), number=number[2])
+    return row
+
+
+def cold_fit_row(t, y, n_basis):
+    """The first fit of a DMP with a basis and grid never seen in this process."""
+    from primitives.dmp import position_regression
+
+    n = y.shape[1]
+
+    def cold():
+        position_regression._SHARED.clear()
+        DMP.discrete(n, n_basis=n_basis).fit(t, y)
+
+    return {"name": f"fit {n}-DOF (N={n_basis}, P={t.size}), first in process",
+            "ours": median_time(cold, number=5)}
+
+
+def many_row(rng, count=100):
+    """One 7-DOF DMP from 100 demonstrations of different durations (1000 samples each).
+
+    movement_primitives has no multi-demonstration DMP fit: the same is one imitation per
+    demonstration (each its own duration) and the mean of the weights.
+    """
+    demos = []
+    for _ in range(count):
+        duration = 10.0 * (1.0 + 0.1 * rng.standard_normal())
+        tk, yk = demo(7, 1000, duration, rng)
+        demos.append((tk, yk))
+    row = {"name": f"one 7-DOF DMP from {count} demos (N=100, P=1000)",
+           "ours": median_time(lambda: DMP.discrete(7, n_basis=100).fit_many(demos), repeat=5)}
+    if MPDMP is not None:
+        def mp_many():
+            ws = []
+            for tk, yk in demos:
+                m = MPDMP(n_dims=7, execution_time=float(tk[-1]), dt=float(tk[1] - tk[0]),
+                          n_weights_per_dim=100)
+                m.imitate(tk, yk)
+                ws.append(m.get_weights())
+            return np.mean(ws, axis=0)
+
+        row["mp"] = median_time(mp_many, repeat=3)
+    return row
+
+
 def rows():
     rng = np.random.default_rng(0)
     results = []
@@ -62,8 +128,8 @@ def rows():
     # --- 2-DOF paper case -------------------------------------------------------------
     t, y = demo(2, 100, 1.0, rng)
     ours = DMP.discrete(2, n_basis=50)
-    row = {"name": "fit 2-DOF (N=50, P=100)", "ours": median_time(lambda: ours.fit(t, y),
-                                                                   number=200)}
+    row = {"name": "fit 2-DOF (N=50, P=100), refit", "ours": median_time(lambda: ours.fit(t, y),
+                                                                          number=200)}
     if MPDMP is not None:
         mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50)
         row["mp"] = median_time(lambda: mp.imitate(t, y), number=50)
@@ -71,6 +137,7 @@ def rows():
         pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.01)
         row["pydmps"] = median_time(lambda: pd.imitate_path(y.T), number=20)
     results.append(row)
+    results.append(fresh_fit_row(t, y, 50, number=(200, 50, 20)))
 
     fitted = ours.fit(t, y)
     times = np.arange(0, 3, 1e-3)
@@ -91,8 +158,8 @@ def rows():
     # --- 7-DOF ------------------------------------------------------------------------
     t7, y7 = demo(7, 1000, 10.0, rng)
     ours7 = DMP.discrete(7, n_basis=100)
-    row = {"name": "fit 7-DOF (N=100, P=1000)", "ours": median_time(lambda: ours7.fit(t7, y7),
-                                                                     number=20)}
+    row = {"name": "fit 7-DOF (N=100, P=1000), refit",
+           "ours": median_time(lambda: ours7.fit(t7, y7), number=20)}
     if MPDMP is not None:
         mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.01, n_weights_per_dim=100)
         row["mp"] = median_time(lambda: mp7.imitate(t7, y7), number=5)
@@ -100,6 +167,8 @@ def rows():
         pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.01)
         row["pydmps"] = median_time(lambda: pd7.imitate_path(y7.T), number=3)
     results.append(row)
+    results.append(fresh_fit_row(t7, y7, 100, number=(20, 5, 3)))
+    results.append(many_row(rng))
 
     f7 = ours7.fit(t7, y7)
     times7 = np.arange(0, 10, 1e-3)
@@ -116,6 +185,9 @@ def rows():
         pd7.imitate_path(y7.T)
         row["pydmps"] = median_time(lambda: pd7.rollout(timesteps=10000), repeat=3) / 10000
     results.append(row)
+
+    results.append(cold_fit_row(t, y, 50))
+    results.append(cold_fit_row(t7, y7, 100))
 
     # --- batch of 1000 ----------------------------------------------------------------
     tb = np.linspace(0, 1, 100)
