@@ -29,6 +29,16 @@ if TYPE_CHECKING:
 __all__ = ["fit_many"]
 
 
+def _canonical(u: np.ndarray) -> np.ndarray:
+    """``u``, or exactly ``linspace(0, 1, P)`` when it is that to rounding.
+
+    Uniform sampling of any duration then gives one grid, so that demonstrations sampled
+    alike share one operator.
+    """
+    grid = np.linspace(0.0, 1.0, u.shape[0])
+    return grid if np.max(np.abs(u - grid)) <= 1e-9 / u.shape[0] else u
+
+
 def fit_many(dmp: DMP, demos: Any, align: str | None, ridge: float | None) -> DMP:
     """See :meth:`DMP.fit_many`."""
     if dmp.kind != "discrete":
@@ -43,7 +53,7 @@ def fit_many(dmp: DMP, demos: Any, align: str | None, ridge: float | None) -> DM
         if d.n_samples < 3:
             raise InvalidParameterError(f"demos[{k}] needs at least 3 samples; got "
                                         f"{d.n_samples}")
-    phases = [np.asarray(d.phase) for d in ds]
+    phases = [_canonical(np.asarray(d.phase)) for d in ds]
     if align == "dtw":
         phases = align_to_reference(phases, [np.asarray(d.positions) for d in ds])
     n, nb = dmp.n_dims, dmp.n_basis
