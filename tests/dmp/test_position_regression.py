@@ -118,3 +118,13 @@ def test_property_fits_from_positions_are_finite(seed, n_basis, noise, n):
     assert np.all(np.isfinite(dmp.rollout(np.linspace(0, 3 * dmp.tau, 300)).position(0.0)))
     # a warning exactly when the report says the fit is not to be trusted
     assert any(issubclass(w.category, FitWarning) for w in caught) == (not dmp.fit_report.ok)
+
+
+def test_unscaled_forcing_keeps_absolute_units_as_movement_primitives():
+    t = np.linspace(0, 2, 401)
+    y = reach_with_bump(t)
+    dmp = DMP.discrete(2, alpha_z=25.0, alpha_s=np.log(100)).fit(t, y, scale_forcing=False)
+    assert not dmp.scaled.any()
+    # the forcing term no longer depends on the goal, and the shape is still reproduced
+    assert np.array_equal(dmp.forcing(t, goal=[3.0, -2.0]), dmp.forcing(t))
+    assert np.abs(dmp.rollout(t).position(t) - y).max() < 1e-4

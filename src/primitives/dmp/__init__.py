@@ -9,6 +9,8 @@ from ..rotations import quaternion_from_rotation, rotation_from_quaternion
 from .canonical_system import CanonicalSystem
 from .coupling import ObstacleCoupling, rotation_about
 from .dmp import DMP
+from .final_velocity import FinalVelocityDMP
+from .fit_report import FitReport
 from .forcing_term import ForcingTerm, default_centers, default_widths
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal
 from .persistence import FORMAT_VERSION, QUATERNION_FORMAT_VERSION
@@ -32,6 +34,8 @@ __all__ = [
     "ObstacleCoupling",
     "rotation_about",
     "DMP",
+    "FitReport",
+    "FinalVelocityDMP",
     "DMPRollout",
     "DMPRunner",
     "FORMAT_VERSION",

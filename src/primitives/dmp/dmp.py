@@ -211,7 +211,8 @@ class DMP(DMPBase):
 
     def fit(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
             ddy: npt.ArrayLike | None = None, *, method: FitMethod = "auto",
-            period: float | None = None, ridge: float | None = None) -> DMP:
+            period: float | None = None, ridge: float | None = None,
+            scale_forcing: bool = True) -> DMP:
         """Imitation learning from one demonstration; returns a new, fitted DMP.
 
         Discrete: ``tau = t[-1] - t[0]``, ``y0 = y[0]``, ``g = y[-1]``. Rhythmic: ``tau`` is the
@@ -239,6 +240,10 @@ class DMP(DMPBase):
             matrix. Default: ``1e-6`` for ``"positions"`` (chosen by measurement, see
             :mod:`~primitives.dmp.position_regression`), none (exact least squares, as the
             paper) for ``"lstsq"``; ignored by ``"lwr"``.
+        scale_forcing : bool
+            Discrete only: scale the forcing term with ``g - y0`` (the paper's choice, and
+            pydmps'); ``False`` keeps it in absolute units whatever the new start and goal,
+            as movement_primitives does (every dimension then has ``scaled == False``).
         period : float, optional, [s]
             Rhythmic only: the period. If omitted it is estimated from the autocorrelation of
             the demonstration; a demonstration shorter than two periods is taken to span
@@ -261,7 +266,8 @@ class DMP(DMPBase):
         ----------
         Paper, Section "Imitation Learning" (f_target and Eq. 6).
         """
-        return fit_dmp(self, t, y, dy, ddy, method, period, batch=False, ridge=ridge)[0]
+        return fit_dmp(self, t, y, dy, ddy, method, period, batch=False, ridge=ridge,
+                       scale_forcing=scale_forcing)[0]
 
     def fit_batch(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
                   ddy: npt.ArrayLike | None = None, *, method: FitMethod = "auto",

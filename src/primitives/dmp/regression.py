@@ -39,7 +39,7 @@ METHODS = ("auto", "positions", "lstsq", "lwr")
 
 def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None,
             ddy: npt.ArrayLike | None, method: str, period: float | None, batch: bool,
-            ridge: float | None = None) -> tuple[DMP, ...]:
+            ridge: float | None = None, scale_forcing: bool = True) -> tuple[DMP, ...]:
     """Fit ``dmp`` to one (``batch=False``) or ``B`` demonstrations; see :meth:`DMP.fit`."""
     if method not in METHODS:
         raise InvalidParameterError(f"method must be one of {list(METHODS)}; got {method!r}")
@@ -65,7 +65,8 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
     if not batch:
         ya = ya[None]
     if method == "positions":
-        return _fit_positions(dmp, ts, ya, DEFAULT_RIDGE if ridge is None else ridge)
+        return _fit_positions(dmp, ts, ya, DEFAULT_RIDGE if ridge is None else ridge,
+                              scale_forcing)
     derived = not given and ridge is None  # the whole fit is then linear in y: one product
     dya = ddya = ya
     if not derived:
@@ -80,7 +81,7 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
         tau = float(ts0[-1])
         y0, g = ya[:, 0, :], ya[:, -1, :]
         s = np.exp(-dmp.alpha_s / tau * ts0)
-        scaled = degenerate_mask(ya, y0, g)
+        scaled = degenerate_mask(ya, y0, g) & scale_forcing
         scale = np.where(scaled, g - y0, 1.0)
         amplitude = np.broadcast_to(dmp.amplitude, (b, n))
     else:
@@ -141,7 +142,8 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
                    0.0 if ridge is None else ridge, method)
 
 
-def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float) -> tuple[DMP, ...]:
+def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float,
+                   scale_forcing: bool = True) -> tuple[DMP, ...]:
     """The fit from positions alone: see :mod:`~primitives.dmp.position_regression`."""
     b, p, n = ya.shape
     ts0 = ts - ts[0]
@@ -150,7 +152,7 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float) -> tu
                                    ridge)
     op, resp, free_start, free_goal, cond = ops
     y0, g = ya[:, 0, :], ya[:, -1, :]
-    scaled = degenerate_mask(ya, y0, g)
+    scaled = degenerate_mask(ya, y0, g) & scale_forcing
     scale = np.where(scaled, g - y0, 1.0)                          # (B, n)
     free = free_start[None, :, None] * y0[:, None, :] + free_goal[None, :, None] * g[:, None, :]
     rhs = np.moveaxis((ya - free) / scale[:, None, :], 1, 0).reshape(p, b * n)
