@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from . import _factories
 from ._version import __version__
 from .errors import (
     ControllerError,
@@ -66,6 +67,16 @@ if TYPE_CHECKING:  # pragma: no cover
     from .orientation import OrientationTrajectory
     from .simulation import Record, Simulation
     from .trajectory import Constant, SampledTrajectory, Trajectory
+
+
+def _simulation_of(arm: Any, **kwargs: Any) -> Any:
+    """``arm.simulation(**kwargs)``: the robots floor asks for it through ``_factories``."""
+    from .simulation import Simulation
+
+    return Simulation(arm, **kwargs)
+
+
+_factories.provide_simulation(_simulation_of)
 
 
 def __getattr__(name: str) -> Any:

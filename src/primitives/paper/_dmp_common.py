@@ -1,9 +1,9 @@
 """The DMP side of the examples: imitation of the demonstrations and the controllers' set-up.
 
-Parameters as in SETUP.md: discrete DMPs with alpha_z = 10, beta_z = 2.5, alpha_s = 1, N = 50
-Gaussian bases, P = 100 samples of a minimum-jerk demonstration of duration D from 0 and
-tau = D; rhythmic DMPs with N = 50 von Mises bases, h_i = 125, r = 1, tau = period / (2 pi)
-and 100 samples over one period, both ends included.
+Parameters as in the authors' simulations: discrete DMPs with alpha_z = 10, beta_z = 2.5,
+alpha_s = 1, N = 50 Gaussian bases, P = 100 samples of a minimum-jerk demonstration of
+duration D from 0 and tau = D; rhythmic DMPs with N = 50 von Mises bases, h_i = 125, r = 1,
+tau = period / (2 pi) and 100 samples over one period, both ends included.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import control, dmp, eda
-from ..trajectory import Constant, Trajectory
+from ..trajectory import Trajectory
 from ._common import DT, Q_INIT, joint_run, p_i, planar2, task_run, world
 from ._registry import PaperRun
 
@@ -148,7 +148,7 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
 # --- examples 7 and 8: goal changes ----------------------------------------------------
 def switching_goal(start: np.ndarray, t0: float, g_old: np.ndarray, t_switch: float,
                    g_new: np.ndarray, alpha_g: float, tau: float) -> Trajectory:
-    """Return the goal of the sequence runs (SETUP.md) as a trajectory.
+    """Return the goal of the sequence runs (examples 7 and 8) as a trajectory.
 
     ``start`` until ``t0``, ``g_old`` until ``t_switch``, then
     ``g_new + (g_old - g_new) exp(-alpha_g (t - t_switch) / tau)``: a step to ``g_old`` at
@@ -177,34 +177,3 @@ def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> P
         g_new,
         g=world(goal.position(record.t)),
     )
-
-
-# --- example 8: redundancy --------------------------------------------------------------
-def redundancy_dmp(sequence: bool) -> PaperRun:
-    """Example 8, DMP: sliding-mode control of a DMP trajectory on the 5-link arm."""
-    from . import redundancy
-
-    arm = redundancy.arm()
-    t0, tau = 0.5, 2.0
-    if sequence:
-        start, g_old, g_new = redundancy.sequence_goals()
-        q, run_time = redundancy.Q_SEQUENCE, 4.0
-        model = imitate_minimum_jerk(start[:2], g_old[:2], tau)
-        # exp(-2 (t - 1.5)): alpha_g / tau = 4 / 2
-        goal = switching_goal(start[:2], t0, g_old[:2], 1.5, g_new[:2], alpha_g=4.0, tau=tau)
-        final = g_new
-        variant = "dmp-sequence"
-    else:
-        q, run_time = redundancy.Q_SINGLE, 3.0
-        start = arm.forward_kinematics(q)
-        final = start + [3.0, 0.0, 0.0]
-        model = imitate_minimum_jerk(start[:2], final[:2], tau)
-        goal = final[:2]
-        variant = "dmp"
-    times = np.arange(0.0, run_time, DT)
-    ref = model.rollout(times, start=start[:2], goal=goal, tau=tau, t0=t0)
-    ctrl = control.SlidingMode(ref, lambda1=80.0, lambda2=100.0)
-    record = arm.simulation().run(ctrl, duration=run_time, q=q)
-    goal_trajectory = goal if isinstance(goal, Trajectory) else Constant(goal)
-    return task_run("redundancy", variant, record, ref.position(record.t), final,
-                    g=world(goal_trajectory.position(record.t)))

@@ -59,13 +59,41 @@ def run_eda_sequence() -> PaperRun:
 
 def run_dmp() -> PaperRun:
     """Sliding-mode control of a DMP trajectory: one movement."""
-    from ._dmp_common import redundancy_dmp
-
-    return redundancy_dmp(sequence=False)
+    return _run_dmp_variant(sequence=False)
 
 
 def run_dmp_sequence() -> PaperRun:
     """Sliding-mode control with a goal change."""
-    from ._dmp_common import redundancy_dmp
+    return _run_dmp_variant(sequence=True)
 
-    return redundancy_dmp(sequence=True)
+
+def _run_dmp_variant(sequence: bool) -> PaperRun:
+    """Example 8, DMP: sliding-mode control of a DMP trajectory on the 5-link arm."""
+    from .. import control
+    from ..trajectory import Constant, Trajectory
+    from ._common import DT, world
+    from ._dmp_common import imitate_minimum_jerk, switching_goal
+
+    t0, tau = 0.5, 2.0
+    if sequence:
+        start, g_old, g_new = sequence_goals()
+        q, run_time = Q_SEQUENCE, 4.0
+        model = imitate_minimum_jerk(start[:2], g_old[:2], tau)
+        # exp(-2 (t - 1.5)): alpha_g / tau = 4 / 2
+        goal = switching_goal(start[:2], t0, g_old[:2], 1.5, g_new[:2], alpha_g=4.0, tau=tau)
+        final = g_new
+        variant = "dmp-sequence"
+    else:
+        q, run_time = Q_SINGLE, 3.0
+        start = arm().forward_kinematics(q)
+        final = start + [3.0, 0.0, 0.0]
+        model = imitate_minimum_jerk(start[:2], final[:2], tau)
+        goal = final[:2]
+        variant = "dmp"
+    times = np.arange(0.0, run_time, DT)
+    ref = model.rollout(times, start=start[:2], goal=goal, tau=tau, t0=t0)
+    ctrl = control.SlidingMode(ref, lambda1=80.0, lambda2=100.0)
+    record = arm().simulation().run(ctrl, duration=run_time, q=q)
+    goal_trajectory = goal if isinstance(goal, Trajectory) else Constant(goal)
+    return task_run("redundancy", variant, record, ref.position(record.t), final,
+                    g=world(goal_trajectory.position(record.t)))

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from .._factories import simulation_factory
 from ..errors import PrimitivesError, UnknownNameError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -77,10 +78,13 @@ class RobotArm:
         return MujocoModel(self._mj_model)
 
     def simulation(self, **kwargs: object) -> Simulation:
-        """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`)."""
-        from ..simulation import Simulation
+        """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`).
 
-        return Simulation(self, **kwargs)  # type: ignore[arg-type]
+        The simulation floor sits above the robots floor, so the factory is looked up, not
+        imported: the package registers it (see :mod:`primitives._factories`).
+        """
+        sim: Simulation = simulation_factory()(self, **kwargs)
+        return sim
 
     def __post_init__(self) -> None:
         home = np.array(self.home, dtype=float)
