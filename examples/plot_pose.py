@@ -49,7 +49,7 @@ p_g, R_g = p_s * [1.0, -1.0, 1.0], R_s @ R_x90
 p0 = pm.eda.Submovement(start=p_s, goal=p_g, duration=2.0, t0=2.0)
 R0 = pm.eda.OrientationSubmovement(R_s, R_g, duration=2.0, t0=2.0)
 Z = (pm.eda.TaskImpedance(1600, 800, virtual=p0, frame="ee")
-     + pm.eda.RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
+     + pm.eda.RotationalImpedance(80, 8, virtual=R0, frame="ee")
      + pm.eda.JointDamping([20, 20, 20, 20, 20, 20, 2])
      + pm.eda.GravityCompensation())
 record = panda.simulation().run(Z, duration=8.0, q=q_start)

@@ -4,7 +4,8 @@ Every module under ``src/primitives`` is parsed (``ast``); every ``import`` coun
 ones inside functions (a lazy import is still an arrow), except those under
 ``if TYPE_CHECKING:`` (names for annotations, never executed). The floors, from the bottom:
 
-0. base utilities: ``errors``, ``_validation``, ``_io``, ``_algebra``, ``_factories``, ...
+0. base utilities: ``errors``, ``_validation``, ``_io``, ``_algebra``, ``_factories``,
+   ``_deprecation``, ``_version``
 1. ``robots``
 2. ``trajectory``, ``actions``, ``orientation``, ``rotations``
 3. the families ``dmp``, ``eda``, ``promp`` (and ``demonstrations``)
@@ -29,6 +30,7 @@ SRC = Path(__file__).resolve().parent.parent / "src"
 
 FLOORS = {
     "errors": 0, "_validation": 0, "_io": 0, "_algebra": 0, "_factories": 0, "_version": 0,
+    "_deprecation": 0,
     "robots": 1,
     "trajectory": 2, "actions": 2, "orientation": 2, "rotations": 2,
     "dmp": 3, "eda": 3, "promp": 3, "demonstrations": 3,

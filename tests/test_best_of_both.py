@@ -23,7 +23,7 @@ def test_a_quaternion_dmp_drives_a_rotational_impedance_on_the_panda() -> None:
     R0 = orientation.rollout(np.arange(0.0, 3.0, 1e-3), t0=0.5)    # a DMP rollout ...
     assert isinstance(R0, pm.OrientationTrajectory)
 
-    Z = (pm.eda.RotationalImpedance(40, 4, virtual_orientation=R0, frame="ee")  # ... as R0(t)
+    Z = (pm.eda.RotationalImpedance(40, 4, virtual=R0, frame="ee")  # ... as R0(t)
          + pm.eda.TaskImpedance(1000, 100, virtual=p_s, frame="ee")
          + pm.eda.JointDamping([5, 5, 5, 5, 2, 2, 1])
          + pm.eda.GravityCompensation())

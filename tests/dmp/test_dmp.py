@@ -117,7 +117,7 @@ def test_rhythmic_reproduces_a_sinusoid(n_basis, widths):
     ddy = -q_a * np.pi**2 * np.sin(np.pi * t)[:, None]
     dmp = DMP.rhythmic(2, n_basis=n_basis, widths=widths).fit(t, y, dy, ddy, period=2.0)
     assert dmp.tau == pytest.approx(1 / np.pi)
-    assert np.allclose(dmp.goal_position, q_i)
+    assert np.allclose(dmp.demo_goal, q_i)
     times = np.arange(0, 12, 1e-3)
     r = dmp.rollout(times, start=q_i)
     after = times >= 2.0
@@ -176,7 +176,7 @@ def test_batch_fit_equals_single_fits(paper_demo):
     for k in range(5):
         one = DMP.discrete(2).fit(t, ys[k])
         assert np.allclose(batch[k].weights, one.weights, rtol=1e-9, atol=1e-9)
-        assert np.array_equal(batch[k].goal_position, ys[k, -1])
+        assert np.array_equal(batch[k].demo_goal, ys[k, -1])
 
 
 demo_strategy = st.tuples(
@@ -195,9 +195,9 @@ def test_property_discrete_rollouts_are_finite_and_converge(params):
     y = np.column_stack([np.polyval(coef + [0.0], t), offset * t**2])
     dmp = DMP.discrete(2, n_basis=n_basis, alpha_z=alpha_z).fit(t, y, method="lwr")
     times = np.arange(0, 30 * tau + 20 / alpha_z * tau, 5e-3)
-    r = dmp.rollout(times, tau=tau, goal=dmp.goal_position + 0.3)
+    r = dmp.rollout(times, tau=tau, goal=dmp.demo_goal + 0.3)
     assert np.all(np.isfinite(r.positions))
-    assert np.allclose(r.positions[-1], dmp.goal_position + 0.3, atol=1e-6)
+    assert np.allclose(r.positions[-1], dmp.demo_goal + 0.3, atol=1e-6)
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -275,7 +275,7 @@ def test_save_load_round_trip_bit_for_bit(tmp_path, paper_demo):
                 DMP.rhythmic(2, widths=125.0).fit(t, y, period=1.0)):
         path = dmp.save(tmp_path / "reach.dmp.npz")
         back = DMP.load(path)
-        for name in ("weights", "start_position", "goal_position", "amplitude", "scaled"):
+        for name in ("weights", "demo_start", "demo_goal", "amplitude", "scaled"):
             assert np.array_equal(getattr(back, name), getattr(dmp, name))
         assert np.array_equal(back.forcing_term.centers, dmp.forcing_term.centers)
         assert np.array_equal(back.forcing_term.widths, dmp.forcing_term.widths)
@@ -402,7 +402,7 @@ def test_rhythmic_rollout_on_a_coarse_grid():
     dmp = DMP.rhythmic(1, widths=125.0).fit(t, 0.3 * np.sin(np.pi * t)[:, None], period=2.0)
     times = np.arange(0.0, 4.0, 0.05)
     r = dmp.rollout(times, start=[0.0])
-    truth = dmp_ode(dmp, times, [0.0], dmp.goal_position, tau=dmp.tau, window=False)
+    truth = dmp_ode(dmp, times, [0.0], dmp.demo_goal, tau=dmp.tau, window=False)
     assert np.abs(r.positions - truth).max() < 1e-5
 
 

@@ -102,9 +102,9 @@ def test_quaternions_and_matrices_and_sign_flips_give_the_same_fit(demo, fitted)
     rng = np.random.default_rng(0)
     flipped = q * rng.choice([-1.0, 1.0], size=(len(q), 1))  # hemisphere jumps
     other = QuaternionDMP.discrete(n_basis=50, alpha_z=10.0, beta_z=2.5).fit(t, flipped, w, dw)
-    s0 = np.sign(other.start_orientation @ fitted.start_orientation)
+    s0 = np.sign(other.demo_start @ fitted.demo_start)
     np.testing.assert_allclose(other.weights, fitted.weights, atol=1e-9)
-    np.testing.assert_allclose(s0 * other.goal_orientation, fitted.goal_orientation, atol=1e-12)
+    np.testing.assert_allclose(s0 * other.demo_goal, fitted.demo_goal, atol=1e-12)
     np.testing.assert_allclose(rotation_from_quaternion(q), R, atol=1e-12)
     assert np.allclose(np.abs(quaternion_from_rotation(R) @ q.T).diagonal(), 1.0)
 
@@ -140,7 +140,7 @@ def test_angular_velocity_and_acceleration_match_finite_differences(fitted):
 def test_rest_before_t0_and_forcing_off_outside_the_window(fitted):
     ro = fitted.rollout(TIMES, t0=0.4)
     before = TIMES < 0.4
-    assert np.array_equal(ro.quaternions[before], np.broadcast_to(fitted.start_orientation,
+    assert np.array_equal(ro.quaternions[before], np.broadcast_to(fitted.demo_start,
                                                                   (before.sum(), 4)))
     assert np.all(ro.angular_velocities[before] == 0) and np.all(ro.forcing[before] == 0)
     assert np.all(ro.forcing[TIMES > 1.4] == 0) and np.abs(ro.forcing[TIMES < 1.4]).max() > 0
@@ -251,7 +251,7 @@ def test_property_rollouts_are_unit_finite_and_converge(seed, n_basis, alpha_z, 
 def test_save_load_round_trip_bit_for_bit(tmp_path, fitted):
     path = fitted.save(tmp_path / "turn.qdmp.npz")
     back = QuaternionDMP.load(path)
-    for name in ("weights", "start_orientation", "goal_orientation"):
+    for name in ("weights", "demo_start", "demo_goal"):
         assert np.array_equal(getattr(back, name), getattr(fitted, name))
     assert np.array_equal(back.forcing_term.centers, fitted.forcing_term.centers)
     assert np.array_equal(back.forcing_term.widths, fitted.forcing_term.widths)

@@ -225,7 +225,7 @@ def test_rotational_impedance_uses_the_so3_error(panda, rng) -> None:
     for angle in (0.3, 2.0, np.pi - 1e-3):
         axis = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
         R0 = rotation_from_rotvec(angle * axis) @ R  # the virtual frame, rotated in world axes
-        Z = RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
+        Z = RotationalImpedance(80, 8, virtual=R0, frame="ee")
         m = Z.force(panda, 0.0)
         w = panda.jacobian("ee")[3:] @ panda.dq
         np.testing.assert_allclose(m[:3], 0.0)
@@ -307,7 +307,7 @@ def test_rotational_impedance_follows_an_orientation_submovement(panda, rng) -> 
     _random_state(panda, rng)
     R = panda.frame_rotation("ee")
     R0 = OrientationSubmovement(R, R @ rotation_from_rotvec([np.pi / 2, 0, 0]), 1.0, t0=0.5)
-    Z = RotationalImpedance([80, 60, 40], 8, virtual_orientation=R0) + JointDamping(1.0)
+    Z = RotationalImpedance([80, 60, 40], 8, virtual=R0) + JointDamping(1.0)
     b = Z.bind(panda, TIMES)
     for k in (0, 700, 1000, 1999):
         np.testing.assert_allclose(b.torque(k, TIMES[k]), Z(panda, TIMES[k]), atol=1e-9)

@@ -16,6 +16,7 @@ from typing import Any, ClassVar
 import numpy as np
 import numpy.typing as npt
 
+from .._deprecation import renamed, renamed_keyword
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
@@ -64,9 +65,11 @@ class DMP(DMPBase):
         Weights of the forcing term, one row per dimension.
     tau : float, [s]
         Time constant: duration of the movement (discrete), period / (2 pi) (rhythmic).
-    start_position, goal_position : array_like, shape (n,)
+    demo_start, demo_goal : array_like, shape (n,)
         Start and goal (rhythmic: centre of the oscillation) of the demonstration; the
-        defaults of :meth:`rollout` and :meth:`start`.
+        defaults of :meth:`rollout` and :meth:`start`. (Before 0.2: ``start_position``,
+        ``goal_position``; the old keywords and attributes still work, with a
+        DeprecationWarning.)
     amplitude : array_like, shape (n,)
         Rhythmic amplitude ``r`` of the forcing term (ones by default; unused if discrete).
     scaled : array_like of bool, shape (n,)
@@ -91,21 +94,23 @@ class DMP(DMPBase):
     transformation: TransformationSystem
     weights: np.ndarray
     tau: float
-    start_position: np.ndarray
-    goal_position: np.ndarray
+    demo_start: np.ndarray
+    demo_goal: np.ndarray
     amplitude: np.ndarray
     scaled: np.ndarray
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False, init=False)
     _FIELDS: ClassVar[tuple[str, ...]] = (
-        "canonical", "forcing_term", "transformation", "weights", "tau", "start_position",
-        "goal_position", "amplitude", "scaled")
+        "canonical", "forcing_term", "transformation", "weights", "tau", "demo_start",
+        "demo_goal", "amplitude", "scaled")
 
     def __init__(self, canonical: CanonicalSystem, forcing_term: ForcingTerm,
                  transformation: TransformationSystem, weights: npt.ArrayLike,
-                 tau: float = 1.0, start_position: npt.ArrayLike | None = None,
-                 goal_position: npt.ArrayLike | None = None,
+                 tau: float = 1.0, demo_start: npt.ArrayLike | None = None,
+                 demo_goal: npt.ArrayLike | None = None,
                  amplitude: npt.ArrayLike | None = None,
-                 scaled: npt.ArrayLike | None = None) -> None:
+                 scaled: npt.ArrayLike | None = None, *,
+                 start_position: npt.ArrayLike | None = None,
+                 goal_position: npt.ArrayLike | None = None) -> None:
         # Stored: read-only arrays, the optional ones filled in (zeros, ones, all True).
         object.__setattr__(self, "canonical", canonical)
         object.__setattr__(self, "forcing_term", forcing_term)
@@ -121,12 +126,14 @@ class DMP(DMPBase):
         if n < 1:
             raise ShapeError("weights must have at least one row (one per dimension)")
         z = np.zeros(n)
+        y0, y0_name = renamed_keyword("DMP", "demo_start", demo_start, "start_position",
+                                      start_position)
+        g, g_name = renamed_keyword("DMP", "demo_goal", demo_goal, "goal_position",
+                                    goal_position)
         vals = {
             "weights": w,
-            "start_position": z if start_position is None
-            else as_vector(start_position, "start_position", n),
-            "goal_position": z if goal_position is None
-            else as_vector(goal_position, "goal_position", n),
+            "demo_start": z if y0 is None else as_vector(y0, y0_name, n),
+            "demo_goal": z if g is None else as_vector(g, g_name, n),
             "amplitude": np.ones(n) if amplitude is None
             else as_vector(amplitude, "amplitude", n, broadcast=True),
         }
@@ -200,6 +207,18 @@ class DMP(DMPBase):
     def n_dims(self) -> int:
         """Number of dimensions ``n``."""
         return int(self.weights.shape[0])
+
+    @property
+    def start_position(self) -> np.ndarray:
+        """Deprecated name of :attr:`demo_start`."""
+        renamed("DMP.start_position", "demo_start")
+        return self.demo_start
+
+    @property
+    def goal_position(self) -> np.ndarray:
+        """Deprecated name of :attr:`demo_goal`."""
+        renamed("DMP.goal_position", "demo_goal")
+        return self.demo_goal
 
     # --- learning -------------------------------------------------------------------------
     def fit(self, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | None = None,
@@ -286,8 +305,8 @@ class DMP(DMPBase):
     def _resolve(self, start: Any, goal: Any, tau: Any, amplitude: Any
                  ) -> tuple[np.ndarray, Any, float, np.ndarray]:
         n = self.n_dims
-        st = self.start_position if start is None else as_vector(start, "start", n, broadcast=True)
-        gl = self.goal_position if goal is None else goal
+        st = self.demo_start if start is None else as_vector(start, "start", n, broadcast=True)
+        gl = self.demo_goal if goal is None else goal
         tau_ = self.tau if tau is None else positive(tau, "tau")
         amp = self.amplitude if amplitude is None else as_vector(
             amplitude, "amplitude", n, broadcast=True)

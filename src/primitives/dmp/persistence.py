@@ -45,8 +45,8 @@ def save_dmp(dmp: DMP, path: str | os.PathLike[str]) -> Path:
         "beta_z": np.array(dmp.beta_z),
         "alpha_s": np.array(dmp.alpha_s),
         "tau": np.array(dmp.tau),
-        "start_position": dmp.start_position,
-        "goal_position": dmp.goal_position,
+        "start_position": dmp.demo_start,  # the file keeps its keys (format 1)
+        "goal_position": dmp.demo_goal,
         "amplitude": dmp.amplitude,
         "scaled": dmp.scaled,
     }
@@ -79,8 +79,8 @@ def save_quaternion_dmp(dmp: QuaternionDMP, path: str | os.PathLike[str]) -> Pat
         "beta_z": np.array(dmp.beta_z),
         "alpha_s": np.array(dmp.alpha_s),
         "tau": np.array(dmp.tau),
-        "start_orientation": dmp.start_orientation,
-        "goal_orientation": dmp.goal_orientation,
+        "start_orientation": dmp.demo_start,  # the file keeps its keys (format 1)
+        "goal_orientation": dmp.demo_goal,
         "scaling": np.array(dmp.scaling),
     }
     return atomic_savez(path, QUATERNION_FORMAT_NAME, QUATERNION_FORMAT_VERSION, data)
@@ -96,11 +96,11 @@ def load_quaternion_dmp(cls: type[QuaternionDMP], path: str | os.PathLike[str]
         ts = TransformationSystem(float(d["alpha_z"]), float(d["beta_z"]))
         obj = cls(cs, ft, ts, d["weights"], float(d["tau"]), scaling=str(d["scaling"]))
         # the stored quaternions verbatim (validation would renormalise them)
-        for k in ("start_orientation", "goal_orientation"):
+        for k, attr in (("start_orientation", "demo_start"), ("goal_orientation", "demo_goal")):
             v = as_vector(d[k], k, 4)
             if abs(float(np.linalg.norm(v)) - 1.0) > ROTATION_TOL:
                 raise InvalidParameterError(f"{k} is not a unit quaternion")
-            object.__setattr__(obj, k, readonly(np.array(v)))
+            object.__setattr__(obj, attr, readonly(np.array(v)))
         return obj
     except (KeyError, TypeError, ValueError) as exc:  # missing, malformed (e.g. a
         # scalar of shape (2,): TypeError) or invalid (InvalidParameterError) fields

@@ -29,6 +29,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 import numpy.typing as npt
 
+from .._deprecation import renamed, renamed_keyword
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError
 from ..rotations import (
@@ -109,8 +110,10 @@ class QuaternionDMP(DMPBase):
         Weights of the forcing term, one row per world axis.
     tau : float, [s]
         Time constant (the demonstration's duration after :meth:`fit`).
-    start_orientation, goal_orientation : array_like, shape (4,) or (3, 3), optional
+    demo_start, demo_goal : array_like, shape (4,) or (3, 3), optional
         The demonstration's start and goal (identity by default); the rollout's defaults.
+        (Before 0.2: ``start_orientation``, ``goal_orientation``; the old keywords and
+        attributes still work, with a DeprecationWarning.)
     scaling : {"similarity", "none"}
         Spatial scaling of the forcing term for new starts and goals.
 
@@ -126,19 +129,21 @@ class QuaternionDMP(DMPBase):
     transformation: TransformationSystem
     weights: np.ndarray
     tau: float
-    start_orientation: np.ndarray
-    goal_orientation: np.ndarray
+    demo_start: np.ndarray
+    demo_goal: np.ndarray
     scaling: str = "similarity"
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False)
     _FIELDS: ClassVar[tuple[str, ...]] = (
-        "canonical", "forcing_term", "transformation", "weights", "tau", "start_orientation",
-        "goal_orientation", "scaling")
+        "canonical", "forcing_term", "transformation", "weights", "tau", "demo_start",
+        "demo_goal", "scaling")
 
     def __init__(self, canonical: CanonicalSystem, forcing_term: ForcingTerm,
                  transformation: TransformationSystem, weights: npt.ArrayLike,
-                 tau: float = 1.0, start_orientation: npt.ArrayLike | None = None,
-                 goal_orientation: npt.ArrayLike | None = None, scaling: str = "similarity",
-                 _cache: dict[Any, Any] | None = None) -> None:
+                 tau: float = 1.0, demo_start: npt.ArrayLike | None = None,
+                 demo_goal: npt.ArrayLike | None = None, scaling: str = "similarity",
+                 _cache: dict[Any, Any] | None = None, *,
+                 start_orientation: npt.ArrayLike | None = None,
+                 goal_orientation: npt.ArrayLike | None = None) -> None:
         # Stored: read-only arrays, quaternions (w, x, y, z), identity by default.
         object.__setattr__(self, "canonical", canonical)
         object.__setattr__(self, "forcing_term", forcing_term)
@@ -160,11 +165,13 @@ class QuaternionDMP(DMPBase):
                 f"scaling must be one of {list(SCALINGS)}; got {self.scaling!r}")
         w = as_matrix(weights, "weights", (3, self.forcing_term.n_basis))
         ident = np.array([1.0, 0.0, 0.0, 0.0])
-        q0 = ident if start_orientation is None else _orientation(
-            start_orientation, "start_orientation")
-        g = ident if goal_orientation is None else _orientation(
-            goal_orientation, "goal_orientation")
-        for k, v in (("weights", w), ("start_orientation", q0), ("goal_orientation", g)):
+        q0_in, q0_name = renamed_keyword("QuaternionDMP", "demo_start", demo_start,
+                                         "start_orientation", start_orientation)
+        g_in, g_name = renamed_keyword("QuaternionDMP", "demo_goal", demo_goal,
+                                       "goal_orientation", goal_orientation)
+        q0 = ident if q0_in is None else _orientation(q0_in, q0_name)
+        g = ident if g_in is None else _orientation(g_in, g_name)
+        for k, v in (("weights", w), ("demo_start", q0), ("demo_goal", g)):
             object.__setattr__(self, k, readonly(np.array(v)))
         object.__setattr__(self, "tau", positive(tau, "tau"))
 
@@ -254,14 +261,25 @@ class QuaternionDMP(DMPBase):
         op = cached_operator(self._cache, (method, tau, ts0.tobytes()), method,
                              self.forcing_term, s, s)
         weights = np.ascontiguousarray((op @ f).T)
-        return self._copy_with(weights=weights, tau=tau, start_orientation=q0,
-                             goal_orientation=g)
+        return self._copy_with(weights=weights, tau=tau, demo_start=q0, demo_goal=g)
+
+    @property
+    def start_orientation(self) -> np.ndarray:
+        """Deprecated name of :attr:`demo_start`."""
+        renamed("QuaternionDMP.start_orientation", "demo_start")
+        return self.demo_start
+
+    @property
+    def goal_orientation(self) -> np.ndarray:
+        """Deprecated name of :attr:`demo_goal`."""
+        renamed("QuaternionDMP.goal_orientation", "demo_goal")
+        return self.demo_goal
 
     # --- generation -----------------------------------------------------------------------
     def _scale_matrix(self, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
         if self.scaling == "none":
             return np.eye(3)
-        e_demo = _log2(_qmul(self.goal_orientation, _conj(self.start_orientation)))
+        e_demo = _log2(_qmul(self.demo_goal, _conj(self.demo_start)))
         nd = float(np.linalg.norm(e_demo))
         if nd <= DEGENERATE_ANGLE:
             return np.eye(3)
@@ -320,7 +338,7 @@ class QuaternionDMP(DMPBase):
         ``t0``, ``t0 + tau`` and the goal changes, and at most ``tau / 400`` long.
         """
         ts = as_times(times, "times", min_len=2)
-        q0 = self.start_orientation if start is None else _orientation(start, "start")
+        q0 = self.demo_start if start is None else _orientation(start, "start")
         tau_ = self.tau if tau is None else positive(tau, "tau")
         t0 = float(t0)
         if not math.isfinite(t0):
@@ -333,10 +351,10 @@ class QuaternionDMP(DMPBase):
         ag = None if alpha_g is None else positive(alpha_g, "alpha_g")
         # goals: sign of the first as in the demonstration, later ones nearest their predecessor
         if goal is None and start is None:
-            g0 = self.goal_orientation
+            g0 = self.demo_goal
         else:
-            g_in = self.goal_orientation if goal is None else _orientation(goal, "goal")
-            demo_side = float(self.goal_orientation @ self.start_orientation) >= 0.0
+            g_in = self.demo_goal if goal is None else _orientation(goal, "goal")
+            demo_side = float(self.demo_goal @ self.demo_start) >= 0.0
             g0 = _align(g_in, q0, demo_side)
         sw_t, sw_g = parse_goal_changes(goal_changes, g0)
         goal_fn = GoalFunction(g0, sw_t, sw_g, ag, tau_)

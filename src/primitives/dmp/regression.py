@@ -110,8 +110,8 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
     weights = np.ascontiguousarray(w.T.reshape(b, n, dmp.n_basis))
     tau_v = float(tau)
     return tuple(
-        dmp._copy_with(weights=weights[i], tau=tau_v, start_position=np.array(y0[i]),
-                       goal_position=np.array(g[i]), amplitude=np.array(amplitude[i]),
+        dmp._copy_with(weights=weights[i], tau=tau_v, demo_start=np.array(y0[i]),
+                       demo_goal=np.array(g[i]), amplitude=np.array(amplitude[i]),
                        scaled=np.array(scaled[i]))
         for i in range(b)
     )

@@ -307,12 +307,16 @@ class RotationalImpedance(TaskSpaceAction):
         ``K`` in world axes, symmetric positive semi-definite.
     damping : float or array_like, shape (3,) or (3, 3), [N m s/rad]
         ``B`` on the angular velocity, world axes.
-    virtual_orientation : OrientationTrajectory or array_like, shape (3, 3)
+    virtual : OrientationTrajectory or array_like, shape (3, 3)
         The virtual orientation ``R0`` (frame to world): a rotation matrix, a
-        :class:`~primitives.eda.FixedOrientation` or an
-        :class:`~primitives.eda.OrientationSubmovement`.
+        :class:`~primitives.eda.FixedOrientation`, an
+        :class:`~primitives.eda.OrientationSubmovement` or a DMP's
+        :class:`~primitives.dmp.QuaternionRollout` (the keyword of :class:`TaskImpedance`;
+        stored as ``virtual_orientation``, also readable as :attr:`virtual`).
     frame : str
         The frame the impedance acts on.
+    virtual_orientation : OrientationTrajectory or array_like, shape (3, 3)
+        Deprecated name of ``virtual`` (a DeprecationWarning; removed in the next release).
     """
 
     stiffness: np.ndarray
@@ -321,13 +325,24 @@ class RotationalImpedance(TaskSpaceAction):
     frame: str = "ee"
 
     def __init__(self, stiffness: npt.ArrayLike, damping: npt.ArrayLike,
-                 virtual_orientation: OrientationTrajectory | npt.ArrayLike,
-                 frame: str = "ee") -> None:
-        object.__setattr__(self, "virtual_orientation", as_orientation_trajectory(
-            virtual_orientation, "virtual_orientation"))
+                 virtual: OrientationTrajectory | npt.ArrayLike | None = None,
+                 frame: str = "ee", *,
+                 virtual_orientation: OrientationTrajectory | npt.ArrayLike | None = None
+                 ) -> None:
+        from .._deprecation import renamed_keyword  # the keyword's rename, for one release
+
+        virtual, name = renamed_keyword("RotationalImpedance", "virtual", virtual,
+                                        "virtual_orientation", virtual_orientation,
+                                        required=True)
+        object.__setattr__(self, "virtual_orientation", as_orientation_trajectory(virtual, name))
         object.__setattr__(self, "stiffness", readonly(as_gain(stiffness, "stiffness", 3)))
         object.__setattr__(self, "damping", readonly(as_gain(damping, "damping", 3)))
         object.__setattr__(self, "frame", frame)
+
+    @property
+    def virtual(self) -> OrientationTrajectory:
+        """The virtual orientation ``R0(t)`` (the same object as ``virtual_orientation``)."""
+        return self.virtual_orientation
 
     def force(self, robot: Robot, t: float) -> np.ndarray:
         """Zero force and the moment [N m] on the frame, shape (6,), world axes."""
@@ -346,7 +361,7 @@ class RotationalImpedance(TaskSpaceAction):
     def __repr__(self) -> str:
         return (f"RotationalImpedance(stiffness={_fmt_gain(self.stiffness)}, "
                 f"damping={_fmt_gain(self.damping)}, "
-                f"virtual_orientation={self.virtual_orientation!r}, frame={self.frame!r})")
+                f"virtual={self.virtual_orientation!r}, frame={self.frame!r})")
 
 
 class _BoundRotationalImpedance(BoundTaskAction):

@@ -54,7 +54,7 @@ def run_eda() -> PaperRun:
     R0 = eda.OrientationSubmovement(R_s, R_g, duration=D, t0=T0)
     Z = (
         eda.TaskImpedance(1600, 800, virtual=p0, frame="ee")
-        + eda.RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
+        + eda.RotationalImpedance(80, 8, virtual=R0, frame="ee")
         + eda.JointDamping([20, 20, 20, 20, 20, 20, 2])
         + eda.GravityCompensation()
     )
@@ -139,6 +139,6 @@ def run_dmp() -> PaperRun:
     )
     record = arm.simulation().run(controller, duration=DURATION, q=Q_START)
     m = len(record.t)
-    p_g = pose.position.goal_position
+    p_g = pose.position.demo_goal
     return task_run("pose", "dmp", record, ref.position.positions[:m], p_g,
                     R_ref=R_ref[:m])

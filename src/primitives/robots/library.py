@@ -71,6 +71,14 @@ class RobotArm:
         """Position of ``frame`` at configuration ``q``, shape (3,) [m]."""
         return self.model.forward_kinematics(q, frame)
 
+    def frame_pose(self, q: npt.ArrayLike, frame: str = "ee") -> tuple[np.ndarray, np.ndarray]:
+        """Position (3,) [m] and rotation (3, 3) (frame to world) of ``frame`` at ``q``.
+
+        The pose counterpart of :meth:`forward_kinematics`; neither changes the state of
+        :attr:`model`.
+        """
+        return self.model.frame_pose(q, frame)
+
     def mujoco_model(self) -> MujocoModel:
         """A :class:`MujocoModel` (the protocol computed by MuJoCo) with its own data."""
         from .mujoco_model import MujocoModel
