@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from .._factories import simulation_factory
 from ..errors import PrimitivesError, UnknownNameError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -70,6 +71,14 @@ class RobotArm:
         """Position of ``frame`` at configuration ``q``, shape (3,) [m]."""
         return self.model.forward_kinematics(q, frame)
 
+    def frame_pose(self, q: npt.ArrayLike, frame: str = "ee") -> tuple[np.ndarray, np.ndarray]:
+        """Position (3,) [m] and rotation (3, 3) (frame to world) of ``frame`` at ``q``.
+
+        The pose counterpart of :meth:`forward_kinematics`; neither changes the state of
+        :attr:`model`.
+        """
+        return self.model.frame_pose(q, frame)
+
     def mujoco_model(self) -> MujocoModel:
         """A :class:`MujocoModel` (the protocol computed by MuJoCo) with its own data."""
         from .mujoco_model import MujocoModel
@@ -77,10 +86,13 @@ class RobotArm:
         return MujocoModel(self._mj_model)
 
     def simulation(self, **kwargs: object) -> Simulation:
-        """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`)."""
-        from ..simulation import Simulation
+        """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`).
 
-        return Simulation(self, **kwargs)  # type: ignore[arg-type]
+        The simulation floor sits above the robots floor, so the factory is looked up, not
+        imported: the package registers it (see :mod:`primitives._factories`).
+        """
+        sim: Simulation = simulation_factory()(self, **kwargs)
+        return sim
 
     def __post_init__(self) -> None:
         home = np.array(self.home, dtype=float)
