@@ -19,13 +19,31 @@ __all__ = ["Superposable", "scalar_weight", "flatten", "sum_terms", "sum_repr"]
 
 
 def scalar_weight(x: object) -> float | None:
-    """``x`` as a finite float weight, None if it is not a real scalar (bool is not)."""
-    if isinstance(x, bool) or not isinstance(x, numbers.Real):
+    """``x`` as a finite float weight, None if it is not a real scalar (bool is not).
+
+    ``None`` lets the operator return ``NotImplemented``; a complex scalar is refused with our
+    error rather than Python's ``TypeError``, since it is a number, only not a real one.
+    """
+    if isinstance(x, numbers.Complex) and not isinstance(x, numbers.Real):
+        raise InvalidParameterError(f"weight must be a real number; got the complex {x!r}")
+    if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real):
         return None
+    return _weight(x, "weight")
+
+
+def _weight(x: object, name: str) -> float:
+    if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real):
+        what = "a complex number" if isinstance(x, numbers.Complex) else repr(x)
+        raise InvalidParameterError(f"{name} must be a real number; got {what}")
     w = float(x)
-    if not np.isfinite(w):
-        raise InvalidParameterError(f"weight must be finite; got {x!r}")
+    if not np.isfinite(w) or abs(w) > MAX_WEIGHT:
+        raise InvalidParameterError(
+            f"{name} must be finite and at most {MAX_WEIGHT:g} in magnitude; got {x!r}")
     return w
+
+
+#: Largest weight accepted: a weighted torque or position stays far from overflow.
+MAX_WEIGHT = 1e150
 
 
 def flatten(sum_type: type[Any], items: Sequence[tuple[float, Any]]
@@ -46,13 +64,24 @@ def flatten(sum_type: type[Any], items: Sequence[tuple[float, Any]]
 def sum_terms(terms: Sequence[object], weights: Sequence[float], kind: type
               ) -> tuple[tuple[Any, ...], tuple[float, ...]]:
     """Validated terms and weights of a sum node: every term a ``kind``, one weight each."""
+    if isinstance(terms, np.ndarray) and terms.ndim == 1:
+        terms = terms.tolist()
+    if not isinstance(terms, Sequence) or isinstance(terms, str):
+        raise InvalidParameterError(
+            f"terms must be a sequence of {kind.__name__}s; got {type(terms).__name__}")
+    if isinstance(weights, np.ndarray) and weights.ndim == 1:
+        weights = weights.tolist()
+    if not isinstance(weights, Sequence) or isinstance(weights, str):
+        raise InvalidParameterError(
+            f"weights must be a sequence of real numbers; got {weights!r}")
     terms = tuple(terms)
     article = "an" if kind.__name__[0] in "AEIOU" else "a"
     for i, term in enumerate(terms):
         if not isinstance(term, kind):
             raise InvalidParameterError(
                 f"terms[{i}] must be {article} {kind.__name__}; got {type(term).__name__}")
-    weights = tuple(float(w) for w in weights) or (1.0,) * len(terms)
+    weights = tuple(_weight(w, f"weights[{i}]") for i, w in enumerate(weights)) or (
+        (1.0,) * len(terms))
     if len(weights) != len(terms):
         raise InvalidParameterError(
             f"weights must have one entry per term ({len(terms)}); got {len(weights)}")

@@ -14,14 +14,21 @@ import numpy.typing as npt
 from .errors import InvalidParameterError, ShapeError
 
 __all__ = [
+    "as_real_array",
     "as_vector",
     "as_matrix",
     "as_gain",
     "as_times",
     "positive",
     "nonnegative",
+    "real",
+    "integer",
+    "name_string",
     "readonly",
 ]
+
+#: Largest magnitude accepted in a gain: products of two such numbers stay finite.
+MAX_GAIN = 1e150
 
 
 def readonly(a: np.ndarray) -> np.ndarray:
@@ -30,11 +37,56 @@ def readonly(a: np.ndarray) -> np.ndarray:
     return a
 
 
+def _describe(x: object) -> str:
+    text = repr(x)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
 def _as_float_array(x: npt.ArrayLike, name: str) -> np.ndarray:
+    """``x`` as a new float array; complex, text, booleans and objects are refused.
+
+    NumPy would cast a complex value to its real part (with only a warning), parse the text
+    ``"1.5"`` as a number and take ``True`` as 1; each of these hides a mistake, so each is an
+    :class:`InvalidParameterError` naming the argument.
+    """
+    if type(x) is np.ndarray and x.dtype == np.float64:  # the common case, checked cheaply
+        return x.copy()
+    if isinstance(x, str | bytes):
+        raise InvalidParameterError(f"{name} must be numeric; got the text {_describe(x)}")
     try:
-        a = np.array(x, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(f"{name} must be numeric; got {x!r}") from exc
+        raw = np.asarray(x)
+    except (TypeError, ValueError) as exc:  # ragged nested sequences
+        raise InvalidParameterError(
+            f"{name} must be numeric (a number or a regular array); got {_describe(x)}") from exc
+    kind = raw.dtype.kind
+    if kind == "c" or (kind == "O" and any(isinstance(v, complex | np.complexfloating)
+                                           for v in raw.ravel())):
+        raise InvalidParameterError(
+            f"{name} must be real; got a complex value {_describe(x)} "
+            "(pass the real part explicitly if that is what you mean)")
+    if kind == "b" or (kind == "O" and any(isinstance(v, bool | np.bool_) for v in raw.ravel())):
+        raise InvalidParameterError(f"{name} must be numeric; got booleans {_describe(x)}")
+    if kind not in "iufO":
+        raise InvalidParameterError(
+            f"{name} must be numeric; got {_describe(x)} (dtype {raw.dtype})")
+    try:
+        a = np.array(raw, dtype=float)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise InvalidParameterError(f"{name} must be numeric; got {_describe(x)}") from exc
+    return a
+
+
+def as_real_array(x: npt.ArrayLike, name: str, *, finite: bool = True) -> np.ndarray:
+    """Return ``x`` as a new float array of any shape (finite unless ``finite=False``).
+
+    Raises
+    ------
+    InvalidParameterError
+        Not numeric, complex, boolean, text, or (with ``finite``) NaN or infinite.
+    """
+    a = _as_float_array(x, name)
+    if finite:
+        _check_finite(a, name)
     return a
 
 
@@ -108,6 +160,10 @@ def as_gain(x: npt.ArrayLike, name: str, n: int, *, definite: bool = False) -> n
         Not finite, not symmetric, or an eigenvalue is negative (or zero with ``definite``).
     """
     a = _as_float_array(x, name)
+    _check_finite(a, name)
+    if a.size and float(np.abs(a).max()) > MAX_GAIN:
+        raise InvalidParameterError(
+            f"{name} must be at most {MAX_GAIN:g} in magnitude; got {float(np.abs(a).max()):g}")
     if a.ndim == 0:
         a = np.eye(n) * float(a)
     elif a.ndim == 1 and a.shape[0] == n:
@@ -129,14 +185,29 @@ def as_gain(x: npt.ArrayLike, name: str, n: int, *, definite: bool = False) -> n
     return a
 
 
-def positive(x: object, name: str, *, allow_zero: bool = False) -> float:
-    """Return ``x`` as a finite positive float (or non-negative with ``allow_zero``)."""
-    if isinstance(x, bool) or not isinstance(x, numbers.Real | np.ndarray):
-        raise InvalidParameterError(f"{name} must be a real number; got {x!r}")
+def real(x: object, name: str, *, finite: bool = True) -> float:
+    """Return ``x`` as a float: a real number (not bool, complex or text), finite by default."""
+    if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real | np.ndarray):
+        what = "a complex number" if isinstance(x, numbers.Complex) else _describe(x)
+        raise InvalidParameterError(f"{name} must be a real number; got {what}")
+    if isinstance(x, np.ndarray):
+        if x.shape != ():
+            raise InvalidParameterError(
+                f"{name} must be a real number; got an array of shape {x.shape}")
+        if x.dtype.kind not in "iuf":
+            raise InvalidParameterError(f"{name} must be a real number; got {_describe(x)}")
     try:
         v = float(x)
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(f"{name} must be a real number; got {x!r}") from exc
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise InvalidParameterError(f"{name} must be a real number; got {_describe(x)}") from exc
+    if finite and not np.isfinite(v):
+        raise InvalidParameterError(f"{name} must be finite; got {v!r}")
+    return v
+
+
+def positive(x: object, name: str, *, allow_zero: bool = False) -> float:
+    """Return ``x`` as a finite positive float (or non-negative with ``allow_zero``)."""
+    v = real(x, name, finite=False)
     if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
         want = "non-negative" if allow_zero else "positive"
         raise InvalidParameterError(f"{name} must be finite and {want}; got {v!r}")
@@ -146,6 +217,28 @@ def positive(x: object, name: str, *, allow_zero: bool = False) -> float:
 def nonnegative(x: object, name: str) -> float:
     """Return ``x`` as a finite non-negative float."""
     return positive(x, name, allow_zero=True)
+
+
+def integer(x: object, name: str, *, minimum: int | None = None) -> int:
+    """Return ``x`` as an int: an integral number (``3`` or ``3.0``, not ``3.5``, bool or text)."""
+    if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real | np.ndarray):
+        raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
+    if isinstance(x, np.ndarray) and (x.shape != () or x.dtype.kind not in "iuf"):
+        raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
+    v = float(x) if not isinstance(x, numbers.Integral | np.integer) else None
+    if v is not None and (not np.isfinite(v) or v != int(v)):
+        raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
+    i = int(x)  # type: ignore[call-overload]
+    if minimum is not None and i < minimum:
+        raise InvalidParameterError(f"{name} must be at least {minimum}; got {i}")
+    return i
+
+
+def name_string(x: object, name: str) -> str:
+    """Return ``x`` if it is a non-empty ``str`` (a frame, body or option name)."""
+    if not isinstance(x, str) or not x:
+        raise InvalidParameterError(f"{name} must be a non-empty name (str); got {_describe(x)}")
+    return x
 
 
 def as_times(t: npt.ArrayLike, name: str = "t", *, min_len: int = 1,
