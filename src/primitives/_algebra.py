@@ -102,6 +102,9 @@ class Superposable:
 
     _KIND: ClassVar[type[Any]]
     _SUM: ClassVar[type[Any]]
+    # NumPy defers to our operators instead of broadcasting over an array (which would build
+    # an object array of sums): ``np.float64(2) * a`` is a weight, ``np.ones(2) * a`` an error.
+    __array_ufunc__ = None
 
     def __add__(self, other: object) -> Any:
         if not isinstance(other, self._KIND):
@@ -116,7 +119,10 @@ class Superposable:
     def __rmul__(self, weight: object) -> Any:
         w = scalar_weight(weight)
         if w is None:
-            return NotImplemented
+            # No other operand type knows how to weigh a primitive, so say what is expected.
+            raise InvalidParameterError(
+                f"weight must be a real number (scalar * {type(self).__name__}); "
+                f"got {type(weight).__name__} {weight!r:.60}")
         return self._SUM(*flatten(self._SUM, [(w, self)]))
 
     __mul__ = __rmul__

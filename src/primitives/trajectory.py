@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._algebra import Superposable, flatten, sum_repr, sum_terms
-from ._validation import as_matrix, as_times, as_vector, readonly
+from ._validation import as_matrix, as_real_array, as_times, as_vector, readonly
 from .errors import InvalidParameterError, ShapeError
 
 __all__ = ["Trajectory", "TrajectorySum", "SampledTrajectory", "Constant"]
@@ -43,11 +43,13 @@ class Trajectory(Superposable, abc.ABC):
         """Derivative of order 0, 1 or 2 at the times ``t`` (shape (m,)), as shape (m, n)."""
 
     def _call(self, t: npt.ArrayLike, order: int) -> np.ndarray:
-        ta = np.asarray(t, dtype=float)
-        if ta.ndim > 1:
-            raise ShapeError(f"t must be a scalar or a 1-D array of times; got shape {ta.shape}")
+        ta = t if type(t) is float else as_real_array(t, "t", finite=False)
+        if np.ndim(ta) > 1:
+            raise ShapeError(
+                f"t must be a scalar or a 1-D array of times; got shape {np.shape(ta)}")
         if not np.all(np.isfinite(ta)):
-            raise InvalidParameterError("t must be finite")
+            raise InvalidParameterError(f"t must be finite; got {ta!r}")
+        ta = np.asarray(ta, dtype=float)
         out = self._evaluate(np.atleast_1d(ta), order)
         return out[0] if ta.ndim == 0 else out
 
@@ -124,6 +126,13 @@ class TrajectorySum(Trajectory):
         return sum_repr(self.terms, self.weights)
 
 
+def _reshaped(x: npt.ArrayLike, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    a = as_real_array(x, name)
+    if a.size != int(np.prod(shape)):
+        raise ShapeError(f"{name} must have shape {shape}; got shape {a.shape}")
+    return a.reshape(shape)
+
+
 @dataclass(frozen=True, eq=False, init=False)
 class SampledTrajectory(Trajectory):
     """A trajectory given by samples on a time grid (a DMP rollout, a recording).
@@ -152,14 +161,15 @@ class SampledTrajectory(Trajectory):
                  velocities: npt.ArrayLike | None = None,
                  accelerations: npt.ArrayLike | None = None) -> None:
         t = as_times(times, "times", min_len=2)
-        p = np.asarray(positions, dtype=float)
+        p = as_real_array(positions, "positions")
         if p.ndim == 1:
             p = p[:, None]
         p = as_matrix(p, "positions", (t.shape[0], None))
         v = (np.gradient(p, t, axis=0) if velocities is None
-             else as_matrix(np.reshape(velocities, p.shape), "velocities", p.shape))
+             else as_matrix(_reshaped(velocities, "velocities", p.shape), "velocities", p.shape))
         a = (np.gradient(v, t, axis=0) if accelerations is None
-             else as_matrix(np.reshape(accelerations, p.shape), "accelerations", p.shape))
+             else as_matrix(_reshaped(accelerations, "accelerations", p.shape), "accelerations",
+                            p.shape))
         for name, arr in (("times", t), ("positions", p), ("velocities", v), ("accelerations", a)):
             object.__setattr__(self, name, readonly(np.array(arr, dtype=float)))
 
@@ -220,7 +230,10 @@ class Constant(Trajectory):
     value: np.ndarray
 
     def __post_init__(self) -> None:
-        v = np.atleast_1d(np.asarray(self.value, dtype=float))
+        v = np.atleast_1d(as_real_array(self.value, "value"))
+        if v.ndim != 1 or v.shape[0] == 0:
+            raise ShapeError(
+                f"value must be a number or shape (n,) with n >= 1; got shape {v.shape}")
         object.__setattr__(self, "value", readonly(as_vector(v, "value")))
 
     @property
@@ -240,7 +253,15 @@ class Constant(Trajectory):
 def as_trajectory(x: Trajectory | Sequence[float] | np.ndarray, name: str,
                   n: int | None = None) -> Trajectory:
     """Accept a trajectory or a constant position, and check its dimension."""
-    tr = x if isinstance(x, Trajectory) else Constant(np.atleast_1d(np.asarray(x, dtype=float)))
+    if isinstance(x, Trajectory):
+        tr = x
+    else:
+        a = np.atleast_1d(as_real_array(x, name))
+        if a.ndim != 1 or a.shape[0] == 0:
+            want = f"({n},)" if n is not None else "(n,) with n >= 1"
+            raise ShapeError(f"{name} must be a Trajectory or a position of shape {want}; "
+                             f"got shape {a.shape}")
+        tr = Constant(a)
     if n is not None and tr.n_dims != n:
         raise ShapeError(f"{name} must have {n} dimensions; got {tr.n_dims}")
     return tr

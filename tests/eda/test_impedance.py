@@ -271,7 +271,7 @@ def test_bad_inputs_raise_our_errors_naming_the_argument(planar2) -> None:
         JointDamping(-1.0)
     with pytest.raises(ShapeError, match="virtual"):
         TaskImpedance(1, 1, virtual=[0.0, 1.0])
-    with pytest.raises(InvalidParameterError, match="value must be finite"):
+    with pytest.raises(InvalidParameterError, match="virtual must be finite"):
         TaskImpedance(1, 1, virtual=[0.0, np.nan, 0.0])
     with pytest.raises(InvalidParameterError, match="k must be"):
         Repeller(p0, k=0.0, n=6)

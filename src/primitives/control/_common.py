@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_gain, positive
+from .._validation import as_gain, as_real_array, positive
 from ..errors import InvalidParameterError, ShapeError
 from ..robots.protocol import Robot
 from ..trajectory import Trajectory
@@ -27,8 +27,8 @@ class Gain:
     """
 
     def __init__(self, value: npt.ArrayLike, name: str, *, definite: bool) -> None:
-        a = np.asarray(value, dtype=float) if not isinstance(value, np.ndarray) else value
-        if a.ndim > 2:
+        a = as_real_array(value, name)
+        if a.ndim > 2 or (a.ndim and a.shape[0] == 0):
             raise ShapeError(f"{name} must be a scalar, shape (m,) or (m, m); got shape {a.shape}")
         size = 1 if a.ndim == 0 else a.shape[0]
         as_gain(a, name, size, definite=definite)  # raises with the argument's name
@@ -47,9 +47,31 @@ class Gain:
 
 def check_inverse(inverse: str, damping: object, threshold: object) -> tuple[str, float, float]:
     """Validate the ``inverse``, ``damping`` and ``threshold`` arguments."""
-    if inverse not in INVERSES:
+    if not isinstance(inverse, str) or inverse not in INVERSES:
         raise InvalidParameterError(f"inverse must be one of {list(INVERSES)}; got {inverse!r}")
-    return inverse, positive(damping, "damping"), positive(threshold, "threshold")
+    d = positive(damping, "damping")
+    if d > 1e100:  # squared in the damped inverse
+        raise InvalidParameterError(f"damping must be at most 1e100; got {d:g}")
+    return inverse, d, positive(threshold, "threshold")
+
+
+def check_robot(robot: object, name: str = "robot") -> Robot:
+    """``robot`` if it implements the Robot protocol (a model or a loaded arm's ``.model``)."""
+    if not isinstance(robot, Robot):
+        hint = " (pass arm.model)" if hasattr(robot, "model") else ""
+        raise InvalidParameterError(
+            f"{name} must be a Robot model (PinocchioModel, MujocoModel){hint}; "
+            f"got {type(robot).__name__}")
+    return robot
+
+
+def check_trajectory(trajectory: object, name: str = "trajectory") -> Trajectory:
+    """``trajectory`` if it is a :class:`~primitives.trajectory.Trajectory`."""
+    if not isinstance(trajectory, Trajectory):
+        raise InvalidParameterError(
+            f"{name} must be a Trajectory (a Submovement, a DMP rollout, ...); "
+            f"got {type(trajectory).__name__}")
+    return trajectory
 
 
 class JacobianInverse:

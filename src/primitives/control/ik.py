@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_vector, positive
+from .._validation import as_real_array, as_times, as_vector, integer, positive
 from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, ShapeError, SingularityError
 from ..robots.protocol import Robot
@@ -31,6 +31,8 @@ from ._common import (
     Gain,
     JacobianInverse,
     check_inverse,
+    check_robot,
+    check_trajectory,
     jacobian_dot_dq_at,
     task_axes,
     task_columns,
@@ -68,11 +70,14 @@ def planar2_ik(position: npt.ArrayLike, lengths: tuple[float, float] = (1.0, 1.0
     ndarray, shape (2,) or (m, 2)
         Joint angles [rad].
     """
-    p = np.asarray(position, dtype=float)
+    p = as_real_array(position, "position", finite=False)
     if p.ndim not in (1, 2) or p.shape[-1] not in (2, 3):
         raise ShapeError(f"position must have shape (2,), (3,), (m, 2) or (m, 3); got {p.shape}")
     if not np.isfinite(p).all():
         raise InvalidParameterError(f"position must be finite; got {p.tolist()}")
+    if not isinstance(lengths, tuple | list | np.ndarray) or len(lengths) != 2:
+        raise InvalidParameterError(
+            f"lengths must be two link lengths (l1, l2) [m]; got {lengths!r}")
     l1, l2 = positive(lengths[0], "lengths[0]"), positive(lengths[1], "lengths[1]")
     x, y = p[..., 0], p[..., 1]
     c2 = np.clip((x * x + y * y - l1 * l1 - l2 * l2) / (2.0 * l1 * l2), -1.0, 1.0)
@@ -126,6 +131,7 @@ def numerical_ik(robot: Robot, position: npt.ArrayLike, q_guess: npt.ArrayLike,
     InvalidParameterError
         ``strict`` and the target was not reached within ``max_iter`` iterations.
     """
+    check_robot(robot)
     q = as_vector(q_guess, "q_guess", robot.dof).copy()
     rows = task_axes(axes, robot, frame, q)
     p = as_vector(position, "position")
@@ -134,8 +140,9 @@ def numerical_ik(robot: Robot, position: npt.ArrayLike, q_guess: npt.ArrayLike,
     elif p.shape[0] != rows.size:
         raise ShapeError(f"position must have 3 entries or one per task axis ({rows.size}); "
                          f"got {p.shape[0]}")
-    lam2 = positive(damping, "damping") ** 2
-    return _solve(robot, p, q, frame, rows, lam2, positive(tol, "tol"), int(max_iter),
+    lam2 = check_inverse("damped", damping, 1.0)[1] ** 2
+    return _solve(robot, p, q, frame, rows, lam2, positive(tol, "tol"),
+                  integer(max_iter, "max_iter", minimum=1),
                   positive(max_step, "max_step"), strict)
 
 
@@ -264,7 +271,9 @@ def joint_reference(robot: Robot, trajectory: Trajectory, times: npt.ArrayLike,
     SingularityError
         With the exact inverse, at the first time ``sigma_min / sigma_max < threshold``.
     """
-    t = np.asarray(times, dtype=float)
+    check_robot(robot)
+    check_trajectory(trajectory)
+    t = as_times(times, "times")
     inv = JacobianInverse(*check_inverse(inverse, damping, threshold))
     q0 = as_vector(q_start, "q_start", robot.dof)
     res = _resolve(robot, trajectory, t, q0, frame, task_axes(axes, robot, frame, q0), ik, inv)
@@ -343,7 +352,7 @@ class TaskSpaceInverseDynamics(Action):
         if not isinstance(self.trajectory, Trajectory):
             raise InvalidParameterError(
                 f"trajectory must be a Trajectory; got {type(self.trajectory).__name__}")
-        if self.reference not in REFERENCES:
+        if not isinstance(self.reference, str) or self.reference not in REFERENCES:
             raise InvalidParameterError(
                 f"reference must be one of {list(REFERENCES)}; got {self.reference!r}")
         if not (self.ik in ("numerical", "planar2") or callable(self.ik)):

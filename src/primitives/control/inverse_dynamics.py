@@ -12,7 +12,7 @@ from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError
 from ..robots.protocol import Robot
 from ..trajectory import SampledTrajectory, Trajectory
-from ._common import check_dof
+from ._common import check_dof, check_trajectory
 
 __all__ = ["InverseDynamics", "consistent_reference", "REFERENCES"]
 
@@ -47,6 +47,7 @@ def consistent_reference(trajectory: Trajectory, times: npt.ArrayLike) -> Sample
     SampledTrajectory
         Positions, difference velocities and accelerations on ``times``.
     """
+    check_trajectory(trajectory)
     t = as_times(times, "times", min_len=2)
     # one tick past the end: the torque of the last tick still acts for one step
     t_ext = np.append(t, 2.0 * t[-1] - t[-2])
@@ -109,7 +110,7 @@ class InverseDynamics(Action):
                 f"got {type(self.trajectory).__name__}")
         if not isinstance(self.gravity, bool):
             raise InvalidParameterError(f"gravity must be True or False; got {self.gravity!r}")
-        if self.reference not in REFERENCES:
+        if not isinstance(self.reference, str) or self.reference not in REFERENCES:
             raise InvalidParameterError(
                 f"reference must be one of {list(REFERENCES)}; got {self.reference!r}")
 

@@ -14,11 +14,10 @@ from .impedance import (
     GravityCompensation,
     JointDamping,
     JointImpedance,
-    Repeller,
     RotationalImpedance,
     TaskImpedance,
-    TorqueLimit,
 )
+from .limits import TorqueLimit
 from .orientation import (
     FixedOrientation,
     OrientationSubmovement,
@@ -27,6 +26,7 @@ from .orientation import (
     rotvec_from_rotation,
 )
 from .oscillation import FourierSeries, Oscillation
+from .repeller import Repeller
 from .submovement import PROFILES, BetaProfile, MinimumJerk, MinimumSnap, Profile, Submovement
 
 __all__ = [

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import positive
+from .._validation import nonnegative, positive
 from ..actions import Action, BoundAction, BoundTaskAction
 from ..errors import InvalidParameterError
 from ..robots.protocol import Robot
@@ -34,7 +34,18 @@ def energy_modulation(kinetic: float, potential: float, max_energy: float) -> fl
 
     With ``U = 0`` (a zero stiffness, or exactly at the virtual point) and ``T > L_max`` the
     quotient is ``-inf`` and the ``max`` gives 0: no stiffness can lower the kinetic energy.
+
+    Raises
+    ------
+    InvalidParameterError
+        An energy that is not a finite non-negative number, or ``max_energy`` not positive.
     """
+    return _modulation(nonnegative(kinetic, "kinetic"), nonnegative(potential, "potential"),
+                       positive(max_energy, "max_energy"))
+
+
+def _modulation(kinetic: float, potential: float, max_energy: float) -> float:
+    # energy_modulation without the checks, for the control tick (the values are computed)
     if kinetic + potential <= max_energy:
         return 1.0
     if potential <= 0.0:
@@ -82,7 +93,7 @@ class EnergyLimited(Action):
         Kdx = z.stiffness @ dx
         U = 0.5 * float(dx @ Kdx)
         T = 0.5 * float(robot.dq @ robot.mass_matrix() @ robot.dq)
-        lam = energy_modulation(T, U, self.max_energy)
+        lam = _modulation(T, U, self.max_energy)
         f = lam * (Kdx + z.damping @ dv)
         tau = robot.jacobian(z.frame)[:3].T @ f if isinstance(z, TaskImpedance) else f
         return tau, {"lambda": lam, "energy": T + lam * U, "kinetic": T, "potential": U}
@@ -120,7 +131,7 @@ class _EnergyBase:
         Kdx = self.K.dot(dx)
         U = 0.5 * float(dx.dot(Kdx))
         T = r.kinetic_energy()
-        lam = energy_modulation(T, U, self.L)
+        lam = _modulation(T, U, self.L)
         s = self.signals
         s["lambda"], s["energy"], s["kinetic"], s["potential"] = lam, T + lam * U, T, U
         return lam * (Kdx + self.B.dot(self.v0[k] - v))

@@ -2,8 +2,9 @@
 
 Every impedance is an :class:`~primitives.actions.Action`, so ``Z1 + Z2`` superimposes at the
 torque level, ``c * Z`` scales and ``tau = Z(robot, t)`` is a controller. Task-space terms
-(:class:`TaskImpedance`, :class:`RotationalImpedance`, :class:`Repeller`) return a force on one
-frame; a sum adds all forces on a frame before a single ``J^T`` product.
+(:class:`TaskImpedance`, :class:`RotationalImpedance`, and the :class:`~primitives.eda.Repeller`
+of :mod:`primitives.eda.repeller`) return a force on one frame; a sum adds all forces on a frame
+before a single ``J^T`` product. Actuator limits are in :mod:`primitives.eda.limits`.
 
 Sign convention: the displacement is *virtual minus actual*, ``q0 - q`` (paper Eq. of
 mechanical impedance), so positive stiffness pulls the robot towards the virtual trajectory.
@@ -21,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_gain, as_vector, positive, readonly
+from .._validation import as_gain, as_real_array, name_string, readonly
 from ..actions import Action, BoundAction, BoundTaskAction, TaskSpaceAction
-from ..errors import InvalidParameterError, ShapeError, UnknownNameError
+from ..errors import ShapeError, UnknownNameError
 from ..robots.protocol import Robot
 from ..trajectory import Trajectory, as_trajectory
 from ._format import fmt as _fmt
@@ -34,9 +35,7 @@ __all__ = [
     "TaskImpedance",
     "RotationalImpedance",
     "JointDamping",
-    "Repeller",
     "GravityCompensation",
-    "TorqueLimit",
 ]
 
 
@@ -55,9 +54,11 @@ def check_dof(robot: Robot, n: int, what: str) -> None:
 
 def _lazy_gain(x: npt.ArrayLike, name: str) -> np.ndarray:
     """Validate a gain whose dimension is known only at bind time (scalar kept as 0-d)."""
-    a = np.asarray(x, dtype=float) if not isinstance(x, np.ndarray) else x.astype(float)
+    a = as_real_array(x, name)
     if a.ndim == 0:
-        return readonly(np.array(positive(float(a), name, allow_zero=True)))
+        return readonly(np.array(as_gain(a, name, 1)[0, 0]))
+    if a.ndim > 2 or a.shape[0] == 0:
+        raise ShapeError(f"{name} must be a scalar, shape (n,) or (n, n); got shape {a.shape}")
     return readonly(as_gain(a, name, a.shape[0]))
 
 
@@ -244,9 +245,7 @@ class TaskImpedance(TaskSpaceAction):
         object.__setattr__(self, "virtual", as_trajectory(virtual, "virtual", 3))
         object.__setattr__(self, "stiffness", readonly(as_gain(stiffness, "stiffness", 3)))
         object.__setattr__(self, "damping", readonly(as_gain(damping, "damping", 3)))
-        object.__setattr__(self, "frame", frame)
-        if not isinstance(self.frame, str):
-            raise InvalidParameterError(f"frame must be a frame name; got {self.frame!r}")
+        object.__setattr__(self, "frame", name_string(frame, "frame"))
 
     def displacement(self, robot: Robot, t: float) -> tuple[np.ndarray, np.ndarray]:
         """``p0 - p`` [m] and ``dp0 - dp`` [m/s], shape (3,) each."""
@@ -327,7 +326,7 @@ class RotationalImpedance(TaskSpaceAction):
             virtual_orientation, "virtual_orientation"))
         object.__setattr__(self, "stiffness", readonly(as_gain(stiffness, "stiffness", 3)))
         object.__setattr__(self, "damping", readonly(as_gain(damping, "damping", 3)))
-        object.__setattr__(self, "frame", frame)
+        object.__setattr__(self, "frame", name_string(frame, "frame"))
 
     def force(self, robot: Robot, t: float) -> np.ndarray:
         """Zero force and the moment [N m] on the frame, shape (6,), world axes."""
@@ -353,7 +352,7 @@ class _BoundRotationalImpedance(BoundTaskAction):
     def __init__(self, z: RotationalImpedance, robot: Robot, times: np.ndarray) -> None:
         self.robot, self.frame, self.signals = robot, z.frame, {}
         self.K, self.B = np.array(z.stiffness), np.array(z.damping)
-        R0, w0 = z.virtual_orientation._evaluate(np.asarray(times, dtype=float))
+        R0, w0 = z.virtual_orientation._evaluate(as_real_array(times, "times"))
         self.R0, self.Bw0 = readonly(R0), readonly(w0 @ self.B.T)
         self._out = np.zeros(6)
 
@@ -362,153 +361,3 @@ class _BoundRotationalImpedance(BoundTaskAction):
         e = rotvec_from_rotation(self.R0[k].dot(r.frame_rotation(f).T))
         self._out[3:] = self.K.dot(e) + self.Bw0[k] - self.B.dot(r.jacobian(f)[3:].dot(r.dq))
         return self._out
-
-
-@dataclass(frozen=True, eq=False, init=False)
-class Repeller(TaskSpaceAction):
-    r"""A point repeller, the paper's potential barrier around an obstacle ``o``.
-
-    .. math:: F = -k\, \frac{o - p}{(\lVert o - p \rVert^2 + \epsilon^2)^{n/2}}
-
-    With ``epsilon = 0`` this is the paper's ``-k (o - p)/||o - p||^n``. The regularisation
-    ``epsilon`` keeps it finite everywhere: the force vanishes at the obstacle point itself
-    (where the direction is undefined) and its magnitude is at most
-    ``k epsilon^(1-n) (n-1)^((n-1)/2) / n^(n/2)``, reached at distance ``epsilon / sqrt(n-1)``
-    (for ``n > 1``). At distance ``d`` the relative change from the paper's force is about
-    ``n epsilon^2 / (2 d^2)``: 8e-5 at ``d = 0.2 m`` with the default.
-
-    Parameters
-    ----------
-    obstacle : array_like, shape (3,), or Trajectory
-        Obstacle point ``o`` [m] (a trajectory for a moving obstacle).
-    k : float
-        Gain ``k`` > 0 [N m^(n-1)].
-    n : float
-        Exponent ``n`` > 0 (the paper uses a positive integer; 6 in example 4).
-    frame : str
-        The frame that is repelled.
-    epsilon : float
-        Regularisation length [m], >= 0 (1 mm by default).
-    """
-
-    obstacle: Trajectory
-    k: float
-    n: float
-    frame: str = "ee"
-    epsilon: float = 1e-3
-
-    def __init__(self, obstacle: Trajectory | Sequence[float] | np.ndarray, k: float, n: float,
-                 frame: str = "ee", epsilon: float = 1e-3) -> None:
-        object.__setattr__(self, "obstacle", as_trajectory(obstacle, "obstacle", 3))
-        object.__setattr__(self, "k", positive(k, "k"))
-        object.__setattr__(self, "n", positive(n, "n"))
-        object.__setattr__(self, "frame", frame)
-        object.__setattr__(self, "epsilon", positive(epsilon, "epsilon", allow_zero=True))
-
-    def _force(self, o: np.ndarray, p: np.ndarray) -> np.ndarray:
-        d = p - o
-        r2 = float(d.dot(d)) + self.epsilon**2
-        return (self.k * r2 ** (-0.5 * self.n)) * d if r2 > 0.0 else np.zeros(3)
-
-    def force(self, robot: Robot, t: float) -> np.ndarray:
-        """Repulsive force [N] on the frame (zero moment), shape (6,), world axes."""
-        check_frame(robot, self.frame)
-        f = self._force(self.obstacle.position(t), robot.frame_position(self.frame))
-        return np.concatenate([f, np.zeros(3)])
-
-    def bind(self, robot: Robot, times: np.ndarray) -> BoundTaskAction:
-        """Sample the obstacle position on the tick grid."""
-        check_frame(robot, self.frame)
-        return _BoundRepeller(self, robot, times)
-
-    def __repr__(self) -> str:
-        o = self.obstacle
-        where = (_fmt(o.value)
-                 if hasattr(o, "value") else repr(o))
-        return f"Repeller({where}, k={self.k:g}, n={self.n:g}, frame={self.frame!r})"
-
-
-class _BoundRepeller(BoundTaskAction):
-    # Three components: Python floats beat numpy calls on a 3-vector (same formula as _force).
-    def __init__(self, z: Repeller, robot: Robot, times: np.ndarray) -> None:
-        self.robot, self.frame, self.signals = robot, z.frame, {}
-        self.o = z.obstacle.sample(times).positions.tolist()
-        self.k, self.half_n, self.eps2 = z.k, 0.5 * z.n, z.epsilon**2
-        self._out = np.zeros(6)
-
-    def force(self, k: int, t: float) -> np.ndarray:
-        px, py, pz = self.robot.frame_position(self.frame).tolist()
-        ox, oy, oz = self.o[k]
-        dx, dy, dz = px - ox, py - oy, pz - oz
-        r2 = dx * dx + dy * dy + dz * dz + self.eps2
-        s = self.k * r2**-self.half_n if r2 > 0.0 else 0.0
-        out = self._out
-        out[0], out[1], out[2] = s * dx, s * dy, s * dz
-        return out
-
-
-# --- actuator limits ----------------------------------------------------------------------
-@dataclass(frozen=True, eq=False, init=False)
-class TorqueLimit(Action):
-    """Saturate an action's torque to actuator limits: ``clip(tau, -limits, limits)``.
-
-    Reports the signal ``"saturated"`` (True on a tick where any joint was clipped), besides the
-    wrapped action's own signals.
-
-    Parameters
-    ----------
-    action : Action
-        The wrapped action (typically a sum).
-    limits : float or array_like, shape (n,), [N m], optional
-        Symmetric limits, positive; the robot's ``torque_limits`` when None.
-    """
-
-    action: Action
-    limits: np.ndarray | None = None
-
-    def __init__(self, action: Action, limits: npt.ArrayLike | None = None) -> None:
-        object.__setattr__(self, "action", action)
-        object.__setattr__(self, "limits", None)
-        if not isinstance(self.action, Action):
-            raise InvalidParameterError(
-                f"action must be an Action; got {type(self.action).__name__}")
-        if limits is not None:
-            lim = np.asarray(limits, dtype=float)
-            if np.any(np.isnan(lim)) or np.any(lim <= 0.0):
-                raise InvalidParameterError(f"limits must be positive; got {lim.tolist()}")
-            object.__setattr__(self, "limits", readonly(np.array(lim)))
-
-    def _limits(self, robot: Robot) -> np.ndarray:
-        if self.limits is None:
-            return np.asarray(robot.torque_limits, dtype=float)
-        if self.limits.ndim == 0:
-            return np.full(robot.dof, float(self.limits))
-        return as_vector(self.limits, "limits", robot.dof)
-
-    def torque(self, robot: Robot, t: float) -> np.ndarray:
-        """Return the wrapped action's torque, clipped [N m], shape (n,)."""
-        lim = self._limits(robot)
-        return np.clip(self.action.torque(robot, t), -lim, lim)
-
-    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
-        """Bind the wrapped action and read the limits once."""
-        return _BoundTorqueLimit(self.action.bind(robot, times), self._limits(robot))
-
-    def __repr__(self) -> str:
-        lim = "robot" if self.limits is None else _fmt(self.limits)
-        return f"TorqueLimit({self.action!r}, limits={lim})"
-
-
-class _BoundTorqueLimit(BoundAction):
-    def __init__(self, inner: BoundAction, limits: np.ndarray) -> None:
-        self.inner, self.hi, self.lo = inner, limits, -limits
-        self.signals = dict(inner.signals)
-        self.signals["saturated"] = False
-
-    def torque(self, k: int, t: float) -> np.ndarray:
-        tau = self.inner.torque(k, t)
-        out = np.clip(tau, self.lo, self.hi)
-        s = self.signals
-        s.update(self.inner.signals)
-        s["saturated"] = bool((out != tau).any())
-        return out

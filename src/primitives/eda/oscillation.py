@@ -13,7 +13,16 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_matrix, as_times, as_vector, positive, readonly
+from .._validation import (
+    as_matrix,
+    as_real_array,
+    as_times,
+    as_vector,
+    integer,
+    positive,
+    readonly,
+    real,
+)
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
 from ._format import fmt as _fmt
@@ -22,8 +31,20 @@ __all__ = ["Oscillation", "FourierSeries"]
 
 
 
+#: Largest angular frequency accepted [rad/s]: ``frequency * t`` stays far from overflow.
+MAX_FREQUENCY = 1e100
+
+
+def _frequency(x: object) -> float:
+    w = positive(x, "frequency")
+    if w > MAX_FREQUENCY:
+        raise InvalidParameterError(
+            f"frequency must be at most {MAX_FREQUENCY:g} rad/s; got {w:g}")
+    return w
+
+
 def _broadcast(values: dict[str, npt.ArrayLike]) -> dict[str, np.ndarray]:
-    arrays = {k: np.atleast_1d(np.asarray(v, dtype=float)) for k, v in values.items()}
+    arrays = {k: np.atleast_1d(as_real_array(v, k)) for k, v in values.items()}
     for k, a in arrays.items():
         if a.ndim != 1:
             raise ShapeError(f"{k} must be a scalar or have shape (n,); got shape {a.shape}")
@@ -76,9 +97,11 @@ class Oscillation(Trajectory):
                  phase: npt.ArrayLike = 0.0, offset: npt.ArrayLike = 0.0) -> None:
         arrays = _broadcast({"amplitude": amplitude, "frequency": frequency,
                              "phase": phase, "offset": offset})
-        if np.any(arrays["frequency"] <= 0.0):
+        f = arrays["frequency"]
+        if np.any(f <= 0.0) or np.any(f > MAX_FREQUENCY):
             raise InvalidParameterError(
-                f"frequency must be positive [rad/s]; got {arrays['frequency'].tolist()}")
+                f"frequency must be positive and at most {MAX_FREQUENCY:g} [rad/s]; "
+                f"got {f.tolist()}")
         for k, a in arrays.items():
             object.__setattr__(self, k, a)
 
@@ -120,8 +143,8 @@ class Oscillation(Trajectory):
         u, v = uv
         # per coordinate: r (u cos th + v sin th) = A sin(th + phi), A = r |(u, v)|,
         # phi = atan2(u, v)
-        return cls(amplitude=r * np.hypot(u, v), frequency=positive(frequency, "frequency"),
-                   phase=np.arctan2(u, v) + float(phase), offset=c)
+        return cls(amplitude=r * np.hypot(u, v), frequency=_frequency(frequency),
+                   phase=np.arctan2(u, v) + real(phase, "phase"), offset=c)
 
     @property
     def n_dims(self) -> int:
@@ -171,15 +194,15 @@ class FourierSeries(Trajectory):
     def __init__(self, frequency: float, cosines: npt.ArrayLike, sines: npt.ArrayLike,
                  offset: npt.ArrayLike = 0.0) -> None:
         # Stored: read-only float arrays, cosines and sines (K, n), offset (n,).
-        object.__setattr__(self, "frequency", positive(frequency, "frequency"))
-        a = np.asarray(cosines, dtype=float)
+        object.__setattr__(self, "frequency", _frequency(frequency))
+        a = as_real_array(cosines, "cosines")
         a = a[:, None] if a.ndim == 1 else a
         a = as_matrix(a, "cosines", (None, None))
-        b = np.asarray(sines, dtype=float)
+        b = as_real_array(sines, "sines")
         b = as_matrix(b[:, None] if b.ndim == 1 else b, "sines", a.shape)
         if a.shape[0] < 1:
             raise InvalidParameterError("a FourierSeries needs at least one harmonic")
-        c = as_vector(np.asarray(offset, dtype=float), "offset", a.shape[1], broadcast=True)
+        c = as_vector(offset, "offset", a.shape[1], broadcast=True)
         for k, v in (("cosines", a), ("sines", b), ("offset", c)):
             object.__setattr__(self, k, readonly(np.array(v)))
 
@@ -200,10 +223,10 @@ class FourierSeries(Trajectory):
             Number ``K`` of harmonics; ``m >= 2 K + 1`` samples are needed.
         """
         t = as_times(times, "times", strictly_increasing=False)
-        y = np.asarray(positions, dtype=float)
+        y = as_real_array(positions, "positions")
         y = as_matrix(y[:, None] if y.ndim == 1 else y, "positions", (t.shape[0], None))
-        w = positive(frequency, "frequency")
-        K = int(n_harmonics)
+        w = _frequency(frequency)
+        K = integer(n_harmonics, "n_harmonics")
         if K < 1 or t.shape[0] < 2 * K + 1:
             raise InvalidParameterError(
                 f"n_harmonics must be >= 1 with at least 2 n_harmonics + 1 samples; "

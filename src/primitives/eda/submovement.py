@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy import special
 
-from .._validation import as_vector, positive, readonly
+from .._validation import as_real_array, as_vector, positive, readonly, real
 from ..errors import InvalidParameterError, ShapeError, UnknownNameError
 from ..trajectory import Trajectory
 from ._format import fmt as _fmt
@@ -226,20 +226,24 @@ class Submovement(Trajectory):
             raise InvalidParameterError("give exactly one of goal and displacement")
         if duration is None:
             raise InvalidParameterError("duration is required")
-        end = np.atleast_1d(np.asarray(goal if goal is not None else displacement, dtype=float))
-        end = as_vector(end, "goal" if goal is not None else "displacement")
-        s = np.asarray(start, dtype=float)
+        end_name = "goal" if goal is not None else "displacement"
+        end = np.atleast_1d(as_real_array(goal if goal is not None else displacement, end_name))
+        end = as_vector(end, end_name)
+        if end.shape[0] == 0:
+            raise ShapeError(f"{end_name} must have at least one dimension; got shape (0,)")
+        s = as_real_array(start, "start")
         if s.ndim == 0:
             s = as_vector(s, "start", end.shape[0], broadcast=True)
         else:
             s = as_vector(s, "start")
             if s.shape != end.shape:
                 raise ShapeError(
-                    f"start and goal must have the same shape; got {s.shape} and {end.shape}"
-                )
+                    f"start and {end_name} must have the same shape; got {s.shape} and "
+                    f"{end.shape}")
         g = end if goal is not None else s + end
-        if not np.isfinite(t0):
-            raise InvalidParameterError(f"t0 must be finite; got {t0!r}")
+        if not np.all(np.isfinite(g)):
+            raise InvalidParameterError(f"start + displacement must be finite; got {g.tolist()}")
+        t0 = real(t0, "t0")
         object.__setattr__(self, "start", readonly(s))
         object.__setattr__(self, "goal", readonly(np.array(g)))
         object.__setattr__(self, "duration", positive(duration, "duration"))
