@@ -225,10 +225,13 @@ def integer(x: object, name: str, *, minimum: int | None = None) -> int:
         raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
     if isinstance(x, np.ndarray) and (x.shape != () or x.dtype.kind not in "iuf"):
         raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
-    v = float(x) if not isinstance(x, numbers.Integral | np.integer) else None
-    if v is not None and (not np.isfinite(v) or v != int(v)):
-        raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
-    i = int(x)  # type: ignore[call-overload]
+    if isinstance(x, numbers.Integral | np.integer):
+        i = int(x)
+    else:
+        v = float(x)  # type: ignore[arg-type]
+        if not np.isfinite(v) or v != int(v):
+            raise InvalidParameterError(f"{name} must be an integer; got {_describe(x)}")
+        i = int(v)
     if minimum is not None and i < minimum:
         raise InvalidParameterError(f"{name} must be at least {minimum}; got {i}")
     return i

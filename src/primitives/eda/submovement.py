@@ -227,7 +227,9 @@ class Submovement(Trajectory):
         if duration is None:
             raise InvalidParameterError("duration is required")
         end_name = "goal" if goal is not None else "displacement"
-        end = np.atleast_1d(as_real_array(goal if goal is not None else displacement, end_name))
+        end_value = goal if goal is not None else displacement
+        assert end_value is not None  # exactly one is given (checked above)
+        end = np.atleast_1d(as_real_array(end_value, end_name))
         end = as_vector(end, end_name)
         if end.shape[0] == 0:
             raise ShapeError(f"{end_name} must have at least one dimension; got shape (0,)")
