@@ -14,6 +14,7 @@ from .errors import (
     ControllerError,
     FileFormatError,
     InvalidParameterError,
+    MissingFileError,
     PrimitivesError,
     ShapeError,
     SimulationDiverged,
@@ -44,6 +45,7 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "MissingFileError",
 ]
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",

@@ -19,6 +19,7 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "MissingFileError",
 ]
 
 
@@ -89,3 +90,7 @@ class ControllerError(_RunError):
 
 class FileFormatError(PrimitivesError, ValueError):
     """A file is not a `primitives` file, is truncated, or has another format version."""
+
+
+class MissingFileError(PrimitivesError, FileNotFoundError):
+    """A file that should be read does not exist (also a ``FileNotFoundError``)."""

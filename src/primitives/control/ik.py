@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_real_array, as_times, as_vector, integer, positive
+from .._validation import as_real_array, as_times, as_vector, integer, name_string, positive
 from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, ShapeError, SingularityError
 from ..robots.protocol import Robot
@@ -355,10 +355,14 @@ class TaskSpaceInverseDynamics(Action):
         if not isinstance(self.reference, str) or self.reference not in REFERENCES:
             raise InvalidParameterError(
                 f"reference must be one of {list(REFERENCES)}; got {self.reference!r}")
-        if not (self.ik in ("numerical", "planar2") or callable(self.ik)):
+        if not (callable(self.ik) or (isinstance(self.ik, str)
+                                      and self.ik in ("numerical", "planar2"))):
             raise InvalidParameterError(
                 f"ik must be 'numerical', 'planar2' or a callable ik(p, q_guess) -> q; "
                 f"got {self.ik!r}")
+        if not isinstance(self.gravity, bool):
+            raise InvalidParameterError(f"gravity must be True or False; got {self.gravity!r}")
+        name_string(self.frame, "frame")
         _, d, th = check_inverse(self.inverse, self.damping, self.threshold)
         object.__setattr__(self, "damping", d)
         object.__setattr__(self, "threshold", th)

@@ -83,7 +83,9 @@ class RobotArm:
         return Simulation(self, **kwargs)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
-        home = np.array(self.home, dtype=float)
+        from .._validation import as_vector  # local: the module's imports are arranged elsewhere
+
+        home = as_vector(self.home, "home", self.model.dof)  # one finite angle per joint
         home.setflags(write=False)  # the default start of every simulation of this arm
         object.__setattr__(self, "home", home)
 

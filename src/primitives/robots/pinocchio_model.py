@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +10,7 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from .._validation import as_vector
-from ..errors import InvalidParameterError
+from ..errors import FileFormatError, InvalidParameterError, MissingFileError
 from ._frames import BackendBase, StateCache, check_frame
 
 __all__ = ["PinocchioModel"]
@@ -64,11 +65,41 @@ class PinocchioModel(BackendBase):
     @classmethod
     def from_file(cls, path: str | Path, gravity: npt.ArrayLike = (0.0, 0.0, -9.81),
                   **kwargs: object) -> PinocchioModel:
-        """Build from a URDF (``.urdf``) or MJCF (``.xml``) file."""
-        path = str(path)
+        """Build from a URDF (``.urdf``) or MJCF (``.xml``) file.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The description; ``.xml`` is read as MJCF, anything else as URDF.
+        gravity : array_like, shape (3,)
+            Gravity [m/s^2], world axes.
+        **kwargs
+            Passed to the constructor (``torque_limits``, ``frames``).
+
+        Raises
+        ------
+        MissingFileError
+            No such file (also a ``FileNotFoundError``).
+        FileFormatError
+            The file is not a description Pinocchio can read (the parser's reason is included).
+        InvalidParameterError
+            ``gravity`` is not three finite numbers.
+        """
+        if not isinstance(path, str | os.PathLike):
+            raise InvalidParameterError(f"path must be a file path; got {type(path).__name__}")
+        g = as_vector(gravity, "gravity", 3)
+        path = os.fspath(path)
+        if not os.path.isfile(path):
+            what = "is a folder, not a file" if os.path.isdir(path) else "does not exist"
+            raise MissingFileError(f"path {path!r} {what}")
         build = pin.buildModelFromMJCF if path.endswith(".xml") else pin.buildModelFromUrdf
-        model = build(path)
-        model.gravity.linear = np.asarray(gravity, dtype=float)
+        kind = "MJCF" if path.endswith(".xml") else "URDF"
+        try:
+            model = build(path)
+        except (ValueError, RuntimeError, OSError) as exc:
+            reason = " ".join(str(exc).split())[-300:]
+            raise FileFormatError(f"path {path!r} is not a valid {kind} file ({reason})") from exc
+        model.gravity.linear = g
         return cls(model, **kwargs)  # type: ignore[arg-type]
 
     @property
