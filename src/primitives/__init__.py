@@ -13,6 +13,7 @@ from ._version import __version__
 from .errors import (
     ControllerError,
     FileFormatError,
+    FileWriteError,
     InvalidParameterError,
     MissingFileError,
     PrimitivesError,
@@ -46,6 +47,7 @@ __all__ = [
     "ControllerError",
     "FileFormatError",
     "MissingFileError",
+    "FileWriteError",
 ]
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",

@@ -20,6 +20,7 @@ __all__ = [
     "ControllerError",
     "FileFormatError",
     "MissingFileError",
+    "FileWriteError",
 ]
 
 
@@ -94,3 +95,7 @@ class FileFormatError(PrimitivesError, ValueError):
 
 class MissingFileError(PrimitivesError, FileNotFoundError):
     """A file that should be read does not exist (also a ``FileNotFoundError``)."""
+
+
+class FileWriteError(PrimitivesError, OSError):
+    """A file could not be written: no such folder, no permission, a folder in the way."""

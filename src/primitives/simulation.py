@@ -27,7 +27,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from ._io import atomic_savez, load_npz
+from ._io import atomic_savez, check_schema, load_npz
 from ._validation import as_vector, positive, readonly
 from .actions import Action, as_action
 from .errors import (
@@ -47,6 +47,11 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["Simulation", "Record"]
 
 _RECORD_VERSION = 1
+# what Record.load requires: one row per tick everywhere ("m"), one column per joint ("n")
+_RECORD_SCHEMA: dict[str, tuple[int | str, ...]] = {
+    "t": ("m",), "q": ("m", "n"), "dq": ("m", "n"), "tau": ("m", "n"),
+    "frame:*": ("m", 3), "rotation:*": ("m", 3, 3), "signal:*": ("m", "..."),
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,7 +128,7 @@ class Record:
             arrays[f"rotation:{k}"] = v
         for k, v in self.signals.items():
             arrays[f"signal:{k}"] = v
-            if k not in arrays and k not in ("format", "version", "meta"):
+            if k not in arrays and k not in ("format", "version", "meta") and ":" not in k:
                 arrays[k] = v  # plain names too, for readers that do not know our layout
         return atomic_savez(path, "primitives.Record", _RECORD_VERSION, arrays, dict(self.meta))
 
@@ -131,6 +136,7 @@ class Record:
     def load(cls, path: str | os.PathLike[str]) -> Record:
         """Read a record written by :meth:`save`."""
         arrays, meta = load_npz(path, "primitives.Record", _RECORD_VERSION)
+        check_schema(arrays, path, "primitives.Record", _RECORD_SCHEMA, finite=False)
         def group(prefix: str) -> dict[str, np.ndarray]:
             return {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
         try:
