@@ -108,6 +108,21 @@ def _write_summary(out: Path, rows: list[dict[str, Any]], interrupted: bool) -> 
     atomic_write_text(out / "summary.md", md)
 
 
+def _unwritable(out: Path) -> str | None:
+    """Why results cannot be written to the folder ``out`` (created if need be), or None."""
+    if out.exists() and not out.is_dir():
+        return "is an existing file; name a folder (it is created if it does not exist)"
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        import tempfile
+
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        return f"cannot write there ({exc.strerror or exc})"
+    return None
+
+
 def _reproduce(args: argparse.Namespace) -> int:
     from . import paper
     from ._io import atomic_savez
@@ -119,7 +134,10 @@ def _reproduce(args: argparse.Namespace) -> int:
         print(f"primitives: {exc}", file=sys.stderr)
         return 2
     out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
+    problem = _unwritable(out)
+    if problem:
+        print(f"primitives: --out {out}: {problem}", file=sys.stderr)
+        return 2
     rows: list[dict[str, Any]] = []
     interrupted = False
     failures = 0
@@ -160,7 +178,14 @@ def _reproduce(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         interrupted = True
         print("\ninterrupted: keeping the runs that finished", file=sys.stderr)
-    _write_summary(out, rows, interrupted)
+    except OSError as exc:  # the folder became unwritable, the disk is full: one line, not a trace
+        print(f"primitives: --out {out}: {exc}", file=sys.stderr)
+        return 1
+    try:
+        _write_summary(out, rows, interrupted)
+    except OSError as exc:
+        print(f"primitives: --out {out}: {exc}", file=sys.stderr)
+        return 1
     print()
     print(summary_markdown(rows))
     print(f"{len(rows)} runs in {time.perf_counter() - started:.1f} s; results in {out}/")
