@@ -14,7 +14,9 @@ from ._version import __version__
 from .errors import (
     ControllerError,
     FileFormatError,
+    FileWriteError,
     InvalidParameterError,
+    MissingFileError,
     PrimitivesError,
     ShapeError,
     SimulationDiverged,
@@ -46,6 +48,8 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "MissingFileError",
+    "FileWriteError",
 ]
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",

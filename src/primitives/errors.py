@@ -19,6 +19,8 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "MissingFileError",
+    "FileWriteError",
 ]
 
 
@@ -89,3 +91,11 @@ class ControllerError(_RunError):
 
 class FileFormatError(PrimitivesError, ValueError):
     """A file is not a `primitives` file, is truncated, or has another format version."""
+
+
+class MissingFileError(PrimitivesError, FileNotFoundError):
+    """A file that should be read does not exist (also a ``FileNotFoundError``)."""
+
+
+class FileWriteError(PrimitivesError, OSError):
+    """A file could not be written: no such folder, no permission, a folder in the way."""
