@@ -48,7 +48,7 @@ __all__ = [
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
                "orientation", "simulation", "errors"}
-_SUBMODULES |= {"demonstrations"}
+_SUBMODULES |= {"demonstrations", "promp"}
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",
