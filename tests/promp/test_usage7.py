@@ -8,7 +8,7 @@ import primitives as pm
 def test_promp_half_of_the_several_demonstrations_example():
     rng = np.random.default_rng(0)
     demos, vias = [], []
-    for k in range(8):
+    for _k in range(8):
         T = 1.0 + 0.1 * rng.standard_normal()
         t = np.sort(rng.uniform(0, T, 300))
         t[0], t[-1] = 0.0, T
