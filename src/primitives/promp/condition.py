@@ -121,14 +121,21 @@ def condition(promp: ProMP, t: npt.ArrayLike, position: npt.ArrayLike | None = N
     mu, cov = promp.weight_mean, promp.weight_covariance
     L = cov @ H.T
     S = H @ L + np.diag(var)
-    c = np.linalg.cond(S)
+    lam = np.linalg.eigvalsh(S)  # S is symmetric positive semi-definite
+    c = lam[-1] / lam[0] if lam[0] > 0 else np.inf
     if not c < CONDITION_LIMIT:
         warnings.warn(
             f"conditioning on {len(obs)} via-point value(s) is poorly conditioned "
             f"(condition number {c:.3g} > {CONDITION_LIMIT:g}): via-points too close together, "
             "too many for the basis, or std too small for the prior", ConditioningWarning,
             stacklevel=3)
-    X = np.linalg.lstsq(S, np.column_stack([np.asarray(obs) - H @ mu, L.T]), rcond=None)[0]
+    rhs = np.column_stack([np.asarray(obs) - H @ mu, L.T])
+    try:
+        X = np.linalg.solve(S, rhs)
+    except np.linalg.LinAlgError:  # exactly singular: the least-squares (pseudo-inverse) answer
+        X = np.linalg.lstsq(S, rhs, rcond=None)[0]
+    if not np.all(np.isfinite(X)):
+        X = np.linalg.lstsq(S, rhs, rcond=None)[0]
     new_mu = mu + L @ X[:, 0]
     new_cov = cov - L @ X[:, 1:]
     return promp._replace(mean=new_mu, covariance=0.5 * (new_cov + new_cov.T))

@@ -115,15 +115,19 @@ def _em(Phis: list[np.ndarray], Ys: list[np.ndarray], mu: np.ndarray, cov: np.nd
         P0 = np.linalg.inv(cov)
         P0mu = P0 @ mu
         means, covs = [], []
+        cache: dict[bytes, np.ndarray] = {}  # demonstrations on one time grid share S_k
         for Phi, Y in zip(Phis, Ys):
             A = Phi.T @ Phi
-            P = P0.copy()
             b = P0mu.copy()
             for d in range(D):
-                sl = slice(d * K, (d + 1) * K)
-                P[sl, sl] += A / r[d]
-                b[sl] += Phi.T @ Y[:, d] / r[d]
-            S = np.linalg.inv(0.5 * (P + P.T))
+                b[d * K:(d + 1) * K] += Phi.T @ Y[:, d] / r[d]
+            key = A.tobytes()
+            if key not in cache:
+                P = P0.copy()
+                for d in range(D):
+                    P[d * K:(d + 1) * K, d * K:(d + 1) * K] += A / r[d]
+                cache[key] = np.linalg.inv(0.5 * (P + P.T))
+            S = cache[key]
             means.append(S @ b)
             covs.append(S)
         M = np.asarray(means)

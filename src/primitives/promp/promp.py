@@ -99,12 +99,23 @@ class ProMP:
             object.__setattr__(self, key, value)
 
     def _replace(self, **changes: Any) -> ProMP:
-        kw: dict[str, Any] = dict(n_basis=self.basis.n_basis, width=self.basis.width,
-                                  offset=self.basis.offset, duration=self.duration,
-                                  mean=self.weight_mean, covariance=self.weight_covariance,
-                                  noise=self.noise)
-        kw.update(changes)
-        return ProMP(self.n_dims, **kw)
+        # A trusted copy with some fields changed (results of our own fit, conditioning,
+        # blending): only what changed is converted and made read-only, nothing is
+        # re-validated, which keeps conditioning well under a millisecond.
+        out = object.__new__(ProMP)
+        fields = {"basis": self.basis, "n_dims": self.n_dims, "duration": self.duration,
+                  "weight_mean": self.weight_mean, "weight_covariance": self.weight_covariance,
+                  "noise": self.noise}
+        names = {"mean": "weight_mean", "covariance": "weight_covariance"}
+        for key, value in changes.items():
+            name = names.get(key, key)
+            if isinstance(value, np.ndarray) or name in ("weight_mean", "noise",
+                                                         "weight_covariance"):
+                value = readonly(np.array(value, dtype=float))
+            fields[name] = value
+        for key, value in fields.items():
+            object.__setattr__(out, key, value)
+        return out
 
     @property
     def n_basis(self) -> int:
