@@ -38,6 +38,8 @@ API_MODULES = [
     "primitives.robots",
     "primitives.eda",
     "primitives.dmp",
+    "primitives.promp",
+    "primitives.demonstrations",
     "primitives.control",
     "primitives.paper",
 ]

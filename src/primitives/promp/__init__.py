@@ -15,7 +15,8 @@ from .basis import Basis
 from .blend import TrajectoryDistribution, blend, coactivate
 from .condition import CONDITION_LIMIT, ConditioningWarning
 from .impedance import VariabilityImpedance, stiffness_from_covariance
-from .promp import ProMP, ProMPMean
+from .mean import ProMPMean
+from .promp import ProMP
 
 __all__ = [
     "ProMP",

@@ -99,9 +99,10 @@ class VariabilityImpedance(TaskSpaceAction):
     frame : str
         The frame the impedance acts on.
 
-    Signals
-    -------
-    ``"stiffness"``: ``K(t)``, shape (3, 3), at every tick.
+    Notes
+    -----
+    In a simulation run the impedance reports the signal ``"stiffness"``, ``K(t)`` of shape
+    (3, 3), at every tick (``run.signals["stiffness"]`` has shape (m, 3, 3)).
     """
 
     promp: ProMP

@@ -25,10 +25,10 @@ import numpy.typing as npt
 from .._io import atomic_savez, load_npz
 from .._validation import as_matrix, as_vector, positive, readonly
 from ..errors import FileFormatError, InvalidParameterError, PrimitivesError, ShapeError
-from ..trajectory import Trajectory
 from .basis import Basis
+from .mean import ProMPMean
 
-__all__ = ["ProMP", "ProMPMean"]
+__all__ = ["ProMP"]
 
 _KIND, _VERSION = "primitives.ProMP", 1
 
@@ -194,7 +194,33 @@ class ProMP:
 
     # --- learning and conditioning (defined in fit.py / condition.py) --------------------
     def fit(self, demos: Any, **options: Any) -> ProMP:
-        """A ProMP with this basis learnt from demonstrations; see :func:`~.fit.fit`."""
+        """A ProMP with this basis learnt from demonstrations.
+
+        Each demonstration is fitted on its own phase by ridge regression; the weights' sample
+        mean and regularised covariance are the distribution (see :doc:`/concepts/promp`).
+
+        Parameters
+        ----------
+        demos : sequence of Demonstration or (t, y) pairs
+            ``t`` shape (m_k,) [s], ``y`` shape (m_k, D): each its own duration and irregular
+            time stamps.
+        method : {"ridge", "em"}
+            Sample statistics of the per-demonstration fits (default), or refined by
+            expectation-maximisation (sensor noise is not counted as variability).
+        ridge : float
+            Relative ridge (1e-8 by default), >= 0.
+        regularization : float
+            Relative diagonal added to the weight covariance (1e-6 by default), >= 0.
+        iterations, tol : int, float
+            EM only: the most iterations (30) and the relative change of the mean weights that
+            stops them (1e-6).
+
+        Returns
+        -------
+        ProMP
+            Its duration is the demonstrations' mean duration and its noise the residual
+            variance per dimension.
+        """
         from .fit import fit
 
         return fit(self, demos, **options)
@@ -202,7 +228,34 @@ class ProMP:
     def condition(self, t: npt.ArrayLike, position: npt.ArrayLike | None = None,
                   velocity: npt.ArrayLike | None = None, std: npt.ArrayLike = 1e-6,
                   velocity_std: npt.ArrayLike | None = None) -> ProMP:
-        """The ProMP through via-points; see :func:`~.condition.condition`."""
+        """The ProMP conditioned on positions and/or velocities at one or several times.
+
+        Closed-form Gaussian conditioning of the weights (see :doc:`/concepts/promp`).
+
+        Parameters
+        ----------
+        t : float or array_like, shape (k,)
+            The via-point times [s].
+        position : array_like, shape (D,) or (k, D), optional
+            Desired positions; a NaN leaves that dimension free at that time.
+        velocity : array_like, shape (D,) or (k, D), optional
+            Desired velocities [unit/s]; NaN for free.
+        std : float or array_like, broadcast to (k, D)
+            Standard deviation of the position observations (how tightly to pass), > 0.
+        velocity_std : float or array_like, optional
+            Likewise for the velocities; ``std`` by default.
+
+        Returns
+        -------
+        ProMP
+            The posterior, with the same basis, duration and noise.
+
+        Warns
+        -----
+        ConditioningWarning
+            The observations' prior covariance is nearly singular (condition number above
+            :data:`~primitives.promp.CONDITION_LIMIT`).
+        """
         from .condition import condition
 
         return condition(self, t, position, velocity, std, velocity_std)
@@ -238,25 +291,3 @@ class ProMP:
     def __repr__(self) -> str:
         return (f"ProMP(n_dims={self.n_dims}, n_basis={self.basis.n_basis}, "
                 f"duration={self.duration:g}, offset={self.basis.offset!r})")
-
-
-@dataclass(frozen=True, eq=False)
-class ProMPMean(Trajectory):
-    """The mean of a :class:`ProMP` as a trajectory: position, velocity and acceleration.
-
-    Times run from 0 to the ProMP's duration; before and after, the position is held and the
-    derivatives are zero.
-    """
-
-    promp: ProMP
-
-    @property
-    def n_dims(self) -> int:
-        """Number of dimensions."""
-        return self.promp.n_dims
-
-    def _evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
-        return self.promp.mean(t, order)
-
-    def __repr__(self) -> str:
-        return f"ProMPMean({self.promp!r})"
