@@ -197,4 +197,5 @@ def test_signals_named_like_savez_arguments_are_saved(tmp_path: Path) -> None:
     np.testing.assert_array_equal(back.signals["file"], np.ones(10))
     np.testing.assert_array_equal(back.signals["allow_pickle"], 2 * np.ones(10))
     with np.load(tmp_path / "r.npz", allow_pickle=False) as f:   # plain numpy reads it too
-        assert float(f["allow_pickle"][0]) == 2.0
+        assert float(f["signal:allow_pickle"][0]) == 2.0
+        assert "allow_pickle" not in f.files  # stored once, under its prefixed name

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import copy
+import threading
+
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from .._validation import as_vector
 from ..errors import InvalidParameterError
-from ._frames import BackendBase, StateCache, check_frame
+from ._frames import BackendBase, StateCache, check_frame, readonly_result
 
 __all__ = ["MujocoModel"]
 
@@ -39,8 +42,9 @@ class MujocoModel(BackendBase):
         self._bodies = {model.body(i).name: i for i in range(model.nbody) if model.body(i).name}
         self._frames = {**{k: -1 - v for k, v in self._bodies.items()}, **self._sites}
         self._names = tuple(model.joint(model.dof_jntid[i]).name for i in range(n))
-        self._state = StateCache(n)
-        self._jac = np.zeros((6, n))
+        self._state = StateCache(n, self._compute)
+        self._values = self._state.values
+        self._scratch_lock = threading.Lock()
         limits = np.full(n, np.inf)
         for a in range(model.nu):
             j = model.actuator_trnid[a, 0]
@@ -76,13 +80,9 @@ class MujocoModel(BackendBase):
 
     def synced(self) -> None:
         """Take the state from the data, which MuJoCo has just brought up to date."""
-        s = self._state
-        s.q = self._d.qpos.copy()
-        s.dq = self._d.qvel.copy()
-        s.q.setflags(write=False)
-        s.dq.setflags(write=False)
-        s.values.clear()
+        self._state.set_unchecked(self._d.qpos, self._d.qvel)
 
+    # --- the per-update table: each entry computed on first read --------------------------------
     def _point(self, frame: str) -> tuple[np.ndarray, np.ndarray, int]:
         i = check_frame(frame, self._frames)
         d = self._d
@@ -91,44 +91,77 @@ class MujocoModel(BackendBase):
         b = -1 - i
         return d.xpos[b], d.xmat[b], b
 
-    def frame_position(self, frame: str) -> np.ndarray:
-        """Frame origin in world coordinates, shape (3,) [m] (read-only, cached per update)."""
-        key = ("p", frame)
-        cache = self._state.values
-        p = cache.get(key)
-        if p is None:
-            i = check_frame(frame, self._frames)
-            p = (self._d.site_xpos[i] if i >= 0 else self._d.xpos[-1 - i]).copy()
-            p.flags.writeable = False
-            cache[key] = p
-        return p
+    def _position(self, frame: str) -> np.ndarray:
+        return readonly_result(self._point(frame)[0].copy())
 
-    def frame_rotation(self, frame: str) -> np.ndarray:
-        """Rotation from frame to world, shape (3, 3)."""
-        return self._point(frame)[1].reshape(3, 3).copy()
+    def _rotation(self, frame: str) -> np.ndarray:
+        return readonly_result(self._point(frame)[1].reshape(3, 3).copy())
 
-    def jacobian(self, frame: str) -> np.ndarray:
-        """World-aligned Jacobian, shape (6, n): linear rows then angular."""
-        key = ("J", frame)
-        cache = self._state.values
-        J = cache.get(key)
-        if J is None:
-            i = check_frame(frame, self._frames)
-            J = np.empty((6, self._n))
-            if i >= 0:  # sites and bodies have their own, cheaper Jacobian calls
-                mujoco.mj_jacSite(self._m, self._d, J[:3], J[3:], i)
-            else:
-                mujoco.mj_jacBody(self._m, self._d, J[:3], J[3:], -1 - i)
-            J.flags.writeable = False
-            cache[key] = J
-        return J
+    def _jacobian(self, frame: str) -> np.ndarray:
+        i = check_frame(frame, self._frames)
+        J = np.empty((6, self._n))
+        if i >= 0:  # sites and bodies have their own, cheaper Jacobian calls
+            mujoco.mj_jacSite(self._m, self._d, J[:3], J[3:], i)
+        else:
+            mujoco.mj_jacBody(self._m, self._d, J[:3], J[3:], -1 - i)
+        return readonly_result(J)
 
-    def jacobian_dot_dq(self, frame: str) -> np.ndarray:
-        """``dJ/dt dq``, shape (6,)."""
+    def _jacobian_dot_dq(self, frame: str) -> np.ndarray:
         p, _, body = self._point(frame)
         Jd = np.zeros((6, self._n))
         mujoco.mj_jacDot(self._m, self._d, Jd[:3], Jd[3:], p, body)
-        return Jd @ self._state.dq
+        return readonly_result(Jd @ self._state.dq)
+
+    def _mass(self) -> np.ndarray:
+        M = np.zeros((self._n, self._n))
+        mujoco.mj_fullM(self._m, self._d, M)
+        return readonly_result(M)
+
+    def _bias(self) -> np.ndarray:
+        return readonly_result(self._d.qfrc_bias.copy())
+
+    def _gravity(self) -> np.ndarray:
+        return readonly_result(self._rne(self._state.q, np.zeros(self._n), None))
+
+    def _coriolis(self) -> np.ndarray:
+        # Christoffel-consistent C from central differences of M (slow)
+        n, q, dq = self._n, self._state.q, self._state.dq
+        h = 1e-6
+        dM = np.empty((n, n, n))  # dM[k] = dM/dq_k
+        for k in range(n):
+            e = np.zeros(n)
+            e[k] = h
+            dM[k] = (self._mass_at(q + e) - self._mass_at(q - e)) / (2 * h)
+        # C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) dq_k
+        C = 0.5 * (np.einsum("kij,k->ij", dM, dq) + np.einsum("jik,k->ij", dM, dq)
+                   - np.einsum("ijk,k->ij", dM, dq))
+        return readonly_result(C)
+
+    def _kinetic(self) -> float:
+        dq = self._state.dq
+        Mdq = np.zeros(self._n)
+        mujoco.mj_mulM(self._m, self._d, Mdq, dq)
+        return 0.5 * float(dq @ Mdq)
+
+    _per_frame = {"p": _position, "R": _rotation, "J": _jacobian, "dJ": _jacobian_dot_dq}
+    _whole = {"M": _mass, "b": _bias, "G": _gravity, "C": _coriolis, "T": _kinetic}
+
+    # --- protocol: quantities of the current state (read-only, cached per update) -------------
+    def frame_position(self, frame: str) -> np.ndarray:
+        """Frame origin in world coordinates, shape (3,) [m]."""
+        return self._values["p", frame]
+
+    def frame_rotation(self, frame: str) -> np.ndarray:
+        """Rotation from frame to world, shape (3, 3)."""
+        return self._values["R", frame]
+
+    def jacobian(self, frame: str) -> np.ndarray:
+        """World-aligned Jacobian, shape (6, n): linear rows then angular."""
+        return self._values["J", frame]
+
+    def jacobian_dot_dq(self, frame: str) -> np.ndarray:
+        """``dJ/dt dq``, shape (6,)."""
+        return self._values["dJ", frame]
 
     def frame_velocity(self, frame: str) -> np.ndarray:
         """Linear and angular velocity, shape (6,), world-aligned."""
@@ -136,59 +169,30 @@ class MujocoModel(BackendBase):
 
     def mass_matrix(self) -> np.ndarray:
         """``M(q)``, shape (n, n)."""
-        cache = self._state.values
-        if "M" not in cache:
-            M = np.zeros((self._n, self._n))
-            mujoco.mj_fullM(self._m, self._d, M)
-            M.setflags(write=False)
-            cache["M"] = M
-        return cache["M"]
+        return self._values["M"]
 
     def bias_forces(self) -> np.ndarray:
         """``C(q, dq) dq + G(q)`` (MuJoCo's ``qfrc_bias``), shape (n,)."""
-        cache = self._state.values
-        if "b" not in cache:
-            b = self._d.qfrc_bias.copy()
-            b.setflags(write=False)
-            cache["b"] = b
-        return cache["b"]
+        return self._values["b"]
 
     def gravity(self) -> np.ndarray:
         """``G(q)``, shape (n,)."""
-        cache = self._state.values
-        if "G" not in cache:
-            G = self._rne(self._state.q, np.zeros(self._n), None)
-            G.setflags(write=False)
-            cache["G"] = G
-        return cache["G"]
+        return self._values["G"]
 
     def coriolis_matrix(self) -> np.ndarray:
         """Christoffel-consistent ``C(q, dq)`` from central differences of ``M`` (slow)."""
-        cache = self._state.values
-        if "C" not in cache:
-            n, q, dq = self._n, self._state.q, self._state.dq
-            h = 1e-6
-            dM = np.empty((n, n, n))  # dM[k] = dM/dq_k
-            for k in range(n):
-                e = np.zeros(n)
-                e[k] = h
-                dM[k] = (self._mass_at(q + e) - self._mass_at(q - e)) / (2 * h)
-            # C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) dq_k
-            C = 0.5 * (np.einsum("kij,k->ij", dM, dq) + np.einsum("jik,k->ij", dM, dq)
-                       - np.einsum("ijk,k->ij", dM, dq))
-            C.setflags(write=False)
-            cache["C"] = C
-        return cache["C"]
+        return self._values["C"]
 
     def kinetic_energy(self) -> float:
         """``1/2 dq^T M dq`` [J], by MuJoCo's sparse ``M dq`` product."""
-        dq = self._state.dq
-        Mdq = np.zeros(self._n)
-        mujoco.mj_mulM(self._m, self._d, Mdq, dq)
-        return 0.5 * float(dq @ Mdq)
+        return float(self._values["T"])
 
     # --- state-free queries -------------------------------------------------------------------
     def _mass_at(self, q: np.ndarray) -> np.ndarray:
+        with self._scratch_lock:
+            return self._mass_at_unlocked(q)
+
+    def _mass_at_unlocked(self, q: np.ndarray) -> np.ndarray:
         d = self._scratch
         d.qpos[:] = q
         mujoco.mj_kinematics(self._m, d)
@@ -199,6 +203,11 @@ class MujocoModel(BackendBase):
         return M
 
     def _rne(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray | None) -> np.ndarray:
+        with self._scratch_lock:
+            return self._rne_unlocked(q, dq, ddq)
+
+    def _rne_unlocked(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray | None
+                      ) -> np.ndarray:
         m, d = self._m, self._scratch
         d.qpos[:] = q
         d.qvel[:] = dq
@@ -222,22 +231,31 @@ class MujocoModel(BackendBase):
     def forward_kinematics(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
         """Position of ``frame`` at ``q``, shape (3,) [m]."""
         i = check_frame(frame, self._frames)
-        d = self._scratch
-        d.qpos[:] = as_vector(q, "q", self._n)
-        mujoco.mj_kinematics(self._m, d)
-        return (d.site_xpos[i] if i >= 0 else d.xpos[-1 - i]).copy()
+        q = as_vector(q, "q", self._n)
+        with self._scratch_lock:
+            d = self._scratch
+            d.qpos[:] = q
+            mujoco.mj_kinematics(self._m, d)
+            return (d.site_xpos[i] if i >= 0 else d.xpos[-1 - i]).copy()
 
     def frame_jacobian_at(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
         """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n); the state is unchanged."""
         i = check_frame(frame, self._frames)
-        m, d = self._m, self._scratch
-        d.qpos[:] = as_vector(q, "q", self._n)
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)  # mj_jac reads cdof and subtree_com
-        p, body = (d.site_xpos[i], int(m.site_bodyid[i])) if i >= 0 else (d.xpos[-1 - i], -1 - i)
+        q = as_vector(q, "q", self._n)
         J = np.zeros((6, self._n))
-        mujoco.mj_jac(m, d, J[:3], J[3:], p, body)
+        with self._scratch_lock:
+            m, d = self._m, self._scratch
+            d.qpos[:] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)  # mj_jac reads cdof and subtree_com
+            p, body = ((d.site_xpos[i], int(m.site_bodyid[i])) if i >= 0
+                       else (d.xpos[-1 - i], -1 - i))
+            mujoco.mj_jac(m, d, J[:3], J[3:], p, body)
         return J
+
+    def __reduce__(self) -> tuple[object, ...]:
+        # the model and a copy of the data it computes in (MjModel and MjData both pickle)
+        return (MujocoModel, (self._m, copy.copy(self._d)))
 
     def __repr__(self) -> str:
         return f"MujocoModel(dof={self._n}, frames={len(self._frames)})"

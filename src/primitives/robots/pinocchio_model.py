@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -57,8 +58,22 @@ class PinocchioModel(BackendBase):
                 f"torque_limits must be positive (inf for none), shape ({n},); got {limits!r}")
         limits.setflags(write=False)
         self._torque_limits = limits
-        self._state = StateCache(n)
+        self._state = StateCache(n, self._compute)
+        self._values = self._state.values
         self._zero = np.zeros(n)
+        self._scratch_lock = threading.Lock()
+
+    def fresh(self) -> PinocchioModel:
+        """A model of the same description with its own state and Pinocchio data.
+
+        The ``pinocchio.Model`` is shared (read-only); every simulation and every thread should
+        compute in its own fresh model.
+        """
+        return PinocchioModel(self._model, self._torque_limits, self._frames)
+
+    def __reduce__(self) -> tuple[object, ...]:
+        # the description only: the unpickled model starts with a fresh state and data
+        return (PinocchioModel, (self._model, self._torque_limits, dict(self._frames)))
 
     # --- construction -------------------------------------------------------------------------
     @classmethod
@@ -91,50 +106,78 @@ class PinocchioModel(BackendBase):
         """Set the state; everything else is recomputed lazily."""
         self._state.set(q, dq)
 
-    # --- lazily computed groups ---------------------------------------------------------------
+    # --- the per-update table: each entry computed on first read --------------------------------
     def _kinematics(self) -> None:
-        v = self._state.values
-        if "kin" not in v:
-            m, d, s = self._model, self._data, self._state
-            pin.forwardKinematics(m, d, s.q, s.dq, self._zero)
-            pin.computeJointJacobians(m, d, s.q)
-            pin.updateFramePlacements(m, d)
-            v["kin"] = self._zero
+        # joint placements and Jacobians (computeJointJacobians runs the placements itself)
+        m, d = self._model, self._data
+        pin.computeJointJacobians(m, d, self._state.q)
+        pin.updateFramePlacements(m, d)
 
+    def _velocities(self) -> None:
+        # link velocities (and zero-ddq accelerations) for dJ/dt dq and the kinetic energy
+        # (the joint placements it writes are those of "kin": the same q)
+        pin.forwardKinematics(self._model, self._data, self._state.q, self._state.dq, self._zero)
+
+    def _position(self, frame: str) -> np.ndarray:
+        fid = check_frame(frame, self._frames)
+        self._values["kin"]
+        return _ro(self._data.oMf[fid].translation.copy())
+
+    def _rotation(self, frame: str) -> np.ndarray:
+        fid = check_frame(frame, self._frames)
+        self._values["kin"]
+        return _ro(self._data.oMf[fid].rotation.copy())
+
+    def _jacobian(self, frame: str) -> np.ndarray:
+        fid = check_frame(frame, self._frames)
+        self._values["kin"]
+        return _ro(pin.getFrameJacobian(self._model, self._data, fid, _WORLD))
+
+    def _jacobian_dot_dq(self, frame: str) -> np.ndarray:
+        fid = check_frame(frame, self._frames)
+        self._values["vel"]
+        a = pin.getFrameClassicalAcceleration(self._model, self._data, fid, _WORLD)
+        return _ro(np.concatenate([a.linear, a.angular]))
+
+    def _mass(self) -> np.ndarray:
+        M = pin.crba(self._model, self._data, self._state.q)
+        return _ro(np.triu(M) + np.triu(M, 1).T)
+
+    def _bias(self) -> np.ndarray:
+        return _ro(pin.nonLinearEffects(self._model, self._data, self._state.q,
+                                        self._state.dq).copy())
+
+    def _gravity(self) -> np.ndarray:
+        return _ro(pin.computeGeneralizedGravity(self._model, self._data, self._state.q).copy())
+
+    def _coriolis(self) -> np.ndarray:
+        return _ro(pin.computeCoriolisMatrix(self._model, self._data, self._state.q,
+                                             self._state.dq).copy())
+
+    def _kinetic(self) -> float:
+        self._values["vel"]
+        return float(pin.computeKineticEnergy(self._model, self._data))
+
+    _per_frame = {"p": _position, "R": _rotation, "J": _jacobian, "dJ": _jacobian_dot_dq}
+    _whole = {"kin": _kinematics, "vel": _velocities, "M": _mass, "b": _bias, "G": _gravity,
+              "C": _coriolis, "T": _kinetic}
+
+    # --- protocol: quantities of the current state (read-only, cached per update) -------------
     def frame_position(self, frame: str) -> np.ndarray:
-        """Frame origin in world coordinates, shape (3,) [m] (read-only, cached per update)."""
-        key = ("p", frame)
-        cache = self._state.values
-        p = cache.get(key)
-        if p is None:
-            fid = check_frame(frame, self._frames)
-            self._kinematics()
-            p = cache[key] = _ro(self._data.oMf[fid].translation.copy())
-        return p
+        """Frame origin in world coordinates, shape (3,) [m]."""
+        return self._values["p", frame]
 
     def frame_rotation(self, frame: str) -> np.ndarray:
         """Rotation from frame to world, shape (3, 3)."""
-        fid = check_frame(frame, self._frames)
-        self._kinematics()
-        return self._data.oMf[fid].rotation.copy()
+        return self._values["R", frame]
 
     def jacobian(self, frame: str) -> np.ndarray:
         """World-aligned Jacobian, shape (6, n): linear rows then angular."""
-        key = ("J", frame)
-        cache = self._state.values
-        J = cache.get(key)
-        if J is None:
-            fid = check_frame(frame, self._frames)
-            self._kinematics()
-            J = cache[key] = _ro(pin.getFrameJacobian(self._model, self._data, fid, _WORLD))
-        return J
+        return self._values["J", frame]
 
     def jacobian_dot_dq(self, frame: str) -> np.ndarray:
         """``dJ/dt dq``, shape (6,): the classical frame acceleration at ``ddq = 0``."""
-        fid = check_frame(frame, self._frames)
-        self._kinematics()
-        a = pin.getFrameClassicalAcceleration(self._model, self._data, fid, _WORLD)
-        return np.concatenate([a.linear, a.angular])
+        return self._values["dJ", frame]
 
     def frame_velocity(self, frame: str) -> np.ndarray:
         """Linear and angular velocity of the frame, shape (6,), world-aligned."""
@@ -142,71 +185,52 @@ class PinocchioModel(BackendBase):
 
     def mass_matrix(self) -> np.ndarray:
         """``M(q)``, shape (n, n), symmetric."""
-        cache = self._state.values
-        if "M" not in cache:
-            M = pin.crba(self._model, self._data, self._state.q)
-            cache["M"] = _ro(np.triu(M) + np.triu(M, 1).T)
-        return cache["M"]
+        return self._values["M"]
 
     def bias_forces(self) -> np.ndarray:
         """``C(q, dq) dq + G(q)``, shape (n,)."""
-        cache = self._state.values
-        if "b" not in cache:
-            cache["b"] = _ro(pin.nonLinearEffects(self._model, self._data, self._state.q,
-                                                  self._state.dq).copy())
-        return cache["b"]
+        return self._values["b"]
 
     def gravity(self) -> np.ndarray:
         """``G(q)``, shape (n,)."""
-        cache = self._state.values
-        if "G" not in cache:
-            cache["G"] = _ro(pin.computeGeneralizedGravity(self._model, self._data,
-                                                           self._state.q).copy())
-        return cache["G"]
+        return self._values["G"]
 
     def coriolis_matrix(self) -> np.ndarray:
         """Christoffel-consistent ``C(q, dq)`` (``dM/dt - 2C`` is skew-symmetric)."""
-        cache = self._state.values
-        if "C" not in cache:
-            cache["C"] = _ro(pin.computeCoriolisMatrix(self._model, self._data, self._state.q,
-                                                       self._state.dq).copy())
-        return cache["C"]
+        return self._values["C"]
 
     def kinetic_energy(self) -> float:
         """``1/2 dq^T M dq`` [J], from the link velocities (no mass matrix needed)."""
-        cache = self._state.values
-        if "T" not in cache:
-            self._kinematics()  # forward kinematics with dq: the link velocities are set
-            cache["T"] = pin.computeKineticEnergy(self._model, self._data)  # type: ignore[assignment]
-        return float(cache["T"])
+        return float(self._values["T"])
 
-    # --- state-free queries -------------------------------------------------------------------
+    # --- state-free queries (in the scratch data, one thread at a time) ---------------------
     def inverse_dynamics(self, q: npt.ArrayLike, dq: npt.ArrayLike, ddq: npt.ArrayLike
                          ) -> np.ndarray:
         """``M(q) ddq + C(q, dq) dq + G(q)`` by recursive Newton-Euler, shape (n,)."""
         n = self._n
-        return pin.rnea(self._model, self._scratch, as_vector(q, "q", n), as_vector(dq, "dq", n),
-                        as_vector(ddq, "ddq", n)).copy()
+        q, dq, ddq = as_vector(q, "q", n), as_vector(dq, "dq", n), as_vector(ddq, "ddq", n)
+        with self._scratch_lock:
+            return pin.rnea(self._model, self._scratch, q, dq, ddq).copy()
 
     def forward_kinematics(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
         """Position of ``frame`` at ``q``, shape (3,) [m]."""
-        fid = check_frame(frame, self._frames)
-        q = as_vector(q, "q", self._n)
-        pin.framesForwardKinematics(self._model, self._scratch, q)
-        return self._scratch.oMf[fid].translation.copy()
+        return self.frame_pose(q, frame)[0]
 
     def frame_pose(self, q: npt.ArrayLike, frame: str = "ee") -> tuple[np.ndarray, np.ndarray]:
         """Position (3,) and rotation (3, 3) of ``frame`` at ``q``."""
         fid = check_frame(frame, self._frames)
-        pin.framesForwardKinematics(self._model, self._scratch, as_vector(q, "q", self._n))
-        T = self._scratch.oMf[fid]
-        return T.translation.copy(), T.rotation.copy()
+        q = as_vector(q, "q", self._n)
+        with self._scratch_lock:
+            pin.framesForwardKinematics(self._model, self._scratch, q)
+            T = self._scratch.oMf[fid]
+            return T.translation.copy(), T.rotation.copy()
 
     def frame_jacobian_at(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
         """World-aligned Jacobian of ``frame`` at ``q``, shape (6, n)."""
         fid = check_frame(frame, self._frames)
         q = as_vector(q, "q", self._n)
-        return pin.computeFrameJacobian(self._model, self._scratch, q, fid, _WORLD).copy()
+        with self._scratch_lock:
+            return pin.computeFrameJacobian(self._model, self._scratch, q, fid, _WORLD).copy()
 
     def __repr__(self) -> str:
         return f"PinocchioModel({self._model.name!r}, dof={self._n})"

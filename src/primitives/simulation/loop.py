@@ -1,0 +1,279 @@
+"""`Simulation`: the MuJoCo loop that applies a controller's torque at every physics step.
+
+One control tick::
+
+    scripted events for this step's time
+    mj_step1                      MuJoCo brings positions and velocities up to date
+    record q, dq, frames          one block copy into the run's buffer
+    robot sees the state          the recorded row itself (read-only), caches cleared
+    pushes                        external forces on frames, for this step
+    tau = controller.torque(k, t) the state read is the state at the start of the step
+    ctrl = tau; mj_step2          integrate one step
+    MuJoCo's warning counters     all compared with zero (one bytes comparison)
+    record tau                    the torque MuJoCo applied (after its limits)
+
+Joint speeds are checked on the buffer in blocks of 64 steps (and at every stop): a block with
+a speed above ``max_velocity`` ends the record at its first offending row, exactly where a check
+at every step would have ended it.
+
+Every simulation owns its MuJoCo data and its control model's state (the compiled models are
+shared read-only), so simulations of one robot may run in several threads at once.
+"""
+
+from __future__ import annotations
+
+import operator
+import os
+import sys
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Any
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from .._validation import as_vector, positive, readonly
+from ..actions import Action, as_action
+from ..errors import InvalidParameterError, UnknownNameError
+from . import checks
+from .events import Event, Push
+from .record import Record
+from .run import _Loop
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..robots.library import RobotArm
+    from ..robots.protocol import Robot
+
+__all__ = ["Simulation"]
+
+class Simulation:
+    """A MuJoCo simulation of a :class:`~primitives.robots.RobotArm` driven by a controller.
+
+    Parameters
+    ----------
+    arm : RobotArm
+        The robot (from :func:`primitives.robots.load`).
+    control_model : {"pinocchio", "mujoco"}
+        Which backend the controller reads. ``"pinocchio"`` (default) computes in a Pinocchio
+        model of the arm owned by this simulation; ``"mujoco"`` reads MuJoCo's own computation
+        of the step (no second kinematics pass, so it is the faster choice).
+    max_velocity : float
+        A joint speed above this [rad/s] counts as divergence.
+    progress : bool, optional
+        Show a progress bar; by default only when standard error is a terminal.
+    """
+
+    def __init__(self, arm: RobotArm, *, control_model: str = "pinocchio",
+                 max_velocity: float = 1e4, progress: bool | None = None) -> None:
+        from ..robots.mujoco_model import MujocoModel
+
+        self.arm = arm
+        self.mj_model = arm.mj_model
+        self.mj_data = mujoco.MjData(self.mj_model)
+        if control_model not in ("pinocchio", "mujoco"):
+            raise InvalidParameterError(
+                f"control_model must be 'pinocchio' or 'mujoco'; got {control_model!r}")
+        self.control_model = control_model
+        self._mujoco_view = MujocoModel(self.mj_model, self.mj_data)
+        # its own state: never the arm's model, which other simulations and threads share
+        self.robot: Robot = (arm.model.fresh() if control_model == "pinocchio"
+                             else self._mujoco_view)
+        self.max_velocity = positive(max_velocity, "max_velocity")
+        self.progress = progress
+        self._events: list[tuple[float, float, Event]] = []
+        self._pushes: list[Push] = []
+        self._actuators()
+
+    def _actuators(self) -> None:
+        m = self.mj_model
+        # ctrl[a] drives dof actuator_dof[a]; the controller's tau is indexed by dof.
+        if np.any(m.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT):
+            raise InvalidParameterError("every actuator must drive a joint (torque motors)")
+        dof = np.array([m.jnt_dofadr[m.actuator_trnid[a, 0]] for a in range(m.nu)], dtype=int)
+        if sorted(dof.tolist()) != list(range(m.nv)):
+            raise InvalidParameterError("every joint needs exactly one torque motor")
+        if (np.any(m.actuator_dyntype != mujoco.mjtDyn.mjDYN_NONE)
+                or np.any(m.actuator_gaintype != mujoco.mjtGain.mjGAIN_FIXED)
+                or np.any(m.actuator_biastype != mujoco.mjtBias.mjBIAS_NONE)):
+            raise InvalidParameterError("every actuator must be a plain motor (no dynamics, "
+                                        "fixed gain, no bias)")
+        scale = m.actuator_gear[:, 0] * m.actuator_gainprm[:, 0]  # torque per unit control
+        self._actuator_dof = dof
+        self._ctrl_scale = None if np.all(scale == 1.0) else scale
+        self._identity = bool(np.array_equal(dof, np.arange(m.nv)))
+        # can MuJoCo apply anything but the request? then the request is recorded as well
+        self._limited = bool(np.any(m.actuator_ctrllimited) or np.any(m.actuator_forcelimited)
+                             or np.any(m.jnt_actfrclimited) or self._ctrl_scale is not None)
+
+    # --- scripted events and pushes -------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Current simulation time [s]."""
+        return float(self.mj_data.time)
+
+    def at(self, t_start: float, t_end: float | None = None,
+           action: Callable[[Simulation], object] | None = None) -> Simulation:
+        """Call ``action(sim)`` at every physics step whose time lies in ``[t_start, t_end]``.
+
+        With ``t_end`` omitted the action runs once, at the first step at or after ``t_start``.
+        Returns the simulation, so calls chain.
+        """
+        if action is None and callable(t_end):
+            action, t_end = t_end, None  # sim.at(1.0, fn)
+        if not callable(action):
+            raise InvalidParameterError("action must be a callable action(sim)")
+        t0 = positive(t_start, "t_start", allow_zero=True)
+        t1 = t0 if t_end is None else positive(t_end, "t_end", allow_zero=True)
+        if t1 < t0:
+            raise InvalidParameterError(f"t_end ({t1}) must not be before t_start ({t0})")
+        self._events.append((t0, t1, action))
+        return self
+
+    def push(self, frame: str, force: npt.ArrayLike, t0: float, t1: float, *,
+             torque: npt.ArrayLike = (0.0, 0.0, 0.0)) -> Simulation:
+        """Push on a frame with a force in world axes over ``[t0, t1)``; returns the simulation.
+
+        The force acts at the frame's origin (a site, or a body's origin), through MuJoCo's
+        ``xfrc_applied`` on the body it is fixed in; the controller is not told. Every run of
+        this simulation applies it and records it as the signal ``"push_force"`` (shape (m, 3),
+        the sum of all pushes) and, if a moment is given, ``"push_torque"``.
+
+        Parameters
+        ----------
+        frame : str
+            A MuJoCo site or body of the arm (e.g. ``"ee"``).
+        force : array_like, shape (3,)
+            Force [N], world axes.
+        t0, t1 : float
+            Start and end of the push [s], ``0 <= t0 < t1``.
+        torque : array_like, shape (3,)
+            An additional moment [N m], world axes.
+        """
+        kind, i = self._frame_id(frame)[1]
+        m, d = self.mj_model, self.mj_data
+        body = int(m.site_bodyid[i]) if kind == "site" else i
+        if body == 0:
+            raise InvalidParameterError(f"frame {frame!r} is fixed in the world: nothing to push")
+        point = d.site_xpos[i] if kind == "site" else d.xpos[i]
+        a = positive(t0, "t0", allow_zero=True)
+        b = positive(t1, "t1")
+        if b <= a:
+            raise InvalidParameterError(f"t1 ({b}) must be after t0 ({a})")
+        self._pushes.append(Push(frame, body, point, readonly(as_vector(force, "force", 3)),
+                                 readonly(as_vector(torque, "torque", 3)), a, b))
+        return self
+
+    def move_body(self, name: str, dx: npt.ArrayLike) -> None:
+        """Move a mocap body (such as example 3's ``"box"``) by ``dx`` [m], shape (3,)."""
+        m = self.mj_model
+        bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+        mocaps = [m.body(i).name for i in range(m.nbody) if m.body_mocapid[i] >= 0]
+        if bid < 0 or m.body_mocapid[bid] < 0:
+            raise UnknownNameError("movable (mocap) body", name, mocaps)
+        self.mj_data.mocap_pos[m.body_mocapid[bid]] += as_vector(dx, "dx", 3)
+
+    # --- the run --------------------------------------------------------------------------------
+    def run(self, controller: Action | Callable[[Robot, float], np.ndarray], duration: float,
+            q: npt.ArrayLike | None = None, dq: npt.ArrayLike | None = None, *,
+            frames: Iterable[str] = ("ee",), record_every: int = 1) -> Record:
+        """Simulate for ``duration`` seconds from ``(q, dq)`` and return the record.
+
+        Parameters
+        ----------
+        controller : Action or callable
+            ``tau = controller(robot, t)``; an :class:`~primitives.Action` is bound to the run's
+            tick grid first. A torque may be any array-like of ``n`` real numbers.
+        duration : float
+            Length of the run [s].
+        q, dq : array_like, shape (n,), optional
+            Initial state; the arm's home posture at rest by default. States MuJoCo would reset
+            (``|q| > 1e10``) or joint speeds above ``max_velocity`` are refused.
+        frames : iterable of str
+            MuJoCo sites or bodies whose positions and rotations are recorded.
+        record_every : int
+            Keep every ``record_every``-th step in the record (1: all); the run itself still
+            steps, checks and controls at every physics step.
+
+        Raises
+        ------
+        InvalidParameterError
+            Bad arguments, or a record that would not fit in the available memory (the message
+            gives the size and how to record less).
+        SimulationDiverged
+            Non-finite or absurd state, or MuJoCo reported a warning (it resets or alters the
+            state silently). ``.time``, ``.q``, ``.dq`` give the last good state and
+            ``.record`` the run up to it.
+        ControllerError
+            The controller raised, returned a torque that is not ``n`` finite real numbers (or
+            one MuJoCo refuses), or its signals changed shape or number (``.record`` as above).
+        SingularityError
+            A controller asked for an exact inverse at a singularity (``.record`` as above).
+        """
+        m, d = self.mj_model, self.mj_data
+        n = m.nv
+        dt = float(m.opt.timestep)
+        duration = positive(duration, "duration")
+        steps = int(round(duration / dt))
+        if steps < 2:
+            raise InvalidParameterError(
+                f"duration must be at least two physics steps ({2 * dt:g} s); got {duration!r}")
+        every = _positive_int(record_every, "record_every")
+        q0 = self.arm.home if q is None else as_vector(q, "q", n)
+        dq0 = np.zeros(n) if dq is None else as_vector(dq, "dq", n)
+        checks.check_initial_state(q0, dq0, self.max_velocity)
+        action = as_action(controller)
+        frame_ids = [self._frame_id(f) for f in frames]
+        rows = (steps - 1) // every + 1
+        width = 2 * n + 12 * len(frame_ids)
+        checks.check_memory(steps, rows, width + 2 * n, duration)
+
+        mujoco.mj_resetData(m, d)
+        d.qpos[:], d.qvel[:] = q0, dq0
+        mujoco.mj_forward(m, d)
+        self.robot.update(q0, dq0)
+        try:
+            times = np.arange(steps) * dt
+            bound = action.bind(self.robot, times)
+            buf = np.empty((rows, width))  # q | dq | per frame: position, rotation (row-major)
+            tau_rows = np.empty((rows, n))
+            req_rows = np.empty((rows, n)) if self._limited else None
+        except MemoryError:
+            raise checks.memory_error(duration, steps) from None
+        loop = _Loop(self, bound, frame_ids, times, buf, tau_rows, req_rows, every)
+        return loop.run()
+
+    # --- helpers --------------------------------------------------------------------------------
+    def _frame_id(self, name: str) -> tuple[str, tuple[str, int]]:
+        m = self.mj_model
+        sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, name)
+        if sid >= 0:
+            return name, ("site", sid)
+        bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+        if bid >= 0:
+            return name, ("body", bid)
+        names = [m.site(i).name for i in range(m.nsite)] + [m.body(i).name for i in range(m.nbody)]
+        raise UnknownNameError("frame", name, [x for x in names if x])
+
+    def _progress(self, steps: int) -> Any:
+        show = self.progress
+        if show is None:
+            show = sys.stderr.isatty() and "PYTEST_CURRENT_TEST" not in os.environ
+        if not show:
+            return None
+        from tqdm.auto import tqdm
+
+        return tqdm(total=steps, unit="step", leave=False, desc=self.arm.name)
+
+    def __repr__(self) -> str:
+        return f"Simulation({self.arm.name!r}, control_model={self.control_model!r})"
+
+
+def _positive_int(x: object, name: str) -> int:
+    try:
+        v = operator.index(x)  # type: ignore[arg-type]
+    except TypeError:
+        raise InvalidParameterError(f"{name} must be a positive integer; got {x!r}") from None
+    if v < 1:
+        raise InvalidParameterError(f"{name} must be a positive integer; got {v}")
+    return v
+

@@ -1,0 +1,248 @@
+"""The hot loop of :meth:`Simulation.run` and the record it leaves, also when it stops early."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import mujoco
+import numpy as np
+
+from .._validation import readonly
+from ..actions import BoundAction
+from ..errors import ControllerError, PrimitivesError, SimulationDiverged
+from . import checks
+from .events import apply_pushes, event_flags, push_flags, push_signals
+from .record import Record
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .loop import Simulation
+
+_BLOCK = 64  # joint speeds are checked on the buffer every this many steps
+_F64 = np.dtype(np.float64)
+
+
+class _Stop(Exception):
+    """Internal: leave the loop keeping ``keep`` rows, raising ``error`` with the record."""
+
+    def __init__(self, error: PrimitivesError, keep: int, reason: str | None = None) -> None:
+        self.error, self.keep = error, keep
+        self.reason = str(error) if reason is None else reason
+
+
+class _Loop:
+    """One run: the buffers, the views the robot reads, and the loop over the steps."""
+
+    def __init__(self, sim: Simulation, bound: BoundAction,
+                 frame_ids: list[tuple[str, tuple[str, int]]], times: np.ndarray,
+                 buf: np.ndarray, tau_rows: np.ndarray, req_rows: np.ndarray | None,
+                 every: int) -> None:
+        self.sim, self.bound, self.times, self.every = sim, bound, times, every
+        self.buf, self.tau_rows, self.req_rows = buf, tau_rows, req_rows
+        self.frame_ids = frame_ids
+        self.n = sim.mj_model.nv
+        self.signals: dict[str, np.ndarray] = {}
+        self.done = 0          # rows whose state and applied torque are both recorded
+        self.checked = 0       # rows whose joint speeds have been checked
+        self.ring = np.zeros((_BLOCK, self.n))  # speeds of unrecorded steps (record_every > 1)
+
+    # --- the loop -----------------------------------------------------------------------------
+    def run(self) -> Record:
+        sim, bound, n, every = self.sim, self.bound, self.n, self.every
+        m, d = sim.mj_model, sim.mj_data
+        dt = float(m.opt.timestep)
+        steps = len(self.times)
+        buf, tau_rows, req_rows, ring = self.buf, self.tau_rows, self.req_rows, self.ring
+        sources: list[np.ndarray] = [d.qpos, d.qvel]
+        for _, (kind, i) in self.frame_ids:
+            sources += ([d.site_xpos[i], d.site_xmat[i]] if kind == "site"
+                        else [d.xpos[i], d.xmat[i]])
+        srcs = tuple(sources)
+        concatenate = np.concatenate
+        # the robot reads the recorded row itself: read-only views that never change again
+        qv, dqv = buf[:, :n].view(), buf[:, n:2 * n].view()
+        qv.flags.writeable = dqv.flags.writeable = False
+        state = sim.robot._state  # type: ignore[attr-defined]
+        adopt, set_copy = state.adopt, state.set_unchecked
+        torque = bound.torque
+        events = sorted(sim._events, key=lambda e: e[0])
+        eflags = event_flags(events, self.times, dt) if events else bytearray(steps)
+        pushes = list(sim._pushes)
+        pflags, masks = push_flags(pushes, self.times) if pushes else (bytearray(steps), [])
+        xipos = d.xipos
+        ctrl, qfrc, qvel, qpos = d.ctrl, d.qfrc_actuator, d.qvel, d.qpos
+        index = None if sim._identity else sim._actuator_dof
+        scale = sim._ctrl_scale
+        warn = d.warning.number
+        clean = bytes(warn.tobytes())
+        shape = (n,)
+        ndarray = np.ndarray
+        vmax = sim.max_velocity
+        bar = sim._progress(steps)
+        sig_sources: list[tuple[str, np.ndarray, tuple[int, ...]]] = []
+        n_sig = -1
+        tau: Any = None
+        k = r = 0
+        t = 0.0
+        try:
+            for k in range(steps):
+                t = k * dt  # == times[k], bit for bit
+                d.time = t
+                if eflags[k]:
+                    for t0, t1, ev in events:
+                        if t0 - 0.5 * dt <= t <= t1 + 0.5 * dt:
+                            ev(sim)
+                mujoco.mj_step1(m, d)
+                rec = k % every == 0
+                if every == 1:
+                    r = k
+                    concatenate(srcs, out=buf[k])
+                    adopt(qv[k], dqv[k])
+                else:
+                    if rec:
+                        r = k // every
+                        concatenate(srcs, out=buf[r])
+                    set_copy(qpos, qvel)
+                if pflags[k]:
+                    apply_pushes(pushes, masks, k, d, xipos)
+                try:
+                    tau = torque(k, t)
+                    if tau.__class__ is not ndarray or tau.dtype is not _F64 \
+                            or tau.shape != shape:
+                        tau = checks.coerce_torque(tau, n, t)
+                except PrimitivesError as exc:
+                    if isinstance(exc, ControllerError) and exc.q is None:
+                        exc.q, exc.dq = np.array(qpos), np.array(qvel)
+                    raise _Stop(exc, self.done,
+                                f"{type(exc).__name__} at t = {t:.4f} s: {exc}") from None
+                except Exception as exc:
+                    err = ControllerError(f"the controller raised at t = {t:.4f} s: {exc!r}",
+                                          time=t, q=qpos, dq=qvel)
+                    err.__cause__ = exc
+                    raise _Stop(err, self.done) from None
+                if rec:
+                    sig = bound.signals
+                    if sig or n_sig >= 0:
+                        if n_sig < 0:
+                            n_sig = self._allocate_signals(sig, buf.shape[0], sig_sources)
+                        self._record_signals(sig, n_sig, sig_sources, r, t)
+                    if req_rows is not None:
+                        req_rows[r] = tau
+                if index is None:
+                    ctrl[:] = tau if scale is None else tau / scale
+                else:
+                    ctrl[:] = tau[index] if scale is None else tau[index] / scale
+                mujoco.mj_step2(m, d)
+                if warn.tobytes() != clean:
+                    err0, reset_early = checks.warning_error(
+                        np.array(warn), t, tau, np.array(qpos), np.array(qvel))
+                    raise _Stop(err0, self.done)
+                if rec:
+                    tau_rows[r] = qfrc
+                    self.done = r + 1
+                if every != 1:
+                    ring[k % _BLOCK] = qvel
+                if k % _BLOCK == _BLOCK - 1:
+                    self._check_speeds(k, vmax, dt)
+                    if bar is not None:
+                        bar.update(_BLOCK)
+            self._check_speeds(steps - 1, vmax, dt)
+            if not np.abs(qvel).max() <= vmax:  # the state after the last step
+                raise _Stop(self._diverged(steps * dt, qvel), self.done)
+        except _Stop as first:
+            stop = first
+            try:  # a speed above the limit before the stop ends the record earlier
+                self._check_speeds(k, vmax, dt, up_to=stop.keep)
+            except _Stop as earlier:
+                stop = earlier
+            error = stop.error
+            error.record = self._record(stop.keep, stop.reason)
+            raise error from error.__cause__
+        finally:
+            if bar is not None:
+                bar.close()
+        return self._record(self.done, None)
+
+    # --- signals --------------------------------------------------------------------------------
+    def _allocate_signals(self, sig: dict[str, Any], rows: int,
+                          out: list[tuple[str, np.ndarray, tuple[int, ...]]]) -> int:
+        for key, v in sig.items():
+            shape = np.shape(v)
+            arr = np.full((rows, *shape), np.nan)
+            self.signals[key] = arr
+            out.append((key, arr, shape))
+        return len(sig)
+
+    def _record_signals(self, sig: dict[str, Any], n_sig: int,
+                        sources: list[tuple[str, np.ndarray, tuple[int, ...]]], r: int,
+                        t: float) -> None:
+        if len(sig) != n_sig:
+            raise _Stop(ControllerError(
+                f"the controller's signals changed at t = {t:.4f} s: it reported "
+                f"{sorted(sig)}, after {[s[0] for s in sources]}", time=t), self.done)
+        try:
+            for key, arr, shape in sources:
+                v = sig[key]
+                if shape and np.shape(v) != shape:
+                    raise ValueError(f"shape {np.shape(v)}, was {shape}")
+                arr[r] = v
+        except (KeyError, ValueError, TypeError) as exc:
+            raise _Stop(ControllerError(
+                f"the controller's signal {key!r} changed at t = {t:.4f} s: {exc}",
+                time=t), self.done) from None
+
+    # --- joint speeds, checked on the record in blocks ------------------------------------------
+    def _check_speeds(self, k: int, vmax: float, dt: float, up_to: int | None = None) -> None:
+        if self.every != 1:
+            lo = k - k % _BLOCK
+            block = self.ring[: k - lo + 1]
+            bad = ~(np.abs(block) <= vmax).all(axis=1)
+            if bad.any():
+                kb = lo + int(np.argmax(bad)) + 1  # the tick whose start state was too fast
+                raise _Stop(self._diverged(kb * dt, block[int(np.argmax(bad))]),
+                            min(self.done, (kb - 1) // self.every + 1))
+            return
+        end = self.done if up_to is None else up_to
+        if end <= self.checked:
+            return
+        n = self.n
+        block = self.buf[self.checked:end, n:2 * n]
+        bad = ~(np.abs(block) <= vmax).all(axis=1)
+        if bad.any():
+            i = int(np.argmax(bad))
+            j = self.checked + i
+            self.checked = j
+            raise _Stop(self._diverged(j * dt, block[i]), j)
+        self.checked = end
+
+    def _diverged(self, t: float, dq: np.ndarray) -> SimulationDiverged:
+        q_last = self.buf[max(self.done - 1, 0), :self.n]
+        dq_last = self.buf[max(self.done - 1, 0), self.n:2 * self.n]
+        return SimulationDiverged(
+            f"the simulation diverged at t = {t:.4f} s (max |dq| = {np.abs(dq).max():.3g} "
+            f"rad/s > max_velocity = {self.sim.max_velocity:g}); last good state "
+            f"q = {q_last}, dq = {dq_last}", time=t, q=q_last, dq=dq_last)
+
+    # --- the record -----------------------------------------------------------------------------
+    def _record(self, keep: int, stopped: str | None) -> Record:
+        sim, n, every = self.sim, self.n, self.every
+        buf = self.buf[:keep]
+        t = np.arange(0, len(self.times), every)[:keep] * float(sim.mj_model.opt.timestep)
+        frames, rotations = {}, {}
+        for j, (name, _) in enumerate(self.frame_ids):
+            c = 2 * n + 12 * j
+            frames[name] = readonly(np.ascontiguousarray(buf[:, c:c + 3]))
+            rotations[name] = readonly(buf[:, c + 3:c + 12].reshape(keep, 3, 3).copy())
+        tau = self.tau_rows[:keep]
+        signals = {k: readonly(v[:keep].copy()) for k, v in self.signals.items()}
+        if self.req_rows is not None and not np.array_equal(self.req_rows[:keep], tau):
+            signals["tau_requested"] = readonly(self.req_rows[:keep].copy())
+        rows = np.arange(0, len(self.times), every)[:keep]
+        if sim._pushes:
+            _, masks = push_flags(list(sim._pushes), self.times)
+            signals.update({k: readonly(v) for k, v in
+                            push_signals(list(sim._pushes), masks, rows).items()})
+        meta = {"robot": sim.arm.name, "dt": float(sim.mj_model.opt.timestep),
+                "control_model": sim.control_model, "record_every": every, "stopped": stopped}
+        return Record(readonly(t), readonly(np.ascontiguousarray(buf[:, :n])),
+                      readonly(np.ascontiguousarray(buf[:, n:2 * n])), readonly(tau.copy()),
+                      frames, rotations, signals, meta)
