@@ -87,6 +87,16 @@ class RobotArm:
         home.setflags(write=False)  # the default start of every simulation of this arm
         object.__setattr__(self, "home", home)
 
+    def __reduce__(self) -> tuple[object, ...]:
+        # A loaded arm pickles as its name (and home): the worker loads it again, cheaply and
+        # without shipping the compiled models. Any other arm pickles its models by value.
+        cached = _load_cached.cache_info().currsize and self.name in _LOADERS and (
+            _load_cached(self.name).mj_model is self._mj_model
+            and _load_cached(self.name).model.pinocchio_model is self.model.pinocchio_model)
+        if cached:
+            return (_reload, (self.name, self.home.tolist()))
+        return (RobotArm, (self.name, self.model, self._mj_model, self.home.tolist()))
+
     def __repr__(self) -> str:
         return f"RobotArm({self.name!r}, dof={self.dof})"
 
@@ -238,6 +248,11 @@ def available() -> dict[str, str]:
 @functools.cache
 def _load_cached(name: str) -> RobotArm:
     return _LOADERS[name][0]()
+
+
+def _reload(name: str, home: list[float]) -> RobotArm:
+    arm = load(name)
+    return RobotArm(arm.name, arm.model, arm.mj_model, np.array(home))
 
 
 def load(name: str) -> RobotArm:

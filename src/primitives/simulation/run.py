@@ -133,8 +133,9 @@ class _Loop:
                     ctrl[:] = tau[index] if scale is None else tau[index] / scale
                 mujoco.mj_step2(m, d)
                 if warn.tobytes() != clean:
-                    err0, reset_early = checks.warning_error(
-                        np.array(warn), t, tau, np.array(qpos), np.array(qvel))
+                    last = buf[max(self.done - 1, 0)]  # MuJoCo may have reset the data
+                    err0, _ = checks.warning_error(np.array(warn), t, tau, last[:n],
+                                                   last[n:2 * n])
                     raise _Stop(err0, self.done)
                 if rec:
                     tau_rows[r] = qfrc
