@@ -53,31 +53,37 @@ class Simulation:
     ----------
     arm : RobotArm
         The robot (from :func:`primitives.robots.load`).
-    control_model : {"pinocchio", "mujoco"}
-        Which backend the controller reads. ``"pinocchio"`` (default) computes in a Pinocchio
-        model of the arm owned by this simulation; ``"mujoco"`` reads MuJoCo's own computation
-        of the step (no second kinematics pass, so it is the faster choice).
+    control_model : {"auto", "pinocchio", "mujoco"}
+        Which backend the controller reads. ``"auto"`` (default) reads what MuJoCo computed for
+        the step (frame poses, Jacobians, mass matrix, bias forces: no second kinematics pass)
+        and takes gravity, the Coriolis matrix and the frames MuJoCo lacks from Pinocchio, each
+        from the backend that computes it more cheaply; ``"pinocchio"`` computes everything in
+        a Pinocchio model of the arm; ``"mujoco"`` everything in MuJoCo. The backends agree to
+        rounding (a test checks every quantity).
     max_velocity : float
         A joint speed above this [rad/s] counts as divergence.
     progress : bool, optional
         Show a progress bar; by default only when standard error is a terminal.
     """
 
-    def __init__(self, arm: RobotArm, *, control_model: str = "pinocchio",
+    def __init__(self, arm: RobotArm, *, control_model: str = "auto",
                  max_velocity: float = 1e4, progress: bool | None = None) -> None:
-        from ..robots.mujoco_model import MujocoModel
+        from .views import SimulatedRobot
 
         self.arm = arm
         self.mj_model = arm.mj_model
         self.mj_data = mujoco.MjData(self.mj_model)
-        if control_model not in ("pinocchio", "mujoco"):
+        if control_model not in ("auto", "pinocchio", "mujoco"):
             raise InvalidParameterError(
-                f"control_model must be 'pinocchio' or 'mujoco'; got {control_model!r}")
+                f"control_model must be 'auto', 'pinocchio' or 'mujoco'; got {control_model!r}")
         self.control_model = control_model
-        self._mujoco_view = MujocoModel(self.mj_model, self.mj_data)
         # its own state: never the arm's model, which other simulations and threads share
-        self.robot: Robot = (arm.model.fresh() if control_model == "pinocchio"
-                             else self._mujoco_view)
+        self.robot: Robot
+        if control_model == "pinocchio":
+            self.robot = arm.model.fresh()
+        else:
+            self.robot = SimulatedRobot(self.mj_model, self.mj_data,
+                                        arm.model.fresh() if control_model == "auto" else None)
         self.max_velocity = positive(max_velocity, "max_velocity")
         self.progress = progress
         self._events: list[tuple[float, float, Event]] = []

@@ -47,6 +47,8 @@ class _Loop:
 
     # --- the loop -----------------------------------------------------------------------------
     def run(self) -> Record:
+        from .views import SimulatedRobot
+
         sim, bound, n, every = self.sim, self.bound, self.n, self.every
         m, d = sim.mj_model, sim.mj_data
         dt = float(m.opt.timestep)
@@ -61,8 +63,19 @@ class _Loop:
         # the robot reads the recorded row itself: read-only views that never change again
         qv, dqv = buf[:, :n].view(), buf[:, n:2 * n].view()
         qv.flags.writeable = dqv.flags.writeable = False
-        state = sim.robot._state  # type: ignore[attr-defined]
+        robot = sim.robot
+        view = robot if isinstance(robot, SimulatedRobot) else None
+        if view is not None:
+            rows = []
+            for j, (name, _) in enumerate(self.frame_ids):
+                c = 2 * n + 12 * j
+                positions = buf[:, c:c + 3].view()
+                positions.flags.writeable = False
+                rows.append((("p", name), positions))
+            view.rows = tuple(rows) if every == 1 else ()
+        state = robot._state  # type: ignore[attr-defined]
         adopt, set_copy = state.adopt, state.set_unchecked
+        tick = view.tick if view is not None else None
         torque = bound.torque
         events = sorted(sim._events, key=lambda e: e[0])
         eflags = event_flags(events, self.times, dt) if events else bytearray(steps)
@@ -72,6 +85,7 @@ class _Loop:
         ctrl, qfrc, qvel, qpos = d.ctrl, d.qfrc_actuator, d.qvel, d.qpos
         index = None if sim._identity else sim._actuator_dof
         scale = sim._ctrl_scale
+        direct = index is None and scale is None
         warn = d.warning.number
         clean = bytes(warn.tobytes())
         shape = (n,)
@@ -81,6 +95,8 @@ class _Loop:
         sig_sources: list[tuple[str, np.ndarray, tuple[int, ...]]] = []
         n_sig = -1
         tau: Any = None
+        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        block_end = _BLOCK - 1
         k = r = 0
         t = 0.0
         try:
@@ -91,17 +107,26 @@ class _Loop:
                     for t0, t1, ev in events:
                         if t0 - 0.5 * dt <= t <= t1 + 0.5 * dt:
                             ev(sim)
-                mujoco.mj_step1(m, d)
-                rec = k % every == 0
+                step1(m, d)
                 if every == 1:
                     r = k
+                    rec = True
                     concatenate(srcs, out=buf[k])
-                    adopt(qv[k], dqv[k])
+                    if tick is not None:
+                        tick(k, qv[k], dqv[k])
+                    else:
+                        adopt(qv[k], dqv[k])
                 else:
+                    rec = k % every == 0
                     if rec:
                         r = k // every
                         concatenate(srcs, out=buf[r])
-                    set_copy(qpos, qvel)
+                    if tick is not None:
+                        q_copy, dq_copy = qpos.copy(), qvel.copy()
+                        q_copy.flags.writeable = dq_copy.flags.writeable = False
+                        tick(k, q_copy, dq_copy)
+                    else:
+                        set_copy(qpos, qvel)
                 if pflags[k]:
                     apply_pushes(pushes, masks, k, d, xipos)
                 try:
@@ -127,11 +152,13 @@ class _Loop:
                         self._record_signals(sig, n_sig, sig_sources, r, t)
                     if req_rows is not None:
                         req_rows[r] = tau
-                if index is None:
-                    ctrl[:] = tau if scale is None else tau / scale
+                if direct:
+                    ctrl[:] = tau
+                elif index is None:
+                    ctrl[:] = tau / scale
                 else:
                     ctrl[:] = tau[index] if scale is None else tau[index] / scale
-                mujoco.mj_step2(m, d)
+                step2(m, d)
                 if warn.tobytes() != clean:
                     last = buf[max(self.done - 1, 0)]  # MuJoCo may have reset the data
                     err0, _ = checks.warning_error(np.array(warn), t, tau, last[:n],
@@ -142,7 +169,7 @@ class _Loop:
                     self.done = r + 1
                 if every != 1:
                     ring[k % _BLOCK] = qvel
-                if k % _BLOCK == _BLOCK - 1:
+                if k % _BLOCK == block_end:
                     self._check_speeds(k, vmax, dt)
                     if bar is not None:
                         bar.update(_BLOCK)

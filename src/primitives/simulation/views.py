@@ -1,0 +1,121 @@
+"""The robot a controller reads during a run: MuJoCo's own computation of the step.
+
+After ``mj_step1`` MuJoCo has computed every body and site pose, the mass matrix and the bias
+forces of the current state, so reading them costs nothing but a copy; a second kinematics pass
+in Pinocchio would compute the same numbers again. :class:`SimulatedRobot` is the
+:class:`~primitives.robots.MujocoModel` of the simulation's data with:
+
+- the state taken from the run's record rows (read-only, never changed afterwards), and the
+  recorded frames' positions too, without a copy;
+- the table pre-filled each tick with the entries the controller read at the previous tick,
+  computed directly (a controller reads the same quantities every tick);
+- ``q`` and ``dq`` plain attributes, read at C speed;
+- with ``pinocchio`` given (``control_model="auto"``): gravity and the Coriolis matrix from
+  Pinocchio (one call, where MuJoCo needs a second RNE pass or finite differences), and the
+  frames MuJoCo does not have (joint frames of a URDF) from Pinocchio, so every frame of the
+  arm is accepted.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from ..robots.mujoco_model import MujocoModel
+from ..robots.pinocchio_model import PinocchioModel
+
+
+class SimulatedRobot(MujocoModel):
+    """The Robot protocol read from a running simulation's MuJoCo data (see the module)."""
+
+    q: np.ndarray = None  # type: ignore[assignment]  # plain attributes (shadow the properties)
+    dq: np.ndarray = None  # type: ignore[assignment]
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData,
+                 pinocchio: PinocchioModel | None = None) -> None:
+        super().__init__(model, data)
+        self._pin = pinocchio
+        self._pin_frames: dict[str, int] = {}
+        if pinocchio is not None:
+            self._pin_frames = {f: i for f, i in pinocchio._frames.items()
+                                if f not in self._frames}
+            self._frames = {**self._frames, **{f: 0 for f in self._pin_frames}}
+        self._pin_stale = True
+        self._warm: tuple[tuple[Hashable, Callable[[], Any]], ...] = ()
+        self._seen = 0
+        self.rows: tuple[tuple[Hashable, np.ndarray], ...] = ()  # (("p", frame), positions)
+        self.q, self.dq = self._state.q, self._state.dq
+
+    # --- per tick -----------------------------------------------------------------------------
+    def tick(self, k: int, q: np.ndarray, dq: np.ndarray) -> None:
+        """The state of tick ``k`` (read-only arrays); entries read last tick are computed now.
+
+        ``rows`` holds, per recorded frame, the read-only positions of the run's record: row
+        ``k`` is the frame's position at this tick, shared with the record (no copy).
+        """
+        s = self._state
+        s.q = self.q = q
+        s.dq = self.dq = dq
+        values = self._values
+        if len(values) != self._seen:
+            self._learn()
+        values.clear()
+        for key, positions in self.rows:
+            values[key] = positions[k]
+        for key, compute in self._warm:
+            values[key] = compute()
+        self._seen = len(values)
+        self._pin_stale = True
+
+    def _learn(self) -> None:
+        # the keys the controller read: computed directly at the next ticks
+        from_rows = {key for key, _ in self.rows}
+        self._warm = tuple((key, self._direct(key)) for key in self._values
+                           if key not in from_rows)
+
+    def _direct(self, key: Hashable) -> Callable[[], Any]:
+        m, d, n = self._m, self._d, self._n
+        if isinstance(key, tuple) and key[0] == "J" and key[1] in self._sites:
+            i = self._sites[key[1]]
+            jac_site, empty = mujoco.mj_jacSite, np.empty
+
+            def jacobian() -> np.ndarray:
+                J = empty((6, n))
+                jac_site(m, d, J[:3], J[3:], i)
+                J.flags.writeable = False
+                return J
+            return jacobian
+        if key == "G" and self._pin is not None:
+            import pinocchio as pin
+
+            model, data = self._pin._model, self._pin._data
+            gravity = pin.computeGeneralizedGravity
+
+            def generalized_gravity() -> np.ndarray:
+                G = gravity(model, data, self.q).copy()
+                G.flags.writeable = False
+                return G
+            return generalized_gravity
+        return lambda: self._compute(key)
+
+    # --- entries Pinocchio computes more cheaply, or that MuJoCo does not have ----------------
+    def _pinocchio(self) -> PinocchioModel:
+        p = self._pin
+        assert p is not None
+        if self._pin_stale:
+            p._state.adopt(self.q, self.dq)
+            self._pin_stale = False
+        return p
+
+    def _compute(self, key: Hashable) -> Any:
+        if self._pin is not None:
+            if isinstance(key, tuple):
+                if key[1] in self._pin_frames:
+                    return self._pinocchio()._values[key]
+            elif key in ("G", "C"):
+                return self._pinocchio()._values[key]
+        return super()._compute(key)
+
