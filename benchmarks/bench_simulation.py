@@ -121,17 +121,17 @@ def main() -> None:
     print(f"{'case':8s} {'loop':34s} {'us/step':>8s} {'x hand':>7s}")
     for name, case in (("planar2", planar_case), ("panda", panda_case)):
         arm, Z, law = case()
-        loops: dict[str, Callable[[], tuple[float, np.ndarray]]] = {
-            "hand-written MuJoCo + NumPy": lambda: hand_written(arm, law, steps),
-            "Simulation.run (pinocchio)": lambda: library(arm, Z, law, steps, "pinocchio"),
-            "Simulation.run (mujoco)": lambda: library(arm, Z, law, steps, "mujoco"),
-            "Simulation.run (auto, default)": lambda: library(arm, Z, law, steps, "auto"),
+        loops: dict[str, tuple[Callable[..., tuple[float, np.ndarray]], tuple]] = {
+            "hand-written MuJoCo + NumPy": (hand_written, (arm, law, steps)),
+            "Simulation.run (auto, default)": (library, (arm, Z, law, steps, "auto")),
+            "Simulation.run (pinocchio)": (library, (arm, Z, law, steps, "pinocchio")),
+            "Simulation.run (mujoco)": (library, (arm, Z, law, steps, "mujoco")),
         }
         times: dict[str, list[float]] = {k: [] for k in loops}
         paths: dict[str, np.ndarray] = {}
         for _ in range(repeats):  # interleaved: every repeat runs every loop once
-            for key, f in loops.items():
-                us, p = f()
+            for key, (f, f_args) in loops.items():
+                us, p = f(*f_args)
                 times[key].append(us)
                 paths[key] = p
         ref = paths["hand-written MuJoCo + NumPy"]

@@ -71,7 +71,7 @@ class _Loop:
                 c = 2 * n + 12 * j
                 positions = buf[:, c:c + 3].view()
                 positions.flags.writeable = False
-                rows.append((("p", name), positions))
+                rows.append((name, positions))
             view.rows = tuple(rows) if every == 1 else ()
         state = robot._state  # type: ignore[attr-defined]
         adopt, set_copy = state.adopt, state.set_unchecked
@@ -96,6 +96,7 @@ class _Loop:
         n_sig = -1
         tau: Any = None
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        block = _BLOCK
         block_end = _BLOCK - 1
         k = r = 0
         t = 0.0
@@ -135,11 +136,13 @@ class _Loop:
                             or tau.shape != shape:
                         tau = checks.coerce_torque(tau, n, t)
                 except PrimitivesError as exc:
+                    self._reset_in_step1(warn, clean, t, tau)
                     if isinstance(exc, ControllerError) and exc.q is None:
                         exc.q, exc.dq = np.array(qpos), np.array(qvel)
                     raise _Stop(exc, self.done,
                                 f"{type(exc).__name__} at t = {t:.4f} s: {exc}") from None
                 except Exception as exc:
+                    self._reset_in_step1(warn, clean, t, tau)
                     err = ControllerError(f"the controller raised at t = {t:.4f} s: {exc!r}",
                                           time=t, q=qpos, dq=qvel)
                     err.__cause__ = exc
@@ -169,7 +172,7 @@ class _Loop:
                     self.done = r + 1
                 if every != 1:
                     ring[k % _BLOCK] = qvel
-                if k % _BLOCK == block_end:
+                if k % block == block_end:
                     self._check_speeds(k, vmax, dt)
                     if bar is not None:
                         bar.update(_BLOCK)
@@ -183,12 +186,20 @@ class _Loop:
             except _Stop as earlier:
                 stop = earlier
             error = stop.error
-            error.record = self._record(stop.keep, stop.reason)
+            error.record = self._record(stop.keep, stop.reason)  # type: ignore[attr-defined]
             raise error from error.__cause__
         finally:
             if bar is not None:
                 bar.close()
         return self._record(self.done, None)
+
+    def _reset_in_step1(self, warn: np.ndarray, clean: bytes, t: float, tau: Any) -> None:
+        # a controller that failed on a state MuJoCo had just reset: the reset is the cause
+        if warn.tobytes() != clean:
+            last = self.buf[max(self.done - 1, 0)]
+            err, _ = checks.warning_error(np.array(warn), t, tau, last[:self.n],
+                                          last[self.n:2 * self.n])
+            raise _Stop(err, self.done)
 
     # --- signals --------------------------------------------------------------------------------
     def _allocate_signals(self, sig: dict[str, Any], rows: int,

@@ -24,6 +24,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from ..robots._frames import Values
 from ..robots.mujoco_model import MujocoModel
 from ..robots.pinocchio_model import PinocchioModel
 
@@ -46,8 +47,15 @@ class SimulatedRobot(MujocoModel):
         self._pin_stale = True
         self._warm: tuple[tuple[Hashable, Callable[[], Any]], ...] = ()
         self._seen = 0
-        self.rows: tuple[tuple[Hashable, np.ndarray], ...] = ()  # (("p", frame), positions)
+        self.rows: tuple[tuple[str, np.ndarray], ...] = ()  # (frame, recorded positions)
         self.q, self.dq = self._state.q, self._state.dq
+        # Positions and Jacobians, the quantities read most, in tables of their own whose
+        # bound look-up is the method itself: a hit is one C call, no Python frame.
+        self._positions = Values(lambda f: self._compute(("p", f)))
+        self._jacobians = Values(lambda f: self._compute(("J", f)))
+        self._warm_jacobians: tuple[tuple[str, Callable[[], Any]], ...] = ()
+        self.frame_position = self._positions.__getitem__  # type: ignore[method-assign,assignment]
+        self.jacobian = self._jacobians.__getitem__  # type: ignore[method-assign,assignment]
 
     # --- per tick -----------------------------------------------------------------------------
     def tick(self, k: int, q: np.ndarray, dq: np.ndarray) -> None:
@@ -59,22 +67,25 @@ class SimulatedRobot(MujocoModel):
         s = self._state
         s.q = self.q = q
         s.dq = self.dq = dq
-        values = self._values
-        if len(values) != self._seen:
+        values, jacobians, positions = self._values, self._jacobians, self._positions
+        if len(values) + len(jacobians) != self._seen:
             self._learn()
         values.clear()
-        for key, positions in self.rows:
-            values[key] = positions[k]
+        jacobians.clear()
+        positions.clear()
+        for name, rows in self.rows:
+            positions[name] = rows[k]
+        for name, compute in self._warm_jacobians:
+            jacobians[name] = compute()
         for key, compute in self._warm:
             values[key] = compute()
-        self._seen = len(values)
+        self._seen = len(values) + len(jacobians)
         self._pin_stale = True
 
     def _learn(self) -> None:
         # the keys the controller read: computed directly at the next ticks
-        from_rows = {key for key, _ in self.rows}
-        self._warm = tuple((key, self._direct(key)) for key in self._values
-                           if key not in from_rows)
+        self._warm = tuple((key, self._direct(key)) for key in self._values)
+        self._warm_jacobians = tuple((f, self._direct(("J", f))) for f in self._jacobians)
 
     def _direct(self, key: Hashable) -> Callable[[], Any]:
         m, d, n = self._m, self._d, self._n
