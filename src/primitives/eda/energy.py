@@ -1,4 +1,4 @@
-r"""Energy-limited impedance: stiffness and damping modulated to bound the robot's energy.
+r"""Energy-limited impedance: the spring is scaled by ``lambda`` to bound the robot's energy.
 
 The paper's modulation (Lachner et al.; paper Eq. of the modulated task-space impedance): with
 the kinetic energy ``T = 1/2 dq^T M(q) dq`` and the elastic energy ``U = 1/2 dx^T K dx`` of the
@@ -7,8 +7,16 @@ displacement ``dx = x0 - x``,
 .. math:: \lambda = \begin{cases} 1 & T + U \le L_{max} \\
           \max(0, (L_{max} - T) / U) & \text{otherwise} \end{cases}
 
-and the impedance acts with ``lambda K`` and ``lambda B``. The total energy
-``T + lambda U`` is then at most ``L_max`` whenever ``T`` alone is.
+The total energy ``T + lambda U`` is then at most ``L_max`` whenever ``T`` alone is.
+
+What ``lambda`` scales is a choice. The paper scales stiffness *and* damping,
+``lambda (K dx + B (v0 - v))`` (``modulate_damping=True``); when ``T >= L_max`` that is no
+torque at all, and an arm that is moving with more than ``L_max`` coasts, undamped, for ever.
+The default scales only the parts that can inject energy, as energy-tank methods do:
+``lambda (K dx + B v0) - B v``. The dissipative ``-B v`` always acts, so the arm is never left
+undamped, and at rest away from the virtual point (``T = 0``) ``lambda = min(1, L_max / U) > 0``,
+so the spring still pulls: the only rest state for a fixed virtual point, without external
+forces, is the virtual point itself, where ``lambda`` is 1 again.
 """
 
 from __future__ import annotations
@@ -58,7 +66,24 @@ _SIGNALS = ("lambda", "energy", "kinetic", "potential")
 
 @dataclass(frozen=True, eq=False)
 class EnergyLimited(Action):
-    """An impedance whose stiffness and damping are scaled by ``lambda`` to bound the energy.
+    r"""An impedance whose spring is scaled by ``lambda`` in [0, 1] to bound the energy.
+
+    .. math:: \tau = \lambda (K \Delta x + B \dot x_0) - B \dot x \quad \text{(default)},
+              \qquad \tau = \lambda (K \Delta x + B (\dot x_0 - \dot x))
+              \quad \text{(paper, } \texttt{modulate\_damping=True)}
+
+    (mapped by ``J_v^T`` for a task-space impedance). Guaranteed at every tick, both ways:
+    ``0 <= lambda <= 1``, and ``T + lambda U <= L_max`` whenever ``T <= L_max``. By default the
+    dissipative damping ``-B dx/dt`` is never scaled: with ``T > L_max`` the action is pure
+    damping, and at rest away from the virtual point the spring still pulls (``lambda =
+    min(1, L_max / U) > 0``), so the arm comes to rest only at a fixed virtual point, where
+    ``lambda`` is 1. The approach can be slow when ``L_max`` is far below the spring's energy:
+    the pull is then about ``2 L_max / |dx|`` for a scalar ``K``. Not guaranteed: a bound on
+    ``T`` itself (an external push adds energy the controller does not control).
+
+    With ``modulate_damping=True`` (the paper's formula, used to reproduce its example) the
+    damping is scaled as well: once ``T >= L_max`` no torque acts, and an arm moving with more
+    than ``L_max`` coasts, undamped.
 
     Signals, every tick: ``"lambda"`` (the factor), ``"kinetic"`` (``T`` [J]),
     ``"potential"`` (the unscaled elastic energy ``U`` [J]) and ``"energy"`` (``T + lambda U``
@@ -70,12 +95,18 @@ class EnergyLimited(Action):
         The impedance to modulate; its damping is the base damping.
     max_energy : float
         ``L_max`` [J] > 0.
+    modulate_damping : bool
+        Scale the damping too (the paper's formula); False by default.
     """
 
     impedance: TaskImpedance | JointImpedance
     max_energy: float
+    modulate_damping: bool = False
 
     def __post_init__(self) -> None:
+        if not isinstance(self.modulate_damping, bool):
+            raise InvalidParameterError(
+                f"modulate_damping must be True or False; got {self.modulate_damping!r}")
         if not isinstance(self.impedance, TaskImpedance | JointImpedance):
             raise InvalidParameterError(
                 "impedance must be a TaskImpedance or a JointImpedance; "
@@ -94,7 +125,11 @@ class EnergyLimited(Action):
         U = 0.5 * float(dx @ Kdx)
         T = 0.5 * float(robot.dq @ robot.mass_matrix() @ robot.dq)
         lam = _modulation(T, U, self.max_energy)
-        f = lam * (Kdx + z.damping @ dv)
+        if self.modulate_damping:  # the paper's formula: lambda (K dx + B dv)
+            f = lam * (Kdx + z.damping @ dv)
+        else:  # lambda (K dx + B v0) - B v: the dissipative -B v always acts
+            v = (z.virtual.velocity(t) - dv)
+            f = lam * (Kdx + z.damping @ z.virtual.velocity(t)) - z.damping @ v
         tau = robot.jacobian(z.frame)[:3].T @ f if isinstance(z, TaskImpedance) else f
         return tau, {"lambda": lam, "energy": T + lam * U, "kinetic": T, "potential": U}
 
@@ -112,16 +147,18 @@ class EnergyLimited(Action):
         return _BoundEnergyJoint(self, robot, times)
 
     def __repr__(self) -> str:
-        return f"EnergyLimited({self.impedance!r}, max_energy={self.max_energy:g})"
+        paper = ", modulate_damping=True" if self.modulate_damping else ""
+        return f"EnergyLimited({self.impedance!r}, max_energy={self.max_energy:g}{paper})"
 
 
 class _EnergyBase:
     def _setup(self, e: EnergyLimited, robot: Robot, times: np.ndarray) -> None:
         z = e.impedance
         s = z.virtual.sample(times)
-        self.robot, self.L = robot, e.max_energy
+        self.robot, self.L, self.modulate_damping = robot, e.max_energy, e.modulate_damping
         self.K, self.B = np.array(z.stiffness), np.array(z.damping)
         self.x0, self.v0 = s.positions, s.velocities
+        self.Bv0 = s.velocities @ self.B.T
         self.signals: dict[str, float | np.ndarray] = dict.fromkeys(_SIGNALS, 0.0)
         self.signals["lambda"] = 1.0
 
@@ -134,7 +171,9 @@ class _EnergyBase:
         lam = _modulation(T, U, self.L)
         s = self.signals
         s["lambda"], s["energy"], s["kinetic"], s["potential"] = lam, T + lam * U, T, U
-        return lam * (Kdx + self.B.dot(self.v0[k] - v))
+        if self.modulate_damping:  # the paper's formula: lambda (K dx + B dv)
+            return lam * (Kdx + self.B.dot(self.v0[k] - v))
+        return lam * (Kdx + self.Bv0[k]) - self.B.dot(v)  # -B v, the dissipative part, always
 
 
 class _BoundEnergyTask(_EnergyBase, BoundTaskAction):

@@ -35,7 +35,7 @@ def simulation() -> Simulation:
 def _eda(variant: str, modulated: bool) -> PaperRun:
     p0 = minimum_jerk(p_i(), goal(), D, EDA_T0)
     Z = eda.TaskImpedance(60, 20, virtual=p0, frame="ee")
-    action = eda.EnergyLimited(Z, max_energy=2.5) if modulated else Z
+    action = eda.EnergyLimited(Z, max_energy=2.5, modulate_damping=True) if modulated else Z
     record = simulation().run(action, duration=DURATION, q=Q_INIT)
     if modulated:
         return task_run("unexpected-contact", variant, record, p0, goal(),
