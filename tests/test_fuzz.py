@@ -1,10 +1,20 @@
 """Fuzzing: random and extreme parameters give finite values or our error, never NaN or a crash.
 
+The loaders are fuzzed with random bytes, truncations, changed bytes and zip files of npy
+entries with random declared shapes and dtypes: FileFormatError every time, never another
+exception, and never an allocation much larger than the file.
+
 NumPy warnings are errors in this suite (``filterwarnings`` in pyproject.toml), so an overflow
 or an invalid operation inside the library fails these tests as well.
 """
 
 from __future__ import annotations
+
+import io
+import tempfile
+import tracemalloc
+import zipfile
+from pathlib import Path
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
@@ -12,7 +22,7 @@ from hypothesis import strategies as st
 
 import primitives as pm
 from primitives import dmp, eda
-from primitives.errors import PrimitivesError
+from primitives.errors import FileFormatError, PrimitivesError
 
 SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
@@ -100,3 +110,119 @@ def test_impedance_algebra_is_finite_or_refused(k, b, k2, n, q, dq, weight,
         _finite_or_ours(lambda: bound.torque(2, 2e-3))
     limited = eda.EnergyLimited(eda.TaskImpedance(k, b, virtual=virtual), max_energy=k2)
     _finite_or_ours(lambda: limited.torque(model, 0.5))
+
+
+# --- loaders: random bytes, truncations and valid-looking headers ---------------------------
+
+_T = np.linspace(0.0, 1.0, 30)
+_DMP_FILE = dmp.DMP.discrete(n_dims=2, n_basis=8).fit(_T, np.c_[_T, _T**2])
+_LOADERS = {"DMP": dmp.DMP.load, "QuaternionDMP": dmp.QuaternionDMP.load,
+            "Record": pm.Record.load}
+LOADER_SETTINGS = settings(max_examples=80, deadline=None,
+                           suppress_health_check=[HealthCheck.too_slow])
+
+
+def _valid_files() -> dict[str, bytes]:
+    with tempfile.TemporaryDirectory() as d:
+        run = ARM.simulation().run(eda.JointImpedance(10, 1, virtual=[0.2, 0.1]), duration=0.02)
+        return {"DMP": _DMP_FILE.save(Path(d) / "a.npz").read_bytes(),
+                "QuaternionDMP": dmp.QuaternionDMP.discrete(n_basis=5).save(
+                    Path(d) / "q.npz").read_bytes(),
+                "Record": run.save(Path(d) / "r.npz").read_bytes()}
+
+
+VALID = _valid_files()
+
+
+def _load_refused_or_valid(loader: str, data: bytes, *, may_load: bool) -> object:
+    """Write ``data``, load it: FileFormatError (or, if allowed, a value), little memory."""
+    out = None
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "f.npz"
+        path.write_bytes(data)
+        tracemalloc.start()
+        try:
+            try:
+                out = _LOADERS[loader](path)
+            except FileFormatError:
+                pass
+            else:
+                assert may_load, "a damaged file was loaded"
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+    assert peak < 2_000_000 + 50 * len(data), f"{peak} bytes allocated for {len(data)}"
+    return out
+
+
+@LOADER_SETTINGS
+@given(loader=st.sampled_from(sorted(_LOADERS)), data=st.binary(max_size=3000),
+       zip_magic=st.booleans())
+def test_random_bytes_are_refused(loader: str, data: bytes, zip_magic: bool) -> None:
+    if zip_magic:   # look like a zip (or an npy) to get past the first check
+        data = (b"PK\x03\x04" if len(data) % 2 else b"\x93NUMPY") + data
+    _load_refused_or_valid(loader, data, may_load=False)
+
+
+@LOADER_SETTINGS
+@given(loader=st.sampled_from(sorted(_LOADERS)), cut=st.floats(0.0, 1.0, exclude_max=True))
+def test_truncated_files_are_refused(loader: str, cut: float) -> None:
+    data = VALID[loader]
+    _load_refused_or_valid(loader, data[: int(cut * len(data))], may_load=False)
+
+
+@LOADER_SETTINGS
+@given(loader=st.sampled_from(sorted(_LOADERS)), where=st.floats(0.0, 1.0, exclude_max=True),
+       value=st.integers(0, 255))
+def test_files_with_a_changed_byte_are_refused_or_read_consistently(loader: str, where: float,
+                                                                    value: int) -> None:
+    data = bytearray(VALID[loader])
+    data[int(where * len(data))] = value
+    # a byte in a zip header's padding or a name's case may change nothing that is checked
+    _load_refused_or_valid(loader, bytes(data), may_load=True)
+
+
+_DESCRS = ["<f8", "<i8", "|b1", "<U8", "<c16", "|O", "V8", ">f4", "<f2", "|S3", "<M8[s]"]
+_dims = st.one_of(st.integers(0, 5), st.integers(10**6, 10**13))
+_shapes = st.lists(_dims, max_size=3).map(tuple)
+
+
+@st.composite
+def _entries(draw: st.DrawFn, loader: str) -> bytes:
+    names = {"DMP": ["weights", "centers", "widths", "kind", "tau", "alpha_z", "start_position"],
+             "QuaternionDMP": ["weights", "centers", "widths", "start_orientation"],
+             "Record": ["t", "q", "dq", "tau", "frame:ee", "signal:lambda", "rotation:ee"]}
+    kind = {"DMP": "primitives.DMP", "QuaternionDMP": "primitives.QuaternionDMP",
+            "Record": "primitives.Record"}
+    with zipfile.ZipFile(io.BytesIO(VALID[loader])) as zf:
+        real_kind = str(np.load(io.BytesIO(zf.read("format.npy"))))
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as zf:
+        header = {"format": np.array(draw(st.sampled_from([real_kind, kind[loader], "x"]))),
+                  "version": draw(st.sampled_from([np.array(1), np.array(1.0), np.array("1"),
+                                                   np.array([1]), np.array(2)])),
+                  "meta": np.array(draw(st.sampled_from(["{}", "[]", "1", "{", '{"a": 1}'])))}
+        for key, value in header.items():
+            if draw(st.booleans()) or key == "format":
+                b = io.BytesIO()
+                np.lib.format.write_array(b, value)
+                zf.writestr(f"{key}.npy", b.getvalue())
+        for name in draw(st.lists(st.sampled_from(names[loader]), max_size=6, unique=True)):
+            shape = draw(_shapes)
+            h = io.BytesIO()
+            np.lib.format.write_array_header_1_0(
+                h, {"descr": draw(st.sampled_from(_DESCRS)), "fortran_order": draw(st.booleans()),
+                    "shape": shape})
+            body = draw(st.binary(max_size=200))
+            zf.writestr(f"{name}.npy", h.getvalue() + body)
+    return buf.getvalue()
+
+
+@LOADER_SETTINGS
+@given(data=st.data(), loader=st.sampled_from(sorted(_LOADERS)))
+def test_valid_looking_headers_declaring_anything_are_refused(data: st.DataObject,
+                                                              loader: str) -> None:
+    out = _load_refused_or_valid(loader, data.draw(_entries(loader)), may_load=True)
+    if out is not None:  # only a complete, consistent file may load (e.g. an empty record)
+        assert isinstance(out, pm.Record)
+        assert out.q.shape == out.dq.shape == out.tau.shape == (len(out.t), out.q.shape[1])

@@ -254,8 +254,10 @@ def read_npz(path: str | os.PathLike[str], kind: str) -> dict[str, np.ndarray]:
             raise _refuse(name, kind, "it holds a single array (np.save), not an archive")
         try:
             zf = zipfile.ZipFile(fh)
-        except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError) as exc:
-            raise _refuse(name, kind, f"it is not a zip archive ({exc})") from exc
+        except MemoryError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - any failure to parse untrusted bytes
+            raise _refuse(name, kind, f"it is not a zip archive ({exc!r})") from exc
         with zf:
             infos = zf.infolist()
             if len(infos) > _MAX_ENTRIES:
@@ -272,10 +274,12 @@ def read_npz(path: str | os.PathLike[str], kind: str) -> dict[str, np.ndarray]:
                     raise _refuse(name, kind, f"entry {info.filename!r} appears twice")
                 try:
                     arrays[key] = _read_entry(zf, info, name, kind)
-                except FileFormatError:
+                except (FileFormatError, MemoryError):
                     raise
-                except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
-                    raise _refuse(name, kind, f"entry {info.filename!r} is damaged ({exc})"
+                except Exception as exc:  # noqa: BLE001 - zipfile's many ways to fail on
+                    # damaged bytes: BadZipFile, NotImplementedError (flag bits), RuntimeError
+                    # (encrypted), struct.error, UnicodeDecodeError, ...
+                    raise _refuse(name, kind, f"entry {info.filename!r} is damaged ({exc!r})"
                                   ) from exc
     return arrays
 
