@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._algebra import Superposable, flatten, sum_repr, sum_terms
+from ._validation import as_real_array
 from .errors import InvalidParameterError
 from .robots.protocol import Robot
 
@@ -228,8 +229,16 @@ class FunctionAction(Action):
     function: Callable[[Robot, float], np.ndarray]
 
     def torque(self, robot: Robot, t: float) -> np.ndarray:
-        """Call the function (the simulation checks the shape and finiteness of the output)."""
-        return np.asarray(self.function(robot, t), dtype=float)
+        """Call the function (the simulation checks the shape and finiteness of the output).
+
+        Any real array-like is accepted; a complex, text or ragged result is refused with
+        :class:`~primitives.errors.InvalidParameterError` rather than cast (a complex torque
+        would lose its imaginary part).
+        """
+        out = self.function(robot, t)
+        if type(out) is np.ndarray and out.dtype == np.float64:
+            return out
+        return as_real_array(out, f"the torque returned by {self!r}", finite=False)
 
     def __repr__(self) -> str:
         return f"FunctionAction({getattr(self.function, '__name__', repr(self.function))})"

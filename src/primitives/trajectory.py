@@ -207,7 +207,7 @@ class SampledTrajectory(Trajectory):
 
     def sample(self, times: npt.ArrayLike) -> SampledTrajectory:
         """Return self when ``times`` is this grid, else evaluate on ``times``."""
-        ts = np.asarray(times, dtype=float)
+        ts = as_real_array(times, "times", finite=False)
         if ts.shape == self.times.shape and np.array_equal(ts, self.times):
             return self
         return super().sample(ts)

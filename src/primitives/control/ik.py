@@ -233,7 +233,7 @@ def _resolve(robot: Robot, trajectory: Trajectory, times: np.ndarray, q_start: n
     ratio = np.full(m, np.nan)
     guess, stop = q_start, None
     for k in range(m):
-        q = np.asarray(solver(P[k], guess), dtype=float)
+        q = as_real_array(solver(P[k], guess), "the joint angles returned by ik", finite=False)
         Jinv, ratio[k] = inverse(robot.frame_jacobian_at(q, frame)[rows])
         if Jinv is None:
             Q[k], stop = q, k
