@@ -237,3 +237,15 @@ def test_unwritable_places_are_our_error_and_leave_nothing(tmp_path: Path) -> No
     with pytest.raises(FileWriteError, match="it is a folder"):
         _record().save(tmp_path / "folder.npz")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["folder.npz"]
+
+
+@pytest.mark.parametrize("path", [123, None, b"run.npz", ["run.npz"]])
+def test_a_path_that_is_not_a_path_is_refused_by_name(path: object) -> None:
+    # an int would otherwise be taken as an open file descriptor by os.stat
+    from primitives.errors import InvalidParameterError
+
+    for load in LOADERS.values():
+        with pytest.raises(InvalidParameterError, match="path must be a file path"):
+            load(path)  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameterError, match="path must be a file path"):
+        FITTED.save(path)  # type: ignore[arg-type]

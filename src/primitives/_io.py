@@ -20,7 +20,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from .errors import FileFormatError, FileWriteError, MissingFileError
+from .errors import FileFormatError, FileWriteError, InvalidParameterError, MissingFileError
 
 __all__ = ["atomic_write", "atomic_savez", "atomic_write_text", "load_npz", "read_npz",
            "check_schema", "clean_stale_temporaries"]
@@ -100,6 +100,7 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[IO[bytes]], obje
     FileWriteError
         The folder does not exist or is not writable, ``path`` is a folder, the disk is full.
     """
+    _check_path(path)
     path = Path(path)
     if path.is_dir() and not path.is_symlink():
         raise FileWriteError(f"cannot write {os.fspath(path)!r}: it is a folder")
@@ -239,6 +240,7 @@ def read_npz(path: str | os.PathLike[str], kind: str) -> dict[str, np.ndarray]:
     FileFormatError
         As above.
     """
+    _check_path(path)
     name = repr(os.fspath(path))
     try:
         size = os.stat(path).st_size
@@ -247,6 +249,9 @@ def read_npz(path: str | os.PathLike[str], kind: str) -> dict[str, np.ndarray]:
         raise MissingFileError(f"no such file: {name}") from None
     except IsADirectoryError:
         raise MissingFileError(f"{name} is a folder, not a {kind} file") from None
+    except OSError as exc:  # no permission, a name too long, ...
+        raise FileFormatError(f"{name} cannot be read as a {kind} file ({exc.strerror or exc})"
+                              ) from exc
     with fh:
         head = fh.read(6)
         fh.seek(0)
@@ -284,6 +289,11 @@ def read_npz(path: str | os.PathLike[str], kind: str) -> dict[str, np.ndarray]:
     return arrays
 
 
+def _check_path(path: object) -> None:
+    if not isinstance(path, str | os.PathLike):
+        raise InvalidParameterError(f"path must be a file path; got {type(path).__name__}")
+
+
 def load_npz(path: str | os.PathLike[str], kind: str, version: int
              ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Read a file written by :func:`atomic_savez`; never unpickles anything.
@@ -303,6 +313,7 @@ def load_npz(path: str | os.PathLike[str], kind: str, version: int
         with a header entry of the wrong type (a non-integer version, a ``meta`` that is not a
         JSON object).
     """
+    _check_path(path)
     name = repr(os.fspath(path))
     arrays = read_npz(path, kind)
     fmt = arrays.pop("format", None)
