@@ -13,7 +13,9 @@ The hand-written loop is MuJoCo + NumPy: ``mj_step1``, the site position MuJoCo 
 the Panda from Pinocchio's ``computeGeneralizedGravity``, the cheapest G at hand). It checks
 nothing. The library run records the same arrays (and the end-effector rotation) and checks
 every MuJoCo warning, the torques, the joint speeds. Both results are compared, so the two loops
-are known to compute the same run. Printed: microseconds per step and the ratio library / hand.
+are known to compute the same run. Printed: microseconds of this process's CPU time per step
+(``time.process_time``: on a shared machine wall time mostly measures the neighbours) and the
+ratio library / hand.
 """
 
 from __future__ import annotations
@@ -79,7 +81,7 @@ def hand_written(arm: pm.robots.RobotArm, law: dict, steps: int) -> tuple[float,
     jacp = np.zeros((3, n))
     d.qpos[:] = law["q"]
     mujoco.mj_forward(m, d)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for k in range(steps):
         mujoco.mj_step1(m, d)
         p = d.site_xpos[site]
@@ -98,23 +100,35 @@ def hand_written(arm: pm.robots.RobotArm, law: dict, steps: int) -> tuple[float,
         d.ctrl[:] = tau
         T[k], Q[k], DQ[k], TAU[k], P[k] = d.time, d.qpos, dq, tau, p
         mujoco.mj_step2(m, d)
-    return (time.perf_counter() - t0) / steps * 1e6, P
+    return (time.process_time() - t0) / steps * 1e6, P
+
+
+def bare(arm: pm.robots.RobotArm, law: dict, steps: int) -> tuple[float, np.ndarray]:
+    """mj_step1 + mj_step2 with zero control and nothing else: the floor (not the same run)."""
+    m = arm.mj_model
+    d = mujoco.MjData(m)
+    d.qpos[:] = law["q"]
+    t0 = time.process_time()
+    for _ in range(steps):
+        mujoco.mj_step1(m, d)
+        mujoco.mj_step2(m, d)
+    return (time.process_time() - t0) / steps * 1e6, np.empty(0)
 
 
 def library(arm: pm.robots.RobotArm, Z: pm.Action, law: dict, steps: int,
             control_model: str) -> tuple[float, np.ndarray]:
     sim = arm.simulation(control_model=control_model)
     dt = arm.mj_model.opt.timestep
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     run = sim.run(Z, duration=steps * dt, q=law["q"])
-    return (time.perf_counter() - t0) / steps * 1e6, run.p
+    return (time.process_time() - t0) / steps * 1e6, run.p
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a short run for CI")
     args = parser.parse_args()
-    steps, repeats = (300, 3) if args.quick else (3000, 9)
+    steps, repeats = (300, 3) if args.quick else (3000, 15)
     print(f"python {platform.python_version()}, mujoco {mujoco.__version__}, pinocchio "
           f"{pin.__version__}, numpy {np.__version__}, {platform.machine()} "
           f"{platform.processor() or platform.system()}; {steps} steps, median of {repeats}")
@@ -126,6 +140,7 @@ def main() -> None:
             "Simulation.run (auto, default)": (library, (arm, Z, law, steps, "auto")),
             "Simulation.run (pinocchio)": (library, (arm, Z, law, steps, "pinocchio")),
             "Simulation.run (mujoco)": (library, (arm, Z, law, steps, "mujoco")),
+            "bare mj_step1 + mj_step2 (floor)": (bare, (arm, law, steps)),
         }
         times: dict[str, list[float]] = {k: [] for k in loops}
         paths: dict[str, np.ndarray] = {}
@@ -136,6 +151,8 @@ def main() -> None:
                 paths[key] = p
         ref = paths["hand-written MuJoCo + NumPy"]
         for key, p in paths.items():  # the same run, or the comparison means nothing
+            if not p.size:
+                continue
             err = np.abs(p - ref).max()
             if err > 1e-9:
                 raise SystemExit(f"{name}: {key} differs from the hand-written loop by {err:g} m")

@@ -12,7 +12,7 @@ One control tick::
     MuJoCo's warning counters     all compared with zero (one bytes comparison)
     record tau                    the torque MuJoCo applied (after its limits)
 
-Joint speeds are checked on the buffer in blocks of 64 steps (and at every stop): a block with
+Joint speeds are checked on the buffer in blocks of 256 steps (and at every stop): a block with
 a speed above ``max_velocity`` ends the record at its first offending row, exactly where a check
 at every step would have ended it.
 

@@ -17,7 +17,7 @@ from .record import Record
 if TYPE_CHECKING:  # pragma: no cover
     from .loop import Simulation
 
-_BLOCK = 64  # joint speeds are checked on the buffer every this many steps
+_BLOCK = 256  # joint speeds are checked on the buffer every this many steps
 _F64 = np.dtype(np.float64)
 
 
@@ -245,6 +245,9 @@ class _Loop:
             return
         n = self.n
         block = self.buf[self.checked:end, n:2 * n]
+        if block.max() <= vmax and -vmax <= block.min():  # also False for a NaN
+            self.checked = end
+            return
         bad = ~(np.abs(block) <= vmax).all(axis=1)
         if bad.any():
             i = int(np.argmax(bad))

@@ -18,6 +18,7 @@ in Pinocchio would compute the same numbers again. :class:`SimulatedRobot` is th
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Hashable
 from typing import Any
 
@@ -56,6 +57,12 @@ class SimulatedRobot(MujocoModel):
         self._warm_jacobians: tuple[tuple[str, Callable[[], Any]], ...] = ()
         self.frame_position = self._positions.__getitem__  # type: ignore[method-assign,assignment]
         self.jacobian = self._jacobians.__getitem__  # type: ignore[method-assign,assignment]
+        # whole-state quantities: a partial of the look-up is a C call too
+        get = self._values.__getitem__
+        self.mass_matrix = functools.partial(get, "M")  # type: ignore[method-assign]
+        self.bias_forces = functools.partial(get, "b")  # type: ignore[method-assign]
+        self.gravity = functools.partial(get, "G")  # type: ignore[method-assign]
+        self.coriolis_matrix = functools.partial(get, "C")  # type: ignore[method-assign]
 
     # --- per tick -----------------------------------------------------------------------------
     def tick(self, k: int, q: np.ndarray, dq: np.ndarray) -> None:
