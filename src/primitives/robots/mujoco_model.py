@@ -16,6 +16,17 @@ from ._frames import BackendBase, StateCache, check_frame, readonly_result
 __all__ = ["MujocoModel"]
 
 
+def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple[str, ...]]:
+    """Site and body names to ids, and joint names in dof order (mj_id2name: no accessors)."""
+    name = mujoco.mj_id2name
+    obj = mujoco.mjtObj
+    site, body, joint = obj.mjOBJ_SITE, obj.mjOBJ_BODY, obj.mjOBJ_JOINT
+    sites = {x: i for i in range(model.nsite) if (x := name(model, site, i))}
+    bodies = {x: i for i in range(model.nbody) if (x := name(model, body, i))}
+    joints = tuple(name(model, joint, int(model.dof_jntid[i])) or "" for i in range(model.nv))
+    return sites, bodies, joints
+
+
 class MujocoModel(BackendBase):
     """Kinematics and dynamics of a MuJoCo model (hinge or slide joints only).
 
@@ -35,13 +46,11 @@ class MujocoModel(BackendBase):
             raise InvalidParameterError("MujocoModel supports hinge and slide joints only")
         self._m = model
         self._d = data if data is not None else mujoco.MjData(model)
-        self._scratch = mujoco.MjData(model)
+        self._scratch_data: mujoco.MjData | None = None  # made on first state-free query
         n = model.nv
         self._n = n
-        self._sites = {model.site(i).name: i for i in range(model.nsite) if model.site(i).name}
-        self._bodies = {model.body(i).name: i for i in range(model.nbody) if model.body(i).name}
+        self._sites, self._bodies, self._names = _names(model)
         self._frames = {**{k: -1 - v for k, v in self._bodies.items()}, **self._sites}
-        self._names = tuple(model.joint(model.dof_jntid[i]).name for i in range(n))
         self._state = StateCache(n, self._compute)
         self._values = self._state.values
         self._scratch_lock = threading.Lock()
@@ -52,6 +61,13 @@ class MujocoModel(BackendBase):
                 limits[model.jnt_dofadr[j]] = np.max(np.abs(model.actuator_ctrlrange[a]))
         limits.setflags(write=False)
         self._torque_limits = limits
+
+    @property
+    def _scratch(self) -> mujoco.MjData:
+        # only under _scratch_lock
+        if self._scratch_data is None:
+            self._scratch_data = mujoco.MjData(self._m)
+        return self._scratch_data
 
     @property
     def mj_model(self) -> mujoco.MjModel:

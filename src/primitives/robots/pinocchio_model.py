@@ -44,7 +44,7 @@ class PinocchioModel(BackendBase):
                  frames: dict[str, int] | None = None) -> None:
         self._model = model
         self._data = model.createData()
-        self._scratch = model.createData()  # for state-free queries, so the cache stays valid
+        self._scratch_data: pin.Data | None = None  # state-free queries, made on first use
         n = model.nv
         self._n = n
         self._frames = frames if frames is not None else {
@@ -85,6 +85,13 @@ class PinocchioModel(BackendBase):
         model = build(path)
         model.gravity.linear = np.asarray(gravity, dtype=float)
         return cls(model, **kwargs)  # type: ignore[arg-type]
+
+    @property
+    def _scratch(self) -> pin.Data:
+        # the data of state-free queries (so the state's cache stays valid); under the lock
+        if self._scratch_data is None:
+            self._scratch_data = self._model.createData()
+        return self._scratch_data
 
     @property
     def pinocchio_model(self) -> pin.Model:
