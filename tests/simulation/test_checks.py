@@ -89,6 +89,15 @@ def test_decimated_records_are_rows_of_the_full_record() -> None:
         arm.simulation().run(Z, 0.5, record_every=0)
 
 
+def test_frames_may_be_one_name_or_none() -> None:
+    sim = pm.robots.load("planar2").simulation()
+    one = sim.run(lambda r, t: np.zeros(2), 0.01, q=[0.1, 0.2], frames="link1")
+    none = sim.run(lambda r, t: np.zeros(2), 0.01, q=[0.1, 0.2], frames=())
+    assert list(one.frames) == ["link1"] and not none.frames
+    np.testing.assert_allclose(one.frames["link1"][0], [0.0, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_array_equal(one.q, none.q)
+
+
 def test_a_run_too_large_for_memory_is_refused_with_its_size_and_the_way_out() -> None:
     sim = pm.robots.load("planar2").simulation()
     with pytest.raises(InvalidParameterError, match=r"1e\+09 s.*GiB.*record_every"):

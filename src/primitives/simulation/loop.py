@@ -194,8 +194,8 @@ class Simulation:
         q, dq : array_like, shape (n,), optional
             Initial state; the arm's home posture at rest by default. States MuJoCo would reset
             (``|q| > 1e10``) or joint speeds above ``max_velocity`` are refused.
-        frames : iterable of str
-            MuJoCo sites or bodies whose positions and rotations are recorded.
+        frames : str or iterable of str
+            MuJoCo sites or bodies whose positions and rotations are recorded (``()``: none).
         record_every : int
             Keep every ``record_every``-th step in the record (1: all); the run itself still
             steps, checks and controls at every physics step.
@@ -228,7 +228,7 @@ class Simulation:
         dq0 = np.zeros(n) if dq is None else as_vector(dq, "dq", n)
         checks.check_initial_state(q0, dq0, self.max_velocity)
         action = as_action(controller)
-        frame_ids = [self._frame_id(f) for f in frames]
+        frame_ids = [self._frame_id(f) for f in ((frames,) if isinstance(frames, str) else frames)]
         rows = (steps - 1) // every + 1
         width = 2 * n + 12 * len(frame_ids)
         checks.check_memory(steps, rows, width + 2 * n, duration)
