@@ -47,3 +47,22 @@ def test_auto_reads_every_frame_of_the_arm_and_matches_pinocchio_on_each() -> No
     for f, p in seen.items():
         np.testing.assert_allclose(p, model.forward_kinematics(run.q[0], f), atol=1e-9,
                                    err_msg=f)
+
+
+def test_a_quantity_read_once_is_not_computed_for_the_rest_of_the_run() -> None:
+    # The simulated robot pre-fills what the controller read at the previous tick; a frame
+    # read at the first tick only must drop out again (it is relearned every 256 ticks).
+    arm = pm.robots.load("panda")
+    sim = arm.simulation()
+    sizes = []
+
+    def reader(robot: pm.robots.Robot, t: float) -> np.ndarray:
+        if t == 0.0:
+            for f in arm.frames:
+                robot.jacobian(f)
+        sizes.append(len(robot._jacobians))  # type: ignore[attr-defined]
+        return robot.gravity()
+
+    sim.run(reader, 0.6)
+    assert max(sizes[:2]) == len(arm.frames)     # all pre-filled after the reading tick
+    assert max(sizes[300:]) == 0                 # and dropped after the next relearning

@@ -174,6 +174,8 @@ class _Loop:
                     ring[k % _BLOCK] = qvel
                 if k % block == block_end:
                     self._check_speeds(k, vmax, dt)
+                    if view is not None:
+                        view.forget()
                     if bar is not None:
                         bar.update(_BLOCK)
             self._check_speeds(steps - 1, vmax, dt)

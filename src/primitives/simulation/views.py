@@ -47,7 +47,6 @@ class SimulatedRobot(MujocoModel):
             self._frames = {**self._frames, **{f: 0 for f in self._pin_frames}}
         self._pin_stale = True
         self._warm: tuple[tuple[Hashable, Callable[[], Any]], ...] = ()
-        self._seen = 0
         self.rows: tuple[tuple[str, np.ndarray], ...] = ()  # (frame, recorded positions)
         self.q, self.dq = self._state.q, self._state.dq
         # Positions and Jacobians, the quantities read most, in tables of their own whose
@@ -55,6 +54,7 @@ class SimulatedRobot(MujocoModel):
         self._positions = Values(lambda f: self._compute(("p", f)))
         self._jacobians = Values(lambda f: self._compute(("J", f)))
         self._warm_jacobians: tuple[tuple[str, Callable[[], Any]], ...] = ()
+        self._warm_positions: tuple[tuple[str, Callable[[], Any]], ...] = ()
         self.frame_position = self._positions.__getitem__  # type: ignore[method-assign,assignment]
         self.jacobian = self._jacobians.__getitem__  # type: ignore[method-assign,assignment]
         # whole-state quantities: a partial of the look-up is a C call too
@@ -75,24 +75,43 @@ class SimulatedRobot(MujocoModel):
         s.q = self.q = q
         s.dq = self.dq = dq
         values, jacobians, positions = self._values, self._jacobians, self._positions
-        if len(values) + len(jacobians) != self._seen:
+        # Every table holds exactly the entries pre-filled below unless the controller read
+        # something new last tick: then learn it and start the tables afresh. Otherwise the
+        # entries are overwritten in place (no clearing).
+        if (len(values) != len(self._warm) or len(jacobians) != len(self._warm_jacobians)
+                or len(positions) != len(self.rows) + len(self._warm_positions)):
             self._learn()
-        values.clear()
-        jacobians.clear()
-        positions.clear()
+            values.clear()
+            jacobians.clear()
+            positions.clear()
         for name, rows in self.rows:
             positions[name] = rows[k]
+        for name, compute in self._warm_positions:
+            positions[name] = compute()
         for name, compute in self._warm_jacobians:
             jacobians[name] = compute()
         for key, compute in self._warm:
             values[key] = compute()
-        self._seen = len(values) + len(jacobians)
         self._pin_stale = True
+
+    def forget(self) -> None:
+        """Stop pre-filling: the next tick is computed lazily and teaches the tables afresh.
+
+        The loop calls this every few hundred ticks, so a quantity read once (at the first
+        tick, say) is not computed for the rest of the run.
+        """
+        self._warm = self._warm_jacobians = self._warm_positions = ()
+        self._values.clear()
+        self._jacobians.clear()
+        self._positions.clear()
 
     def _learn(self) -> None:
         # the keys the controller read: computed directly at the next ticks
         self._warm = tuple((key, self._direct(key)) for key in self._values)
         self._warm_jacobians = tuple((f, self._direct(("J", f))) for f in self._jacobians)
+        recorded = {name for name, _ in self.rows}
+        self._warm_positions = tuple((f, self._direct(("p", f))) for f in self._positions
+                                     if f not in recorded)
 
     def _direct(self, key: Hashable) -> Callable[[], Any]:
         m, d, n = self._m, self._d, self._n
