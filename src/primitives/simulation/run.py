@@ -17,7 +17,7 @@ from .record import Record
 if TYPE_CHECKING:  # pragma: no cover
     from .loop import Simulation
 
-_BLOCK = 64  # joint speeds are checked on the buffer every this many steps
+_BLOCK = 256  # joint speeds are checked on the buffer every this many steps
 _F64 = np.dtype(np.float64)
 
 
@@ -174,6 +174,8 @@ class _Loop:
                     ring[k % _BLOCK] = qvel
                 if k % block == block_end:
                     self._check_speeds(k, vmax, dt)
+                    if view is not None:
+                        view.forget()
                     if bar is not None:
                         bar.update(_BLOCK)
             self._check_speeds(steps - 1, vmax, dt)
@@ -245,6 +247,9 @@ class _Loop:
             return
         n = self.n
         block = self.buf[self.checked:end, n:2 * n]
+        if block.max() <= vmax and -vmax <= block.min():  # also False for a NaN
+            self.checked = end
+            return
         bad = ~(np.abs(block) <= vmax).all(axis=1)
         if bad.any():
             i = int(np.argmax(bad))
