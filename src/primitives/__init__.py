@@ -48,6 +48,7 @@ __all__ = [
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
                "orientation", "simulation", "errors"}
+_SUBMODULES.add("learn")  # primitives.learn: policy improvement (loads only on first use)
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",

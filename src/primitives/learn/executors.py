@@ -1,0 +1,240 @@
+"""Executors: where rollouts run. One interface, three implementations.
+
+Every executor maps a function over items and returns one :class:`Outcome` per item, **in
+submission order**; an item whose call raises gets an outcome with the error, and the others go
+on. Items are sent in batches (several per worker call: a call of a few milliseconds would cost
+more to ship than to run). The function and its items travel by value (cloudpickle), so a
+lambda or a function defined in a notebook works; a :class:`~primitives.learn.Task` sends its
+robot by name. Nothing a worker does depends on which worker it is, so every executor returns
+the numbers the sequential one returns, bit for bit.
+
+* :class:`SequentialExecutor`: in this process, one after another.
+* :class:`ProcessExecutor`: local processes (:mod:`concurrent.futures`; forked on Linux, so
+  they start with everything imported; spawned elsewhere, where a script needs the
+  ``if __name__ == "__main__":`` guard). A worker that dies is replaced and its batch retried
+  once.
+* :class:`RayExecutor`: Ray tasks (``pip install primitives[ray]``). Call ``ray.init`` yourself
+  (``ray.init(address="auto")`` on a cluster), or set ``RAY_ADDRESS``; otherwise a local Ray is
+  started. Ray retries a task whose worker died once (``max_retries=1``).
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import InvalidParameterError, UnknownNameError
+
+__all__ = ["Outcome", "Executor", "SequentialExecutor", "ProcessExecutor", "RayExecutor",
+           "as_executor"]
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """The result of one item: ``value``, or ``error`` (a message) when the call raised."""
+
+    value: Any = None
+    error: str | None = None
+
+
+def _dumps(obj: Any) -> bytes:
+    try:
+        import cloudpickle
+    except ImportError:  # pragma: no cover - ray and most scientific stacks bring it
+        import pickle
+
+        return pickle.dumps(obj)
+    return cloudpickle.dumps(obj)
+
+
+def _run_batch(payload: bytes, items: Sequence[Any]) -> list[Outcome]:
+    """Run in a worker: call the function on each item, catching each item's error."""
+    import pickle
+
+    function = pickle.loads(payload)  # noqa: S301 - our own payload, sent by this library
+    return _call_each(function, items)
+
+
+def _call_each(function: Callable[[Any], Any], items: Sequence[Any]) -> list[Outcome]:
+    out = []
+    for item in items:
+        try:
+            out.append(Outcome(function(item)))
+        except Exception as exc:  # noqa: BLE001 - reported per item, the batch goes on
+            out.append(Outcome(None, f"{type(exc).__name__}: {exc}"))
+    return out
+
+
+def _batches(n: int, workers: int, batch: int | None) -> list[slice]:
+    size = batch if batch is not None else max(1, math.ceil(n / max(workers, 1)))
+    return [slice(i, min(i + size, n)) for i in range(0, n, size)]
+
+
+class Executor(abc.ABC):
+    """Runs ``function(item)`` for many items; results in submission order.
+
+    Use as a context manager (or call :meth:`close`) to release workers.
+    """
+
+    name: str = "executor"
+    workers: int = 1
+
+    @abc.abstractmethod
+    def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
+            batch: int | None = None) -> list[Outcome]:
+        """One outcome per item, in order; ``batch`` items per worker call (even split)."""
+
+    def close(self) -> None:  # noqa: B027 - an optional hook, not abstract
+        """Release the workers (nothing to do by default)."""
+
+    def __enter__(self) -> Executor:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(workers={self.workers})"
+
+
+class SequentialExecutor(Executor):
+    """Everything in this process, one item after another."""
+
+    name = "sequential"
+
+    def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
+            batch: int | None = None) -> list[Outcome]:
+        """Call the function on each item in turn."""
+        return _call_each(function, list(items))
+
+
+class ProcessExecutor(Executor):
+    """Local worker processes through :class:`concurrent.futures.ProcessPoolExecutor`.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Number of processes; the number of CPUs available to this process by default.
+    """
+
+    name = "processes"
+
+    def __init__(self, workers: int | None = None) -> None:
+        n = workers if workers is not None else len(os.sched_getaffinity(0)) \
+            if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise InvalidParameterError(f"workers must be a positive integer; got {workers!r}")
+        self.workers = n
+        self._pool: Any = None
+
+    def _new_pool(self) -> Any:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        # fork where there is one (Linux): workers start at once with everything imported, and
+        # a script need not guard its body with ``if __name__ == "__main__"`` (spawn and the
+        # fork server run the main module again in every worker). Elsewhere: spawn.
+        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+        return ProcessPoolExecutor(max_workers=self.workers,
+                                   mp_context=multiprocessing.get_context(method))
+
+    def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
+            batch: int | None = None) -> list[Outcome]:
+        """Send batches to the pool; a batch whose worker died is retried once."""
+        from concurrent.futures.process import BrokenProcessPool
+
+        items = list(items)
+        payload = _dumps(function)
+        slices = _batches(len(items), self.workers, batch)
+        results: dict[int, list[Outcome]] = {}
+        tries = dict.fromkeys(range(len(slices)), 0)
+        while len(results) < len(slices):
+            if self._pool is None:
+                self._pool = self._new_pool()
+            todo = [i for i in range(len(slices)) if i not in results]
+            futures = {i: self._pool.submit(_run_batch, payload, items[slices[i]]) for i in todo}
+            broken = False
+            for i, fut in futures.items():
+                try:
+                    results[i] = fut.result()
+                except BrokenProcessPool:
+                    broken = True
+                    tries[i] += 1
+                    if tries[i] > 1:
+                        n = slices[i].stop - slices[i].start
+                        results[i] = [Outcome(None, "the worker process died twice")] * n
+            if broken:
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = None
+        return [o for i in range(len(slices)) for o in results[i]]
+
+    def close(self) -> None:
+        """Shut the pool down."""
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+
+def _import_ray() -> Any:
+    try:
+        import ray
+    except ImportError as exc:
+        raise ImportError("the Ray executor needs Ray: pip install 'primitives[ray]'") from exc
+    return ray
+
+
+class RayExecutor(Executor):
+    """Ray tasks, on the Ray the user started (``ray.init``) or on ``RAY_ADDRESS``.
+
+    If Ray is not initialised, ``ray.init()`` is called (which joins ``RAY_ADDRESS`` when set,
+    and otherwise starts a local Ray); the executor then leaves it running.
+    """
+
+    name = "ray"
+
+    def __init__(self) -> None:
+        ray = _import_ray()
+        if not ray.is_initialized():
+            ray.init(address=os.environ.get("RAY_ADDRESS"), include_dashboard=False)
+        self._ray = ray
+        self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
+        self._remote = ray.remote(max_retries=1)(_run_batch)
+
+    def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
+            batch: int | None = None) -> list[Outcome]:
+        """Submit one Ray task per batch; gather in order."""
+        ray = self._ray
+        items = list(items)
+        ref = ray.put(_dumps(function))
+        slices = _batches(len(items), self.workers, batch)
+        refs = [self._remote.remote(ref, items[s]) for s in slices]
+        out: list[Outcome] = []
+        for s, r in zip(slices, refs):
+            try:
+                out.extend(ray.get(r))
+            except ray.exceptions.RayError as exc:
+                out.extend([Outcome(None, f"Ray task failed: {type(exc).__name__}: {exc}")]
+                           * (s.stop - s.start))
+        return out
+
+
+_NAMES = {"sequential": SequentialExecutor, "processes": ProcessExecutor, "ray": RayExecutor}
+
+
+def as_executor(executor: str | Executor) -> tuple[Executor, bool]:
+    """An executor from a name (``"sequential"``, ``"processes"``, ``"ray"``) or an instance.
+
+    Returns the executor and whether the caller owns it (made here, to be closed there).
+    """
+    if isinstance(executor, Executor):
+        return executor, False
+    if isinstance(executor, str) and executor in _NAMES:
+        return _NAMES[executor](), True
+    if isinstance(executor, str):
+        raise UnknownNameError("executor", executor, _NAMES)
+    raise InvalidParameterError(
+        f"executor must be one of {sorted(_NAMES)} or an Executor; got {executor!r}")

@@ -1,0 +1,292 @@
+"""A learning task: a robot, a policy, a cost, a duration, an initial state, disturbances.
+
+:meth:`Task.evaluate` runs one parameter vector through the real simulation, once per
+disturbance draw, and averages the cost. Draws are named by integer keys, so the same key gives
+the same disturbance wherever the episode runs: the optimiser gives every sample of one update
+the same keys (common random numbers) and the executors never change a result.
+
+A task travels to worker processes as plain data: the robot by its name (each process loads it
+once, :func:`primitives.robots.load` caches the model), the rest as it is.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .._validation import as_vector, nonnegative, positive, readonly
+from ..actions import Action, BoundAction
+from ..errors import InvalidParameterError, PrimitivesError
+from ..robots.protocol import Robot
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..robots.library import RobotArm
+    from ..simulation import Record, Simulation
+
+__all__ = ["Task", "Disturbance", "Episode"]
+
+Cost = Callable[["Record"], Any]
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """What the world does differently in every episode (drawn per key).
+
+    Parameters
+    ----------
+    force : float
+        Standard deviation [N] of each world component of a random force pulse on ``frame``.
+    pulses : int
+        Number of force pulses per episode.
+    pulse_duration : float
+        Length of each pulse [s].
+    window : (float, float), optional
+        Interval [s] in which pulses start; the whole episode when omitted.
+    sensor_noise : float
+        Standard deviation [rad, rad/s] of white noise on the joint positions and velocities the
+        controller reads (the simulated arm moves with its true state).
+    payload : float
+        Largest extra mass [kg] at ``frame`` (uniform in ``[0, payload]``) that the simulated
+        arm carries and the controller's model does not know.
+    frame : str
+        Where forces push and the payload sits (a MuJoCo site or body).
+    """
+
+    force: float = 0.0
+    pulses: int = 1
+    pulse_duration: float = 0.1
+    window: tuple[float, float] | None = None
+    sensor_noise: float = 0.0
+    payload: float = 0.0
+    frame: str = "ee"
+
+    def __post_init__(self) -> None:
+        for name in ("force", "sensor_noise", "payload"):
+            nonnegative(getattr(self, name), name)
+        positive(self.pulse_duration, "pulse_duration")
+        if not isinstance(self.pulses, int) or self.pulses < 0:
+            raise InvalidParameterError(
+                f"pulses must be a non-negative integer; got {self.pulses!r}")
+
+    def draw(self, key: int, duration: float, n_steps: int, dof: int) -> dict[str, Any]:
+        """The disturbance of draw ``key`` for an episode of ``n_steps`` ticks."""
+        rng = np.random.default_rng([0x5EED, int(key)])
+        lo, hi = self.window if self.window is not None else (0.0, duration)
+        starts = rng.uniform(lo, hi, self.pulses)
+        forces = rng.normal(0.0, self.force, (self.pulses, 3)) if self.force else \
+            np.zeros((self.pulses, 3))
+        noise = rng.normal(0.0, self.sensor_noise, (n_steps, 2, dof)) if self.sensor_noise \
+            else None
+        return {"starts": starts, "forces": forces, "noise": noise,
+                "payload": float(rng.uniform(0.0, self.payload)) if self.payload else 0.0}
+
+
+@dataclass(frozen=True)
+class Episode:
+    """The outcome of one evaluation: the cost, its per-tick part, or why it failed."""
+
+    cost: float
+    steps: np.ndarray | None = None
+    error: str | None = None
+
+
+class _Noisy(Action):
+    # The controller reads q + n_q, dq + n_dq: re-update the robot's cache with the noisy state.
+    def __init__(self, inner: Action, noise: np.ndarray) -> None:
+        self.inner, self.noise = inner, noise
+
+    def torque(self, robot: Robot, t: float) -> np.ndarray:  # pragma: no cover - bound only
+        raise NotImplementedError
+
+    def bind(self, robot: Robot, times: np.ndarray) -> BoundAction:
+        return _BoundNoisy(self.inner.bind(robot, times), robot, self.noise)
+
+
+class _BoundNoisy(BoundAction):
+    def __init__(self, inner: BoundAction, robot: Robot, noise: np.ndarray) -> None:
+        self.inner, self.robot, self.noise = inner, robot, noise
+        self.signals = inner.signals
+
+    def torque(self, k: int, t: float) -> np.ndarray:
+        r = self.robot
+        r.update(r.q + self.noise[k, 0], r.dq + self.noise[k, 1])
+        return self.inner.torque(k, t)
+
+
+def _with_payload(arm: RobotArm, site: str, mass: float) -> RobotArm:
+    """The arm with a point mass at ``site`` in its MuJoCo model only (a copy)."""
+    import mujoco
+
+    m = copy.copy(arm.mj_model)
+    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site)
+    if sid < 0:
+        raise InvalidParameterError(f"payload frame {site!r} is not a MuJoCo site")
+    b = int(m.site_bodyid[sid])
+    m0, c0, r = float(m.body_mass[b]), m.body_ipos[b].copy(), m.site_pos[sid].copy()
+    flat = np.zeros(9)
+    mujoco.mju_quat2Mat(flat, m.body_iquat[b])
+    R = flat.reshape(3, 3)
+    inertia = R @ np.diag(m.body_inertia[b]) @ R.T  # about the old centre of mass, body axes
+    m1 = m0 + mass
+    c1 = (m0 * c0 + mass * r) / m1
+    for mm, p in ((m0, c0 - c1), (mass, r - c1)):  # parallel axes to the new centre
+        inertia = inertia + mm * (p @ p * np.eye(3) - np.outer(p, p))
+    w, V = np.linalg.eigh(inertia)
+    if np.linalg.det(V) < 0:
+        V[:, 0] *= -1
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, V.ravel())
+    m.body_mass[b], m.body_ipos[b], m.body_inertia[b], m.body_iquat[b] = m1, c1, w, q
+    return dataclasses.replace(arm, _mj_model=m)
+
+
+def _pulse(sim: Simulation, site: str, force: np.ndarray, t0: float, t1: float) -> None:
+    push = getattr(sim, "push", None)
+    if callable(push):
+        push(site, force=force, t0=t0, t1=t1)
+        return
+    import mujoco
+
+    m, d = sim.mj_model, sim.mj_data
+    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site)
+    b = int(m.site_bodyid[sid])
+
+    def on(s: Simulation) -> None:  # the force at the site: a moment about the body's centre
+        d.xfrc_applied[b, :3] = force
+        d.xfrc_applied[b, 3:] = np.cross(d.site_xpos[sid] - d.xipos[b], force)
+
+    def off(s: Simulation) -> None:
+        d.xfrc_applied[b] = 0.0
+
+    dt = float(m.opt.timestep)
+    sim.at(t0, t1, action=on)
+    sim.at(t1 + dt, action=off)
+
+
+class Task:
+    """What is learned, and how well a parameter vector does.
+
+    Parameters
+    ----------
+    robot : RobotArm
+        The arm (from :func:`primitives.robots.load`; it travels to workers by its name).
+    policy : ImpedancePolicy
+        Maps parameters to the controller (``with_parameters``, ``action``).
+    cost : callable
+        ``cost(record) -> float`` or an array of per-tick costs of shape (m,) (whose sum is the
+        episode's cost; PI^2 uses them per time step).
+    duration : float
+        Length of an episode [s].
+    q, dq : array_like, shape (n,), optional
+        Initial state; the arm's home posture at rest by default.
+    disturbance : Disturbance, optional
+        Random external loads, sensor noise, payload; none by default.
+    repeats : int
+        Draws per evaluation (their costs are averaged); 1 without a disturbance.
+    control_model : {"pinocchio", "mujoco"}
+        Which backend the controller reads (see :class:`~primitives.Simulation`).
+    """
+
+    def __init__(self, robot: RobotArm, policy: Any, cost: Cost, duration: float,
+                 q: npt.ArrayLike | None = None, dq: npt.ArrayLike | None = None, *,
+                 disturbance: Disturbance | None = None, repeats: int = 1,
+                 control_model: str = "pinocchio") -> None:
+        from ..robots.library import RobotArm
+
+        if not isinstance(robot, RobotArm):
+            raise InvalidParameterError(
+                f"robot must be a RobotArm from primitives.robots.load; got {robot!r}")
+        for name in ("parameters", "with_parameters", "action"):
+            if not hasattr(policy, name):
+                raise InvalidParameterError(f"policy must have .{name} (an ImpedancePolicy)")
+        if not callable(cost):
+            raise InvalidParameterError("cost must be a callable cost(record) -> float")
+        if disturbance is not None and not isinstance(disturbance, Disturbance):
+            raise InvalidParameterError(f"disturbance must be a Disturbance; got {disturbance!r}")
+        if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
+            raise InvalidParameterError(f"repeats must be a positive integer; got {repeats!r}")
+        if control_model not in ("pinocchio", "mujoco"):
+            raise InvalidParameterError(
+                f"control_model must be 'pinocchio' or 'mujoco'; got {control_model!r}")
+        self.robot, self.policy, self.cost = robot, policy, cost
+        self.duration = positive(duration, "duration")
+        n = robot.dof
+        self.q = readonly(robot.home.copy() if q is None else as_vector(q, "q", n))
+        self.dq = readonly(np.zeros(n) if dq is None else as_vector(dq, "dq", n))
+        self.disturbance, self.control_model = disturbance, control_model
+        self.repeats = repeats if disturbance is not None else 1
+        dt = float(robot.mj_model.opt.timestep)
+        self.times = readonly(np.arange(int(round(self.duration / dt))) * dt)
+
+    # --- travel to workers: the robot by name --------------------------------------------
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["robot"] = self.robot.name
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        from ..robots.library import load
+
+        state = dict(state)
+        state["robot"] = load(state["robot"])
+        self.__dict__.update(state)
+
+    # --- episodes -------------------------------------------------------------------------
+    def rollout(self, theta: npt.ArrayLike, key: int | None = None) -> Record:
+        """Simulate the policy at ``theta`` under disturbance draw ``key`` (none: undisturbed)."""
+        policy = self.policy.with_parameters(theta)
+        action = policy.action(self.times)
+        arm = self.robot
+        draw = None
+        if self.disturbance is not None and key is not None:
+            draw = self.disturbance.draw(key, self.duration, len(self.times), arm.dof)
+            if draw["payload"] > 0.0:
+                arm = _with_payload(arm, self.disturbance.frame, draw["payload"])
+            if draw["noise"] is not None:
+                action = _Noisy(action, draw["noise"])
+        sim = arm.simulation(control_model=self.control_model, progress=False)
+        if draw is not None:
+            dist = self.disturbance
+            assert dist is not None
+            for t0, f in zip(draw["starts"], draw["forces"]):
+                if np.any(f):
+                    _pulse(sim, dist.frame, f, float(t0), float(t0) + dist.pulse_duration)
+        return sim.run(action, self.duration, q=self.q, dq=self.dq)
+
+    def episode(self, theta: npt.ArrayLike, key: int | None = None) -> Episode:
+        """One rollout's cost; a rollout that raises or diverges costs ``inf`` (with why)."""
+        try:
+            run = self.rollout(theta, key)
+            c = np.asarray(self.cost(run), dtype=float)
+        except PrimitivesError as exc:
+            return Episode(math.inf, None, f"{type(exc).__name__}: {exc}")
+        except Exception as exc:  # noqa: BLE001 - a user's cost function: report, do not stop
+            return Episode(math.inf, None, f"{type(exc).__name__}: {exc}")
+        steps = c if c.ndim == 1 else None
+        total = float(c.sum()) if c.ndim == 1 else float(c) if c.ndim == 0 else math.nan
+        if c.ndim > 1 or not math.isfinite(total):
+            return Episode(math.inf, None, f"the cost is not a finite number or per-tick array "
+                           f"(shape {c.shape}, total {total})")
+        return Episode(total, steps)
+
+    def evaluate(self, theta: npt.ArrayLike, keys: Sequence[int] | None = None) -> Episode:
+        """The mean episode over the draws ``keys`` (one undisturbed episode without any)."""
+        keys = [None] if not keys or self.disturbance is None else list(keys)  # type: ignore[list-item]
+        eps = [self.episode(theta, k) for k in keys]
+        bad = [e for e in eps if e.error is not None]
+        if bad:
+            return Episode(math.inf, None, bad[0].error)
+        parts = [e.steps for e in eps if e.steps is not None]
+        steps = np.mean(parts, axis=0) if len(parts) == len(eps) else None
+        return Episode(float(np.mean([e.cost for e in eps])), steps)
+
+    def __repr__(self) -> str:
+        return (f"Task({self.robot.name!r}, {self.policy!r}, duration={self.duration:g}, "
+                f"repeats={self.repeats})")
