@@ -28,6 +28,8 @@ from .orientation import (
 )
 from .oscillation import FourierSeries, Oscillation
 from .submovement import PROFILES, BetaProfile, MinimumJerk, MinimumSnap, Profile, Submovement
+from .tank import EnergyTank
+from .variable import Schedule, VariableTaskImpedance
 
 __all__ = [
     "Submovement",
@@ -53,4 +55,7 @@ __all__ = [
     "TorqueLimit",
     "EnergyLimited",
     "energy_modulation",
+    "Schedule",
+    "VariableTaskImpedance",
+    "EnergyTank",
 ]

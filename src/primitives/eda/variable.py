@@ -188,6 +188,18 @@ def gain_samples(source: float | Schedule | Trajectory, times: np.ndarray, name:
     return readonly(np.asarray(g, dtype=float))
 
 
+def _inertia_sqrt(robot: Robot, frame: str) -> np.ndarray:
+    """``Lambda^{1/2}`` at the robot's state (pseudo-inverse on the reachable directions)."""
+    Jv = robot.jacobian(frame)[:3]
+    A = Jv.dot(np.linalg.solve(robot.mass_matrix(), Jv.T))
+    # LAPACK's dsyevd directly: numpy's eigh costs several times more on a 3 x 3 matrix
+    w, V, _ = _dsyevd(A)
+    tol = 1e-10 * max(float(w[-1]), 1e-300)
+    s = 1.0 / np.sqrt(np.maximum(w, tol))
+    s[w <= tol] = 0.0
+    return (V * s).dot(V.T)  # type: ignore[no-any-return]
+
+
 def _as_matrices(g: np.ndarray) -> np.ndarray:
     """(m,), (m, 3) or (m, 3, 3) gains as (m, 3, 3) matrices."""
     if g.ndim == 1:
@@ -275,8 +287,15 @@ class VariableTaskImpedance(TaskSpaceAction):
     def force(self, robot: Robot, t: float) -> np.ndarray:
         """Force [N] (and zero moment) on the frame, shape (6,), world axes."""
         check_frame(robot, self.frame)
-        b = _BoundVariable(self, robot, np.array([float(t)]))
-        return b.force(0, t).copy()
+        K, B = self.gains([float(t)])
+        Km = _as_matrices(K)[0]
+        if B is None:
+            B0 = 2.0 * self.damping_ratio * np.sqrt(float(K[0])) * _inertia_sqrt(robot, self.frame)
+        else:
+            B0 = _as_matrices(B)[0]
+        dp = self.virtual.position(t) - robot.frame_position(self.frame)
+        dv = self.virtual.velocity(t) - robot.jacobian(self.frame)[:3] @ robot.dq
+        return np.concatenate([Km @ dp + B0 @ dv, np.zeros(3)])
 
     def bind(self, robot: Robot, times: np.ndarray) -> BoundTaskAction:
         """Sample the virtual trajectory and the gains on the tick grid (checked there)."""
@@ -313,24 +332,12 @@ class _BoundVariable(BoundTaskAction):
         self._every = z.inertia_every
         self._sqrt = np.zeros((3, 3))
 
-    def inertia_sqrt(self) -> np.ndarray:
-        """``Lambda^{1/2}`` at the robot's state (pseudo-inverse on the reachable directions)."""
-        r = self.robot
-        Jv = r.jacobian(self.frame)[:3]
-        A = Jv.dot(np.linalg.solve(r.mass_matrix(), Jv.T))
-        # LAPACK's dsyevd directly: numpy's eigh costs several times more on a 3 x 3 matrix
-        w, V, _ = _dsyevd(A)
-        tol = 1e-10 * max(float(w[-1]), 1e-300)
-        s = 1.0 / np.sqrt(np.maximum(w, tol))
-        s[w <= tol] = 0.0
-        return (V * s).dot(V.T)
-
     def current_damping(self, k: int) -> np.ndarray:
         """``B`` at tick ``k``, shape (3, 3) [N s/m]."""
         if self.B is not None:
             return self.B[k]
         if k % self._every == 0:
-            self._sqrt = self.inertia_sqrt()
+            self._sqrt = _inertia_sqrt(self.robot, self.frame)
         np.multiply(self.c[k], self._sqrt, out=self._Bk)
         return self._Bk
 
