@@ -1,0 +1,91 @@
+"""Executors: order, failures reported per rollout, dead workers, identical results."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import primitives as pm
+from primitives.errors import UnknownNameError
+from primitives.learn.executors import ProcessExecutor, SequentialExecutor, as_executor
+
+from learn_support import small_task
+
+
+def _square_or_fail(x: int) -> int:
+    if x % 3 == 2:
+        raise ValueError(f"bad item {x}")
+    return x * x
+
+
+@pytest.mark.parametrize("make", [SequentialExecutor, lambda: ProcessExecutor(2)])
+def test_results_come_in_order_and_a_failure_stops_no_other(make) -> None:
+    with make() as ex:
+        out = ex.map(_square_or_fail, list(range(9)), batch=2)
+    assert [o.value for o in out] == [x * x if x % 3 != 2 else None for x in range(9)]
+    assert [o.error for o in out if o.error] == [f"ValueError: bad item {x}" for x in (2, 5, 8)]
+
+
+def test_a_lambda_travels_to_worker_processes() -> None:
+    offset = 10
+    with ProcessExecutor(2) as ex:
+        assert [o.value for o in ex.map(lambda x: x + offset, [1, 2, 3])] == [11, 12, 13]
+
+
+def _die_once(arg: tuple[str, int]) -> int:
+    marker, x = arg
+    if x == 3 and not Path(marker).exists():
+        Path(marker).touch()
+        os._exit(1)  # the worker process dies
+    return x
+
+
+def _die_always(x: int) -> int:
+    if x == 1:
+        os._exit(1)
+    return x
+
+
+def test_a_dead_worker_is_retried_once(tmp_path: Path) -> None:
+    marker = str(tmp_path / "died")
+    with ProcessExecutor(2) as ex:
+        out = ex.map(_die_once, [(marker, x) for x in range(6)], batch=2)
+        assert [o.value for o in out] == list(range(6))
+        again = ex.map(_die_always, [0, 1, 2, 3], batch=2)
+    assert again[1].error == "the worker process died twice"
+    assert again[2].value == 2 and again[3].value == 3
+
+
+def test_executor_names() -> None:
+    assert isinstance(as_executor("sequential")[0], SequentialExecutor)
+    with pytest.raises(UnknownNameError, match="processes"):
+        as_executor("threads")
+
+
+def test_processes_give_bit_identical_costs_to_sequential_under_disturbances() -> None:
+    task = small_task(disturbed=True)
+    a = pm.learn.optimize(task, "pibb", updates=2, samples=4, seed=5, executor="sequential")
+    b = pm.learn.optimize(task, "pibb", updates=2, samples=4, seed=5,
+                          executor=ProcessExecutor(2))
+    assert np.array_equal(a.rollout_costs, b.rollout_costs)
+    assert np.array_equal(a.costs, b.costs)
+    assert np.array_equal(a.parameters, b.parameters)
+    # common random numbers: the samples of one update met the same disturbances, and the
+    # disturbances matter (another seed, other draws, other costs)
+    c = pm.learn.optimize(task, "pibb", updates=1, samples=4, seed=6)
+    assert not np.array_equal(a.costs[:1], c.costs[:1])
+
+
+def test_a_diverging_rollout_costs_inf_and_is_reported_with_its_parameters() -> None:
+    task = small_task(cost=lambda run: 1.0 / 0.0 if run.p[-1, 0] > -10 else 0.0)
+    r = pm.learn.optimize(task, "pibb", updates=1, samples=3, seed=0,
+                          executor=ProcessExecutor(2))
+    assert np.all(np.isinf(r.rollout_costs))
+    assert len(r.failures) == 3 + 2  # every sample, and the mean before and after
+    f = r.failures[1]
+    assert f.update == 0 and f.sample == 0
+    assert np.array_equal(f.parameters, r.samples[0, 0])
+    assert "ZeroDivisionError" in f.message

@@ -1,0 +1,58 @@
+"""Tasks: the robot travels by name, disturbances do what they say on the real arm."""
+
+from __future__ import annotations
+
+import cloudpickle as pickle
+
+import numpy as np
+import pytest
+from learn_support import small_task
+
+import primitives as pm
+from primitives.errors import InvalidParameterError
+
+
+def test_a_task_pickles_its_robot_by_name_and_evaluates_the_same_after() -> None:
+    task = small_task(disturbed=True)
+    blob = pickle.dumps(task)
+    assert len(blob) < 50_000  # no compiled model inside
+    back = pickle.loads(blob)
+    assert back.robot.name == "planar2"
+    th = task.policy.parameters
+    assert back.evaluate(th, [1, 2]).cost == task.evaluate(th, [1, 2]).cost
+
+
+def test_a_force_pulse_displaces_the_arm_by_about_force_over_stiffness() -> None:
+    task = small_task(duration=1.0)
+    dist = pm.learn.Disturbance(force=1.0, pulses=1, pulse_duration=0.5, window=(0.3, 0.3))
+    t2 = pm.learn.Task(task.robot, task.policy, task.cost, 1.0, q=task.q, disturbance=dist)
+    th = task.policy.parameters
+    quiet, pushed = t2.rollout(th), t2.rollout(th, key=7)
+    F = dist.draw(7, 1.0, 1000, 2)["forces"][0]
+    k = np.searchsorted(quiet.t, 0.75)  # well into the pulse: the arm has settled
+    dp = pushed.p[k] - quiet.p[k]
+    assert np.allclose(dp[:2], F[:2] / 300.0, rtol=0.15, atol=2e-4)  # K = 300 N/m
+    assert np.linalg.norm(pushed.p[-1] - quiet.p[-1]) < 0.3 * np.linalg.norm(dp)
+
+
+def test_a_payload_changes_the_simulated_arm_only() -> None:
+    task = small_task(duration=0.5)
+    dist = pm.learn.Disturbance(payload=2.0)
+    t2 = pm.learn.Task(task.robot, task.policy, task.cost, 0.5, q=task.q, disturbance=dist)
+    masses = task.robot.mj_model.body_mass.copy()
+    th = task.policy.parameters
+    a, b = t2.rollout(th), t2.rollout(th, key=3)
+    assert np.array_equal(task.robot.mj_model.body_mass, masses)
+    assert np.abs(a.p - b.p).max() > 1e-3  # the heavier arm lags its virtual trajectory
+
+
+def test_task_refuses_bad_arguments() -> None:
+    task = small_task()
+    with pytest.raises(InvalidParameterError, match="repeats"):
+        pm.learn.Task(task.robot, task.policy, task.cost, 1.0, repeats=0)
+    with pytest.raises(InvalidParameterError, match="RobotArm"):
+        pm.learn.Task("planar2", task.policy, task.cost, 1.0)  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameterError, match="cost"):
+        pm.learn.Task(task.robot, task.policy, 3.0, 1.0)  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameterError, match="unknown option"):
+        pm.learn.optimize(task, "pibb", updates=1, samples=3, bogus=1)
