@@ -31,6 +31,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--video", action="store_true",
                    help="also render a short MP4 per planar run (needs EGL or OSMesa)")
     r.add_argument("--quiet", action="store_true", help="print only the summary table")
+    from .learn.cli import add_parser as _add_learn  # primitives learn NAME (issue 14)
+
+    _add_learn(sub)
     return p
 
 
@@ -180,6 +183,10 @@ def main(argv: list[str] | None = None) -> int:
 
             select_offscreen_gl()
         return _reproduce(args)
+    if args.command == "learn":
+        from .learn.cli import run as _learn
+
+        return _learn(args)
     _parser().print_help()
     return 0
 
