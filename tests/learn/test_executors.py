@@ -7,12 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from learn_support import small_task
 
 import primitives as pm
 from primitives.errors import UnknownNameError
 from primitives.learn.executors import ProcessExecutor, SequentialExecutor, as_executor
-
-from learn_support import small_task
 
 
 def _square_or_fail(x: int) -> int:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import cloudpickle as pickle
-
 import numpy as np
 import pytest
 from learn_support import small_task
