@@ -12,6 +12,7 @@ from .executors import Executor, Outcome, ProcessExecutor, RayExecutor, Sequenti
 from .optimize import optimize
 from .policy import ImpedancePolicy
 from .result import Failure, LearningResult
+from .sweep import SweepResult, sweep
 from .task import Disturbance, Episode, Task
 from .updaters import CMAES, PI2, PIBB, reward_weights
 
@@ -22,6 +23,8 @@ __all__ = [
     "Disturbance",
     "Episode",
     "optimize",
+    "sweep",
+    "SweepResult",
     "LearningResult",
     "Failure",
     "Executor",
