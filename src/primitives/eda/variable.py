@@ -26,7 +26,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg.lapack import dsyevd as _dsyevd
 
 from .._validation import as_vector, positive, readonly
 from ..actions import BoundTaskAction, TaskSpaceAction
@@ -193,7 +192,10 @@ def _inertia_sqrt(robot: Robot, frame: str) -> np.ndarray:
     Jv = robot.jacobian(frame)[:3]
     A = Jv.dot(np.linalg.solve(robot.mass_matrix(), Jv.T))
     # LAPACK's dsyevd directly: numpy's eigh costs several times more on a 3 x 3 matrix
-    w, V, _ = _dsyevd(A)
+    # (imported here: importing primitives.eda stays free of scipy.linalg)
+    from scipy.linalg.lapack import dsyevd
+
+    w, V, _ = dsyevd(A)
     tol = 1e-10 * max(float(w[-1]), 1e-300)
     s = 1.0 / np.sqrt(np.maximum(w, tol))
     s[w <= tol] = 0.0
