@@ -43,6 +43,7 @@ API_MODULES = [
     "primitives.demonstrations",
     "primitives.control",
     "primitives.paper",
+    "primitives.learn",
 ]
 
 #: The paper's examples (issue 7's gallery names), in the paper's order.
