@@ -163,7 +163,7 @@ def switching_goal(start: np.ndarray, t0: float, g_old: np.ndarray, t_switch: fl
 
 def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> PaperRun:
     """Example 7, DMP: weights from p_i -> g_old; the goal then filtered toward g_new."""
-    run_time, t0, t_switch = 4.0, 0.5, 1.0
+    run_time, t0, t_switch = 5.0, 0.5, 1.0
     times = np.arange(0.0, run_time, DT)
     model = imitate_minimum_jerk(start[:2], g_old[:2], 1.0)
     goal = switching_goal(start[:2], t0, g_old[:2], t_switch, g_new[:2], alpha_g=1.0, tau=1.0)
@@ -188,7 +188,7 @@ def redundancy_dmp(sequence: bool) -> PaperRun:
     t0, tau = 0.5, 2.0
     if sequence:
         start, g_old, g_new = redundancy.sequence_goals()
-        q, run_time = redundancy.Q_SEQUENCE, 4.0
+        q, run_time = redundancy.Q_SEQUENCE, 7.0
         model = imitate_minimum_jerk(start[:2], g_old[:2], tau)
         # exp(-2 (t - 1.5)): alpha_g / tau = 4 / 2
         goal = switching_goal(start[:2], t0, g_old[:2], 1.5, g_new[:2], alpha_g=4.0, tau=tau)
