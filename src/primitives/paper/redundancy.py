@@ -6,9 +6,9 @@ task impedance plus joint damping, no inverse kinematics. Single movement: q_ini
 q_init = 0.9 (1, 1, 1, 1, 1), g_old = p_i + (-2, 1), g_new = g_old + (6, 1.5),
 p0 = sub(0.3 s, 2 s, p_i -> g_old) + sub(1.3 s, 3 s, 0 -> g_new - g_old). DMP: sliding-mode
 control with Lambda_1 = 80, Lambda_2 = 100, tau = D = 2 s, movement start 0.5 s; single 3 s to
-p_i + (3, 0); sequence 7 s (the authors ran 4 s, when the
-third-order response is still 0.46 m short of g_new; it is within 1 cm at 6.2 s), goal p_i until 0.5 s, g_old until 1.5 s, then
-g_new + (g_old - g_new) exp(-2 (t - 1.5)).
+p_i + (3, 0); sequence 7 s (the authors ran 4 s, when the DMP's third-order response is still
+0.46 m short of g_new; it is within 1 cm at 6.2 s), goal p_i until 0.5 s, g_old until 1.5 s,
+then g_new + (g_old - g_new) exp(-2 (t - 1.5)).
 """
 
 from __future__ import annotations
