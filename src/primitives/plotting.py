@@ -10,15 +10,17 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from ._io import atomic_write
+from .errors import InvalidParameterError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from .paper import Example, PaperRun
+    from .simulation import Record
 
-__all__ = ["COLORS", "example_figure", "save_figure", "stick_figure", "render_videos",
-           "select_offscreen_gl"]
+__all__ = ["COLORS", "example_figure", "plot_record", "save_figure", "stick_figure", "legend",
+           "render_videos", "select_offscreen_gl"]
 
 #: The paper's colours: DMP blue, EDA orange.
 COLORS = {"dmp": "#1f77b4", "eda": "#ff7f0e"}
@@ -34,103 +36,226 @@ def _pyplot() -> Any:
     return plt
 
 
-def _link_points(run: PaperRun, q: np.ndarray) -> np.ndarray:
+def _link_points(run: PaperRun | Record, q: np.ndarray) -> np.ndarray:
     """Base, joint and tip positions of a planar arm at ``q``, shape (n + 1, 3)."""
     from . import robots
 
-    arm = robots.load(run.record.meta["robot"])
+    record = run.record if hasattr(run, "record") else run
+    arm = robots.load(record.meta["robot"])
     names = [f"link{k}" for k in range(1, arm.dof + 1)] + ["ee"]
     return np.array([arm.forward_kinematics(q, frame=f) for f in names if f in arm.frames])
 
 
-def stick_figure(ax: Axes, run: PaperRun, times: Sequence[float] | np.ndarray, color: str
-                 ) -> None:
-    """Draw the planar arm at the given times, fading from light to dark."""
-    t = run.record.t
+def stick_figure(ax: Axes, run: PaperRun | Record, times: Sequence[float] | np.ndarray,
+                 color: str, label: str | None = None) -> None:
+    """Draw the planar arm at the given times, fading from light to dark.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw (x, y in metres).
+    run : PaperRun or Record
+        The run (its record names the robot).
+    times : sequence of float
+        Times [s]; those after the end of the run are skipped.
+    color : str
+        Matplotlib colour.
+    label : str, optional
+        Legend entry shared by all the drawn postures (default "arm at t = a ... b s").
+    """
+    record = run.record if hasattr(run, "record") else run
+    t = record.t
+    times = [ti for ti in times if len(t) and ti <= t[-1]]
+    if label is None and times:
+        label = f"arm, t = {times[0]:g} ... {times[-1]:g} s"
     for i, ti in enumerate(times):
-        if len(t) == 0 or ti > t[-1]:
-            continue
-        k = int(np.searchsorted(t, ti))
-        pts = _link_points(run, run.record.q[k])  # link1 starts at the base
+        k = min(int(np.searchsorted(t, ti)), len(t) - 1)
+        pts = _link_points(record, record.q[k])  # link1 starts at the base
         alpha = min(1.0, 0.2 + 0.8 * (i + 1) / len(times))
-        ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, alpha=alpha, ms=3, lw=1.5)
+        ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, alpha=alpha, ms=3, lw=1.5, label=label)
 
 
-def _traces(ax: Axes, run: PaperRun, color: str) -> None:
-    t = run.record.t
-    actual = run.actual
-    dims = range(actual.shape[1]) if run.space == "joint" else range(2 if _planar(run) else 3)
-    label = "q" if run.space == "joint" else "p"
-    styles = ["-", "--", "-."]
-    for j in dims:
-        ax.plot(t, actual[:, j], styles[j % 3], color=color, lw=1.6,
-                label=f"{label}{'xyz'[j] if label == 'p' else j + 1}")
-        ax.plot(run.record.t, run.reference[: len(t), j], ":", color="k", lw=1.0)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("q [rad]" if run.space == "joint" else "p [m]")
-    ax.legend(loc="best", fontsize="x-small")
+def legend(ax: Axes, **kw: Any) -> None:
+    """A legend with one entry per distinct label (repeated postures share one).
 
-
-def _planar(run: PaperRun) -> bool:
-    return str(run.record.meta.get("robot", "")).startswith("planar")
-
-
-def _path(ax: Axes, run: PaperRun, color: str) -> None:
-    p, ref = run.record.p, run.reference
-    if run.space == "task":
-        ax.plot(ref[:, 0], ref[:, 1], ":", color="k", lw=1.0)
-    ax.plot(p[:, 0], p[:, 1], color=color, lw=1.6)
-    if _planar(run):
-        span = run.record.t[-1] if len(run.record.t) else 0.0
-        stick_figure(ax, run, np.linspace(0.0, span, 6), color)
-    if run.goal is not None and run.space == "task":
-        ax.plot(run.goal[0], run.goal[1], "ks", ms=5)
-    ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal")
-
-
-def _signals(ax: Axes, run: PaperRun, color: str) -> bool:
-    t = run.record.t
-    drew = False
-    if "lam" in run.extra:
-        ax.plot(t, run.extra["lam"], color=color, label="lambda")
-        ax.plot(t, run.extra["energy"], "--", color="k", label="L_c [J]")
-        ax.axhline(2.5, color="grey", lw=0.8)
-        drew = True
-    if "sigma_ratio" in run.extra:
-        ax.plot(t, run.extra["sigma_ratio"], color=color, label="sigma_min/sigma_max")
-        drew = True
-    if drew:
-        ax.set_xlabel("t [s]")
-        ax.legend(loc="best", fontsize="x-small")
-    return drew
+    With more than five entries it goes below the axes, in columns, so that it hides no data.
+    """
+    handles, labels = ax.get_legend_handles_labels()
+    seen: dict[str, Any] = {}
+    for h, lab in zip(handles, labels):
+        seen.setdefault(lab, h)
+    if not seen:
+        return
+    kw.setdefault("fontsize", "x-small")
+    if len(seen) > 5 and "loc" not in kw:
+        kw.update(loc="upper center", bbox_to_anchor=(0.5, -0.24), ncol=2, frameon=False)
+    kw.setdefault("loc", "best")
+    ax.legend(list(seen.values()), list(seen), **kw)
 
 
 def example_figure(example: Example, runs: Sequence[PaperRun]) -> Figure:
-    """One figure per example: a column per variant; traces, path (with stick figures), signals.
+    """The figure of one of the paper's examples, in the layout of the paper's figure.
+
+    Each example has its own panels (paths with the robot drawn, time traces on shared time
+    axes, signals on their own axes); with only some of its variants given, the panels that
+    need the others are left out rather than left empty. An example without a figure of its
+    own gets a column per run (traces and path).
 
     Parameters
     ----------
     example : primitives.paper.Example
-        The example (for the title).
+        The example (for the title and the choice of panels).
     runs : sequence of PaperRun
-        Its runs, in the order of the columns.
+        Some or all of its runs.
+    """
+    from .paper.figures import FIGURES, generic_figure
+
+    plt = _pyplot()
+    build = FIGURES.get(example.name, generic_figure)
+    fig = build(plt, {r.variant: r for r in runs})
+    fig.suptitle(example.title)
+    return fig
+
+
+def _planar(run: PaperRun | Record) -> bool:
+    record = run.record if hasattr(run, "record") else run
+    return str(record.meta.get("robot", "")).startswith("planar")
+
+
+def _reference_samples(reference: Any, t: np.ndarray) -> np.ndarray:
+    """A trajectory, a constant or samples, as samples on ``t``, shape (m, d)."""
+    if hasattr(reference, "position"):
+        return np.asarray(reference.position(t), dtype=float).reshape(len(t), -1)
+    ref = np.asarray(reference, dtype=float)
+    if ref.ndim <= 1:
+        return np.broadcast_to(ref.reshape(1, -1), (len(t), ref.size))
+    if ref.shape[0] < len(t):
+        raise InvalidParameterError(
+            f"reference has {ref.shape[0]} samples; the record has {len(t)} ticks")
+    return ref[: len(t)].reshape(len(t), -1)
+
+
+def _time_panel(ax: Axes, t: np.ndarray, values: np.ndarray, symbol: str, unit: str,
+                names: Sequence[str], ref: np.ndarray | None = None, ref_label: str = "") -> None:
+    for j in range(values.shape[1]):
+        line, = ax.plot(t, values[:, j], lw=1.5, label=f"${symbol}_{{{names[j]}}}$")
+        if ref is not None:
+            ax.plot(t, ref[:, j], ":", color=line.get_color(), lw=1.2,
+                    label=f"{ref_label} ${symbol}_{{{names[j]}}}$")
+    ax.set(xlabel="$t$ [s]", ylabel=f"${symbol}$ [{unit}]", xlim=(t[0], t[-1]))
+    legend(ax, ncol=2 if values.shape[1] > 3 else 1)
+
+
+def plot_record(record: Record, reference: Any = None, ax: Any = None, *,
+                panels: Sequence[str] | None = None) -> Figure:
+    """Plot any run: joint traces, the end-effector's path and traces, and the signals.
+
+    Parameters
+    ----------
+    record : Record
+        The run.
+    reference : Trajectory or array_like, optional
+        What the run should have followed: a trajectory (evaluated on ``record.t``), samples of
+        shape (m, d) or a constant of shape (d,). With ``d`` equal to the number of joints it is
+        drawn (dotted) over the joint traces, with ``d`` of 2 or 3 over the end-effector's
+        coordinates [m]. By default the record's ``q_ref`` or ``p_ref`` signal, if any.
+    ax : matplotlib.axes.Axes or sequence of Axes, optional
+        Draw there instead of a new figure: one axes gets the traces in the reference's space
+        (joints when there is none); a sequence is filled in the order joints, end-effector
+        path, end-effector traces, signals, as far as it goes.
+    panels : sequence of str, optional
+        Which panels, in order: ``"joints"``, ``"path"``, ``"ee"`` and signal names (default
+        all of them).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn into. A path whose z coordinate moves is drawn in 3-D.
     """
     plt = _pyplot()
-    has_signals = any(("lam" in r.extra or "sigma_ratio" in r.extra) for r in runs)
-    rows = 3 if has_signals else 2
-    cols = max(1, len(runs))
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.0 * rows), squeeze=False)
-    for c, run in enumerate(runs):
-        color = COLORS.get(run.approach, "k")
-        title = run.variant + (" (stopped)" if run.record.stopped else "")
-        axes[0, c].set_title(title, color=color, fontsize="medium")
-        _traces(axes[0, c], run, color)
-        _path(axes[1, c], run, color)
-        if has_signals and not _signals(axes[2, c], run, color):
-            axes[2, c].axis("off")
-    fig.suptitle(example.title)
-    fig.tight_layout()
+    t, q = record.t, record.q
+    n = q.shape[1]
+    signals = dict(record.signals)
+    if reference is None:
+        reference = signals.get("q_ref", signals.get("p_ref"))
+    ref = None if reference is None else _reference_samples(reference, t)
+    space = None if ref is None else ("joint" if ref.shape[1] == n else "task")
+    if ref is not None and space == "task" and ref.shape[1] not in (2, 3):
+        raise InvalidParameterError(
+            f"reference must have {n} columns (joints) or 2 or 3 (end-effector position); "
+            f"got {ref.shape[1]}")
+    p = record.frames.get("ee")
+    extra = {k: np.asarray(v) for k, v in signals.items()
+             if k not in ("q_ref", "p_ref", "dq_ref", "dp_ref") and np.asarray(v).ndim <= 2
+             and np.asarray(v).size // max(len(t), 1) <= 7}
+    every = ["joints"] + (["path", "ee"] if p is not None else []) + list(extra)
+    explicit = panels is not None
+    if panels is not None:
+        unknown = [k for k in panels if k not in every]
+        if unknown:
+            from .errors import UnknownNameError
+
+            raise UnknownNameError("panel", unknown[0], every)
+        every = list(panels)
+    chosen = every
+    if ax is not None:
+        axes = list(np.ravel(ax)) if isinstance(ax, (list, tuple, np.ndarray)) else [ax]
+        if len(axes) == 1 and not explicit:
+            chosen = ["ee" if space == "task" and p is not None else "joints"]
+        fig = axes[0].figure
+    else:
+        cols = min(3, len(chosen))
+        rows = -(-len(chosen) // cols)
+        fig = plt.figure(figsize=(4.2 * cols, 3.3 * rows), layout="constrained")
+        moving_z = p is not None and np.ptp(p[:, 2]) > 1e-6
+        axes = []
+        for i, name in enumerate(chosen):
+            kw = {"projection": "3d"} if name == "path" and moving_z else {}
+            axes.append(fig.add_subplot(rows, cols, i + 1, **kw))
+    for name, a in zip(chosen, axes):
+        if name == "joints":
+            _time_panel(a, t, q, "q", "rad", [str(j + 1) for j in range(n)],
+                        ref if space == "joint" else None, "reference")
+        elif name == "ee":
+            assert p is not None
+            m = 3 if ref is None else ref.shape[1]
+            _time_panel(a, t, p[:, :m], "p", "m", "xyz", ref if space == "task" else None,
+                        "reference")
+        elif name == "path":
+            assert p is not None
+            three_d = getattr(a, "name", "") == "3d"
+            xyz = p.T if three_d else p[:, :2].T
+            a.plot(*xyz, color=COLORS["dmp"], lw=1.5, label="end effector")
+            a.plot(*xyz[:, :1], "o", color="k", ms=4, label="start")
+            if space == "task" and ref is not None:
+                r3 = np.hstack([ref, np.zeros((len(ref), 3 - ref.shape[1]))])
+                rxyz = r3.T if three_d else r3[:, :2].T
+                a.plot(*rxyz, ":", color="k", lw=1.2, label="reference")
+            if _planar(record) and len(t) and not three_d:
+                stick_figure(a, record, np.linspace(t[0], t[-1], 5), "0.5")
+            a.set(xlabel="$x$ [m]", ylabel="$y$ [m]")
+            if three_d:
+                a.set_zlabel("$z$ [m]")
+            else:
+                a.set_aspect("equal", adjustable="datalim")
+            legend(a)
+        else:
+            v = extra[name].reshape(len(t), -1)
+            for j in range(v.shape[1]):
+                a.plot(t, v[:, j], lw=1.5,
+                       label=name if v.shape[1] == 1 else f"{name}[{j}]")
+            a.set(xlabel="$t$ [s]", ylabel=_signal_label(name), xlim=(t[0], t[-1]))
+            legend(a)
     return fig
+
+
+#: Axis labels of the signals controllers report.
+SIGNAL_LABELS = {"lambda": r"$\lambda$", "energy": r"$\mathcal{L}_c$ [J]",
+                 "kinetic": r"$T$ [J]", "elastic": r"$U$ [J]"}
+
+
+def _signal_label(name: str) -> str:
+    return SIGNAL_LABELS.get(name, name)
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Path:

@@ -142,22 +142,10 @@ class Record:
             raise FileFormatError(f"{path} lacks the array {exc}") from exc
 
     def plot(self, *, reference: npt.ArrayLike | None = None, ax: Any = None) -> Figure:
-        """Joint traces and the end-effector path (matplotlib); returns the figure."""
-        import matplotlib.pyplot as plt
+        """Plot the run; see :func:`primitives.plotting.plot_record`. Returns the figure."""
+        from .plotting import plot_record
 
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-        for j in range(self.q.shape[1]):
-            a1.plot(self.t, self.q[:, j], label=f"q{j + 1}")
-        if reference is not None:
-            a1.plot(self.t, np.asarray(reference), "k:", lw=1)
-        a1.set(xlabel="t [s]", ylabel="q [rad]")
-        a1.legend(loc="best", fontsize="small")
-        if "ee" in self.frames:
-            p = self.frames["ee"]
-            a2.plot(p[:, 0], p[:, 1])
-            a2.set(xlabel="x [m]", ylabel="y [m]", aspect="equal")
-        fig.tight_layout()
-        return fig
+        return plot_record(self, reference=reference, ax=ax)
 
 
 class _Events:

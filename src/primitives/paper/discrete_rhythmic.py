@@ -22,6 +22,15 @@ from ._registry import PaperRun
 Q_I, Q_A, OMEGA = np.array([0.5, 0.5]), np.array([0.1, 0.3]), np.pi
 P_C = np.array([-0.47, 0.90, 0.0])  # centre of the task-space circle before the first movement
 R0 = 0.3
+#: The times of the two discrete movements [s] (the steps of the DMP's goal g_0).
+STEPS = (3.5, 8.5)
+
+
+def goal_steps(t: np.ndarray, space: str) -> np.ndarray:
+    """The DMP's step goal g_0 on ``t``: the centre, + (1, 1) rad or (1, 0) m, back."""
+    start, shift = (Q_I, np.ones(2)) if space == "joint" else (P_C, np.array([1.0, 0.0, 0.0]))
+    inside = (t >= STEPS[0]) & (t < STEPS[1])
+    return start + inside[:, None] * shift
 
 
 def joint_virtual() -> eda.Submovement:

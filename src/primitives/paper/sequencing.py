@@ -16,6 +16,9 @@ from .. import eda
 from ._common import Q_INIT, minimum_jerk, p_i, planar2, task_run
 from ._registry import PaperRun
 
+#: When the second movement starts: the EDA's second submovement, the DMP's goal switch [s].
+T_G_EDA, T_G_DMP = 0.8, 1.0
+
 
 def goals() -> tuple[np.ndarray, np.ndarray]:
     """g_old and g_new."""
@@ -27,7 +30,7 @@ def run_eda() -> PaperRun:
     """Two submovements superimposed; one task impedance."""
     g_old, g_new = goals()
     p0 = minimum_jerk(p_i(), g_old, 1.0, 0.3) + eda.Submovement(
-        start=0.0, goal=g_new - g_old, duration=1.0, t0=0.8
+        start=0.0, goal=g_new - g_old, duration=1.0, t0=T_G_EDA
     )
     record = (
         planar2()

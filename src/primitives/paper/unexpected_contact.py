@@ -18,6 +18,8 @@ from ._common import Q_INIT, minimum_jerk, p_i, planar2, task_run
 from ._registry import PaperRun
 
 D, DURATION, EDA_T0 = 1.0, 3.0, 0.3
+#: The box slides in -x by this much every physics step [m] within this window [s].
+BOX_STEP, BOX_WINDOW = -0.0005, (1.0, 2.0)
 
 
 def goal() -> np.ndarray:
@@ -28,7 +30,7 @@ def goal() -> np.ndarray:
 def simulation() -> Simulation:
     """The box scene, with the box sliding away over [1, 2] s."""
     sim = planar2("planar2-box").simulation()
-    sim.at(1.0, 2.0, lambda s: s.move_body("box", dx=[-0.0005, 0.0, 0.0]))
+    sim.at(*BOX_WINDOW, lambda s: s.move_body("box", dx=[BOX_STEP, 0.0, 0.0]))
     return sim
 
 
