@@ -101,3 +101,33 @@ def test_a_failing_run_is_reported_and_the_others_still_run(tmp_path: Path,
     assert [r["variant"] for r in summary["runs"]] == ["eda", "eda-sequence"]
     assert "broken on purpose" in summary["runs"][0]["stopped"]
     assert (tmp_path / "redundancy" / "eda-sequence.npz").exists()
+
+
+def test_a_partial_rerun_merges_into_the_summary(tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    args = ["--out", str(tmp_path), "--no-figures", "--quiet"]
+    assert cli.main(["reproduce", "sequencing:eda", *args]) == 0
+    first = json.loads((tmp_path / "summary.json").read_text())["runs"][0]
+    assert cli.main(["reproduce", "joint-discrete:eda", *args]) == 0
+    rows = json.loads((tmp_path / "summary.json").read_text())["runs"]
+    # both kept, in the order of `primitives list`; the earlier row unchanged
+    assert [(r["example"], r["variant"]) for r in rows] == [("joint-discrete", "eda"),
+                                                            ("sequencing", "eda")]
+    assert rows[1] == first
+    md = (tmp_path / "summary.md").read_text()
+    assert "| joint-discrete | eda |" in md and "| sequencing | eda |" in md
+    assert "Key:" in md and "virtual trajectory" in md      # the columns are explained
+    # a rerun replaces its row, and a failed rerun removes the data it would have replaced
+    real = paper.run
+
+    def broken(name: str, variant: str) -> paper.PaperRun:
+        if name == "joint-discrete":
+            raise RuntimeError("broken on purpose")
+        return real(name, variant)
+
+    monkeypatch.setattr(paper, "run", broken)
+    assert (tmp_path / "joint-discrete" / "eda.npz").exists()
+    assert cli.main(["reproduce", "joint-discrete:eda", *args]) == 1
+    rows = json.loads((tmp_path / "summary.json").read_text())["runs"]
+    assert len(rows) == 2 and "broken on purpose" in rows[0]["stopped"]
+    assert not (tmp_path / "joint-discrete" / "eda.npz").exists()

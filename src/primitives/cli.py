@@ -79,10 +79,30 @@ def _fmt(x: Any, unit: str = "") -> str:
     return str(x)
 
 
+#: What each column of the summary means (written under the table).
+SUMMARY_KEY = """\
+Key:
+- *max tracking error*: the largest Euclidean distance, over the run, between what the robot
+  did and the trajectory its controller was following: a DMP's desired trajectory (its
+  rollout), an EDA's virtual trajectory. In joint space [rad] for joint-space runs, of the end
+  effector [m] for task-space runs. For an EDA it includes the start when the robot starts off
+  its virtual trajectory (discrete-rhythmic, eda-task).
+- *final error*: distance of the last sample from the movement's final goal (– for the
+  rhythmic runs, which have none).
+- *time to goal*: first time within 1 cm (or 0.01 rad) of the final goal.
+- *peak energy*: largest L_c = T + lambda U of an energy-limited impedance [J].
+- *min lambda*: smallest impedance scale lambda of an energy-limited impedance.
+- *stopped*: why a run ended early (by design for the exact DMP at the singularity).
+- *run at*: when the row was computed; rows of earlier runs kept by a partial rerun show
+  their own time.
+"""
+
+
 def summary_markdown(rows: list[dict[str, Any]]) -> str:
     """The summary table as Markdown."""
     head = ("| example | variant | max tracking error | final error | time to goal (1 cm) "
-            "| peak energy | min lambda | stopped |\n|---|---|---|---|---|---|---|---|\n")
+            "| peak energy | min lambda | stopped | run at |\n"
+            "|---|---|---|---|---|---|---|---|---|\n")
     lines = []
     for r in rows:
         unit = " rad" if r["space"] == "joint" else " m"
@@ -93,18 +113,49 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
             f"| {r['example']} | {r['variant']} | {_fmt(r['max_tracking_error'], unit)} "
             f"| {_fmt(r['final_error'], unit)} | {_fmt(r['time_to_goal'], ' s')} "
             f"| {_fmt(r['peak_energy'], ' J')} | {_fmt(r['min_lambda'])} "
-            f"| {stopped.split(':')[0] if stopped else 'no'} |")
+            f"| {stopped.split(':')[0] if stopped else 'no'} | {r.get('run_at', '–')} |")
     return head + "\n".join(lines) + "\n"
+
+
+def _merged(out: Path, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The rows of an earlier summary in ``out`` that this run did not redo, plus ``rows``.
+
+    Ordered as ``primitives list`` orders the examples and their variants.
+    """
+    from .paper import EXAMPLES
+
+    old: list[dict[str, Any]] = []
+    try:
+        old = list(json.loads((out / "summary.json").read_text())["runs"])
+    except (OSError, ValueError, KeyError, TypeError):
+        old = []  # no earlier summary, or not one of ours: start afresh
+    fresh = {(r["example"], r["variant"]) for r in rows}
+    kept = [r for r in old if isinstance(r, dict) and (r.get("example"), r.get("variant"))
+            not in fresh and r.get("example") in EXAMPLES
+            and r.get("variant") in EXAMPLES[r["example"]].variants]
+
+    def order(r: dict[str, Any]) -> tuple[int, int]:
+        names = list(EXAMPLES)
+        ex = EXAMPLES[r["example"]]
+        return names.index(r["example"]), list(ex.variants).index(r["variant"])
+
+    return sorted(kept + rows, key=order)
+
+
+def _now() -> str:
+    return time.strftime("%Y-%m-%d %H:%M:%S", time.localtime())
 
 
 def _write_summary(out: Path, rows: list[dict[str, Any]], interrupted: bool) -> None:
     from ._io import atomic_write_text
 
+    rows = _merged(out, rows)
     doc = {"runs": rows, "complete": not interrupted}
     atomic_write_text(out / "summary.json", json.dumps(doc, indent=2))
     md = "# primitives reproduce: summary\n\n" + summary_markdown(rows)
     if interrupted:
         md += "\nInterrupted: only the runs above finished.\n"
+    md += "\n" + SUMMARY_KEY
     atomic_write_text(out / "summary.md", md)
 
 
@@ -135,7 +186,9 @@ def _reproduce(args: argparse.Namespace) -> int:
                     result = paper.run(name, variant)
                 except Exception as exc:  # a broken run is reported; the others still run
                     failures += 1
-                    rows.append(_failed_row(name, variant, exc))
+                    rows.append(_failed_row(name, variant, exc) | {"run_at": _now()})
+                    # an earlier run's data must not look like this run's result
+                    (folder / f"{variant}.npz").unlink(missing_ok=True)
                     print(f"{name:20s} {variant:15s} FAILED: {type(exc).__name__}: {exc}",
                           file=sys.stderr, flush=True)
                     continue
@@ -143,11 +196,13 @@ def _reproduce(args: argparse.Namespace) -> int:
                              {"example": name, "variant": variant,
                               "stopped": result.record.stopped})
                 runs.append(result)
-                rows.append(result.metrics())
+                rows.append(result.metrics() | {"run_at": _now()})
                 if not args.quiet:
                     note = f"  (stopped: {result.record.stopped})" if result.record.stopped else ""
                     print(f"{name:20s} {variant:15s} {time.perf_counter() - t0:6.2f} s{note}",
                           flush=True)
+            if args.no_figures or not runs:  # an earlier figure would show other data
+                (folder / "figure.png").unlink(missing_ok=True)
             if not args.no_figures and runs:
                 from .plotting import example_figure, save_figure
 
