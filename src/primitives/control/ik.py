@@ -52,7 +52,7 @@ def planar2_ik(position: npt.ArrayLike, lengths: tuple[float, float] = (1.0, 1.0
         q_1 = \operatorname{atan2}(y, x) - \operatorname{atan2}(l_2 \sin q_2,
               l_1 + l_2 \cos q_2)
 
-    With unit links this is SETUP's ``q2 = pi - arccos((2 - x^2 - y^2)/2)``,
+    With unit links this is the setups page's ``q2 = pi - arccos((2 - x^2 - y^2)/2)``,
     ``q1 = atan2(y, x) - q2/2``. Out-of-reach points map to the stretched (or folded) arm
     pointing at them.
 

@@ -37,8 +37,8 @@ class ObstacleCoupling:
     formula in 3-D; in the plane ``R = sign * [[0, -s], [s, 0]]`` with ``s`` the sign of the
     z component of ``r``). With ``sign=+1`` the term turns the velocity away from the obstacle.
 
-    The variant used for the paper's figure (SETUP.md, example 4) drops the ``theta`` factor
-    and uses a fixed rotation: ``ObstacleCoupling(o, 300, 3, theta_factor=False,
+    The variant used for the paper's figure (:doc:`/paper_setups`, example 4) drops the
+    ``theta`` factor and uses a fixed rotation: ``ObstacleCoupling(o, 300, 3, theta_factor=False,
     rotation=[[0, 1], [-1, 0]])``.
 
     Well defined everywhere: ``C = 0`` at zero velocity and at ``p = o``; when the velocity

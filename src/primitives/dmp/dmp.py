@@ -478,7 +478,7 @@ class DMP(DMPBase):
         """Generate the movement on a time grid (temporal and spatial scaling, moving goals).
 
         The system rests at ``start`` until ``t0``, then runs from ``(start, start_velocity)``.
-        Matching the paper's figures (SETUP.md), a discrete DMP's forcing term is switched off
+        As in the paper's figures (:doc:`/paper_setups`), a discrete DMP's forcing term is off
         outside ``[t0, t0 + tau]`` by default (``forcing_window=False`` keeps it on after
         ``t0 + tau``, where it decays with the phase as in the classic formulation).
 

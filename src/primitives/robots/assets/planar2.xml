@@ -1,4 +1,4 @@
-<!-- The paper's 2-link planar arm: links 1 m, 1 kg, centre of mass at 0.5 m, rotational inertia 1 kg m^2 about the centre of mass (what the paper's figures used, SETUP.md section 1), hinges about world z without damping, limits or armature, unlimited torque motors, gravity off, 1 ms semi-implicit Euler. -->
+<!-- The paper's 2-link planar arm: links 1 m, 1 kg, centre of mass at 0.5 m, rotational inertia 1 kg m^2 about the centre of mass (what the paper's figures used, docs/paper_setups.rst, common part), hinges about world z without damping, limits or armature, unlimited torque motors, gravity off, 1 ms semi-implicit Euler. -->
 <mujoco model="planar2">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" gravity="0 0 0"/>
