@@ -26,7 +26,7 @@ def rotation_about(axis: npt.ArrayLike, angle: float) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False, init=False)
 class ObstacleCoupling:
-    r"""Hoffmann et al.'s obstacle-avoidance coupling term (paper Eq. 13).
+    r"""Hoffmann et al.'s obstacle-avoidance coupling term (the paper's equation 13).
 
     .. math::
 

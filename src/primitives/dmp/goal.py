@@ -107,7 +107,7 @@ def expm2(a: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class FirstOrderGoal:
-    r"""First-order goal filter ``tau dg/dt = alpha_g (g0 - g)`` (paper Eq. 15).
+    r"""First-order goal filter ``tau dg/dt = alpha_g (g0 - g)`` (the paper's equation 15).
 
     After a jump of ``g0`` from ``g_old`` to ``g_new`` at ``t_s``:
     :math:`g(t) = g_{new} + (g_{old} - g_{new}) e^{-\alpha_g (t - t_s)/\tau}`.

@@ -23,7 +23,7 @@ __all__ = ["TransformationSystem"]
 
 @dataclass(frozen=True, eq=False, init=False)
 class TransformationSystem:
-    r"""The second-order system shared by all dimensions of a DMP (paper Eq. 4).
+    r"""The second-order system shared by all dimensions of a DMP (the paper's equation 4).
 
     .. math::
 

@@ -86,7 +86,7 @@ def _linear_velocity(robot: Robot, frame: str) -> np.ndarray:
 # --- joint space ------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False, init=False)
 class JointImpedance(Action):
-    r"""First-order joint-space impedance (paper Eq. of the joint-space impedance controller).
+    r"""First-order joint-space impedance (the paper's joint-space controller).
 
     .. math:: \tau = K (q_0(t) - q) + B (\dot q_0(t) - \dot q)
 
@@ -215,7 +215,7 @@ class _BoundGravity(BoundAction):
 # --- task space -------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False, init=False)
 class TaskImpedance(TaskSpaceAction):
-    r"""First-order translational task-space impedance (paper Eq. of the task-space controller).
+    r"""First-order translational task-space impedance (the paper's task-space controller).
 
     .. math:: \tau = J_v(q)^T \left[K (p_0(t) - p) + B (\dot p_0(t) - J_v(q) \dot q)\right]
 

@@ -149,6 +149,10 @@ class BetaProfile(Profile):
         return self.a / (self.a + self.b)
 
 
+#: The speed profiles a :class:`Submovement` accepts by name: ``"minimum_jerk"`` (the paper's,
+#: a quintic with its speed peak at mid-movement), ``"minimum_snap"`` (a degree-7 polynomial,
+#: smoother at both ends) and ``"skewed"`` (a beta profile, ``a = 2``, ``b = 4``, whose speed
+#: peaks at a third of the movement). Pass a :class:`Profile` instance for any other.
 PROFILES: dict[str, Profile] = {
     "minimum_jerk": MinimumJerk(),
     "minimum_snap": MinimumSnap(),
