@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import shutil
 import sys
+import warnings
 from pathlib import Path
 
 import numpydoc.xref
@@ -20,6 +21,11 @@ import primitives
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS / "_ext"))
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+# A Python warning from numpydoc (e.g. "Unknown section") or sphinx-gallery would only be
+# printed, not counted by -W: make it an exception, which fails the build.
+for _module in (r"numpydoc(\..*)?$", r"sphinx_gallery(\..*)?$"):
+    warnings.filterwarnings("error", module=_module)
 
 # --- project --------------------------------------------------------------------------------
 project = "primitives"
@@ -64,6 +70,9 @@ autodoc_default_options = {"members": True, "show-inheritance": True}
 autoclass_content = "class"
 
 numpydoc_show_class_members = False
+# controllers document what they report every tick in a "Signals" section, laid out as
+# notes (prose)
+numpydoc_custom_sections = [("Signals", "notes_style")]
 numpydoc_class_members_toctree = False
 numpydoc_attributes_as_param_list = True
 numpydoc_xref_param_type = True
@@ -134,11 +143,17 @@ sphinx_gallery_conf = {
     "download_all_examples": False,
     "remove_config_comments": True,
     "first_notebook_cell": None,
+    # the downloadable notebooks carry the build's figures, embedded (base64) after their cell
+    "notebook_images": True,
+    # figures at 1x and 2x (the 2x one opens on click, see _static/primitives.js)
+    "image_srcset": ["2x"],
+    # a figure returned by a cell's last line is shown as a figure, not as "<Figure size ...>"
+    "ignore_repr_types": r"matplotlib[\w.]*\.(Figure|Axes|Line2D|Text|Legend)",
+    "thumbnail_size": (400, 280),
     "image_scrapers": ("matplotlib",),
     "matplotlib_animations": False,
     "doc_module": ("primitives",),
     "backreferences_dir": "gen_modules/backreferences",
-    "reference_url": {"primitives": None},
     "show_memory": False,
     # the timing pages load jQuery and DataTables from a CDN: not written (offline rule)
     "write_computation_times": False,
@@ -161,6 +176,7 @@ html_theme = "pydata_sphinx_theme"
 html_title = f"primitives {release}"
 html_static_path = ["_static", str(_mathjax_copy)]
 html_css_files = ["primitives.css"]
+html_js_files = ["primitives.js"]
 html_show_sourcelink = False
 html_theme_options = {
     # nothing fetched at view time: no analytics, no external icon links, no version switcher
@@ -176,4 +192,6 @@ html_theme_options = {
 }
 html_context = {"default_mode": "light"}
 # pages without sub-pages need no left sidebar; their text gets the width
-html_sidebars = {page: [] for page in ("getting_started", "conventions", "choosing", "usage")}
+html_sidebars: dict[str, list[str]] = {
+    page: [] for page in ("getting_started", "conventions", "choosing", "usage", "paper_setups")}
+html_sidebars["auto_examples/**"] = []  # the examples' figures get the whole width

@@ -146,13 +146,15 @@ def example_role(name, rawtext, text, lineno, inliner, options=None, content=Non
     else:
         title, target = "", text
     stem = target.strip().removesuffix(".py")
-    if not (EXAMPLES / f"{stem}.py").is_file():
+    found = sorted(EXAMPLES.rglob(f"{stem}.py"))  # examples/paper/, examples/beyond/, ...
+    if not found:
         if os.environ.get("PRIMITIVES_DOCS_ALLOW_MISSING_EXAMPLES") == "1":
             return [nodes.literal(rawtext, stem)], []  # while the examples are being written
         msg = inliner.reporter.warning(
             f"gallery example examples/{stem}.py does not exist", line=lineno)
         return [nodes.literal(rawtext, stem)], [msg]
-    ref = f"sphx_glr_auto_examples_{stem}.py"
+    rel = found[0].relative_to(EXAMPLES).with_suffix("").as_posix().replace("/", "_")
+    ref = f"sphx_glr_auto_examples_{rel}.py"
     node = pending_xref(rawtext, refdomain="std", reftype="ref", reftarget=ref,
                         refexplicit=bool(title), refwarn=True)
     node += nodes.inline(rawtext, title or stem)

@@ -23,15 +23,11 @@ someone pushes its hand back. The controller is a sum of three impedances:
 # The demonstration is a reach of 0.3 m forward-left and 10 cm down that rises 12 cm in the
 # middle, as if over an obstacle: a minimum-jerk reach plus an up-and-down pair of
 # submovements. Any recorded trajectory would do; the DMP only sees 200 samples of it.
-import os
-
 import matplotlib.pyplot as plt
 import mujoco
 import numpy as np
 
 import primitives as pm
-
-FAST = os.environ.get("PRIMITIVES_DOCS_FAST") == "1"  # shortened runs when the docs build asks
 
 panda = pm.robots.load("panda")
 q_home = [0, -np.pi / 4, 0, -3 * np.pi / 4, 0, np.pi / 2, np.pi / 4]
@@ -52,7 +48,13 @@ print(dmp)
 # The learned weights reproduce the demonstration, and the same weights give a movement of the
 # same shape to another goal: the arc over the obstacle scales with the new displacement. The
 # rollout starts at 0.5 s, so the arm first rests at its home posture.
-duration = 4.0 if FAST else 5.0
+duration = 5.0
+# sphinx_gallery_start_ignore
+import os  # noqa: E402
+
+if os.environ.get("PRIMITIVES_DOCS_FAST") == "1":
+    duration = 4.0  # the docs build's shortened run (CI)
+# sphinx_gallery_end_ignore
 dt = panda.mj_model.opt.timestep
 times = np.arange(0, duration, dt)
 t0 = 0.5

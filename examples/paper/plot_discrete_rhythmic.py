@@ -20,6 +20,8 @@ trajectory. DMP (12 s): the rhythmic DMP of the fifth example, its goal filtered
 ``alpha_z = 10``, ``beta_z = 2.5``, ``tau = 1/pi``; the task DMP starts on the circle's top.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The runs
 # --------

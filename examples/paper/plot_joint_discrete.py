@@ -15,6 +15,8 @@ start at rest at ``q = (0, 0)``; both movements start at ``t0 = 0.3 s``, a time 
 not give.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The two runs, as the paper made them
 # ------------------------------------

@@ -17,6 +17,8 @@ rotation ``R = [[0, 1], [-1, 0]]`` and without the paper's ``theta`` factor. EDA
 (``t0 = 0.3 s``): ``Kp = 60``, ``Bp = 20`` plus the repeller with ``k = 0.1``, ``n = 6``.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The runs
 # --------

@@ -21,6 +21,8 @@ rotational stiffness 80 N m/rad on the SO(3) error and damping 8 N m s/rad on th
 velocity; joint damping 20 N m s/rad (2 on the last joint); gravity compensation.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The run
 # -------

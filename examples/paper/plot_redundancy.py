@@ -17,8 +17,11 @@ Setup: five unit links of 1 kg (rotational inertia 1 kg m^2), gravity off. EDA: 
 ``g_old = p_i + (-2, 1)``, ``g_new = g_old + (6, 1.5)``,
 ``p0 = sub(0.3 s, 2 s, p_i -> g_old) + sub(1.3 s, 3 s, 0 -> g_new - g_old)``. DMP:
 ``Lambda_1 = 80``, ``Lambda_2 = 100``, ``tau = 2`` s, movement from 0.5 s; single 3 s; sequence
-4 s, goal ``g_new + (g_old - g_new) exp(-2 (t - 1.5))`` after 1.5 s.
+7 s (the authors ran 4 s, when it was still 0.46 m short of ``g_new``), goal
+``g_new + (g_old - g_new) exp(-2 (t - 1.5))`` after 1.5 s.
 """
+
+# sphinx_gallery_thumbnail_number = 2
 
 # %%
 # The runs
@@ -93,8 +96,8 @@ for v in variants:
           f" within 1 cm {'never' if ttg is None else f'at {ttg:.2f} s'}, max tracking error "
           f"{m[v]['max_tracking_error'] * 1000:.1f} mm")
 print("-> both reach the single goal; sliding mode tracks to about a millimetre")
-print("-> the DMP's sequence is cut off at 4 s (as in the paper) while its filtered goal is "
-      "still converging; the EDA's reaches g_new")
+print("-> both sequences reach g_new; the DMP's third-order response (goal filter into the "
+      "transformation system) takes 6.2 s, the EDA's second submovement 4.4 s")
 print(f"EDA without joint damping: {np.linalg.norm(bare.p[-1] - goal) * 1000:.1f} mm from the "
       f"goal and |dq| = {np.linalg.norm(bare.dq[-1]):.2f} rad/s at 6 s (with it: "
       f"{m['eda']['final_error'] * 1000:.3f} mm, {np.linalg.norm(record.dq[-1]):.0e} rad/s)  "
@@ -105,7 +108,7 @@ print(f"EDA without joint damping: {np.linalg.norm(bare.p[-1] - goal) * 1000:.1f
 # ------------------
 # * The link inertia is 1 kg m^2 about the centre of mass, as for the 2-link arm; the paper's
 #   text says "uniform slender bar".
-# * The EDA runs 6 s, the DMP runs 3 s (single) and 4 s (sequence); start times and the initial
-#   postures are not in the paper.
+# * The EDA runs 6 s, the DMP runs 3 s (single) and 7 s (sequence; the authors stopped it at
+#   4 s, 0.46 m short of g_new); start times and the initial postures are not in the paper.
 # * The DMP's sequence uses ``alpha_g = 4`` with ``tau = 2`` s, i.e. the goal converges as
 #   ``exp(-2 (t - 1.5))``.

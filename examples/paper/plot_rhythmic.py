@@ -18,6 +18,8 @@ in joint space, ``Kp = 90``, ``Bp = 60`` in task space; 10 s. DMP: 50 von Mises 
 ``h_i = 125``, ``r = 1``, ``tau = period / (2 pi) = 1/pi s``, 100 samples of one period; 12 s.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The runs
 # --------

@@ -13,11 +13,14 @@ jerk, so the hand reaches the new target sooner.
 
 Setup: start at ``p_i`` (the second example's start); first target ``g_old = p_i + (-0.7, 0.7)``;
 new target ``g_new = g_old + (1.5, 0.5)``. EDA (5 s): ``sub(0.3 s, 1 s, p_i -> g_old) +
-sub(0.8 s, 1 s, 0 -> g_new - g_old)`` with ``Kp = 90``, ``Bp = 60``. DMP (4 s): weights learned for
+sub(0.8 s, 1 s, 0 -> g_new - g_old)`` with ``Kp = 90``, ``Bp = 60``. DMP (5 s, as long as the
+EDA; the authors ran 4 s): weights learned for
 ``p_i -> g_old``, movement from 0.5 s, the goal switched at 1.0 s and filtered,
 ``g(t) = g_new + (g_old - g_new) exp(-(t - 1))`` (``alpha_g = 1``, ``tau = 1``). For both the
 target jumps 0.5 s after the movement starts, the caption's ``t_g``.
 """
+
+# sphinx_gallery_thumbnail_number = 2
 
 # %%
 # The runs
@@ -50,7 +53,7 @@ t_demo = np.linspace(0.0, 1.0, 100)
 demo = pm.eda.Submovement(start=p_i[:2], goal=g_old[:2], duration=1.0)
 dmp = pm.dmp.DMP.discrete(n_dims=2).fit(t_demo, demo.position(t_demo), demo.velocity(t_demo),
                                        demo.acceleration(t_demo))
-times = np.arange(0.0, 4.0, 1e-3)
+times = np.arange(0.0, 5.0, 1e-3)
 p_des = dmp.rollout(times, start=p_i[:2], goal=goal, tau=1.0, t0=0.5)
 assert np.allclose(p_des.position(times), runs["dmp"].reference[:, :2])
 assert np.allclose(p0.position(runs["eda"].record.t), runs["eda"].reference)
@@ -64,7 +67,7 @@ example_figure(paper.example("sequencing"), list(runs.values()))
 # What the figure is about: the goal g(t) against the virtual trajectory
 # ----------------------------------------------------------------------
 # X and Y of the hand over time. Blue dotted is the DMP's filtered goal ``g(t)``, which the
-# transformation system chases: even the goal is still 8 cm short of ``g_new`` at 4 s. Orange
+# transformation system chases: even the goal is still 3 cm short of ``g_new`` at 5 s. Orange
 # dotted is the EDA's virtual trajectory, which arrives at ``g_new`` at 1.8 s, 1.5 s after the
 # start; the hand follows it through the impedance. Grey and black lines: ``g_old`` and
 # ``g_new``.
@@ -98,11 +101,11 @@ print(f"EDA within 1 cm of g_new at t = {m['eda']['time_to_goal']:.2f} s "
       f"({m['eda']['time_to_goal'] - 0.3:.2f} s after its start)  -> the paper: EDA converges "
       "faster")
 d_end = np.linalg.norm(runs["dmp"].record.p[-1] - g_new)
-print(f"DMP never within 1 cm in its 4 s run: {d_end * 100:.1f} cm away at the end  "
+print(f"DMP never within 1 cm in its 5 s run: {d_end * 100:.1f} cm away at the end  "
       "-> a third-order response (first-order goal filter into the second-order DMP)")
 g_off = np.linalg.norm(runs["dmp"].extra["g"][-1] - g_new)
 t_g = 1.0 + np.log(np.linalg.norm(g_new - g_old) / 0.01)
-print(f"the DMP's goal itself is {g_off * 100:.1f} cm short at 4 s and within 1 cm only at "
+print(f"the DMP's goal itself is {g_off * 100:.1f} cm short at 5 s and within 1 cm only at "
       f"t = {t_g:.1f} s  -> the filter, not the tracking, sets the pace")
 print(f"max tracking error: DMP {m['dmp']['max_tracking_error']:.1e} m, EDA "
       f"{m['eda']['max_tracking_error']:.3f} m  -> as ever, the DMP tracks exactly")

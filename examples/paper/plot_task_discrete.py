@@ -16,6 +16,8 @@ Setup: start at rest at ``q_init = (pi/12, 5 pi/6)`` (hand at ``p_i = (0, 0.518)
 1 kg m^2, not the slender bar of the paper's text).
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The runs
 # --------

@@ -19,6 +19,8 @@ locally weighted regression, inverse dynamics, and optionally joint PD (``Kq = 5
 scales both stiffness and damping.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The runs
 # --------

@@ -251,7 +251,7 @@ def plot_record(record: Record, reference: Any = None, ax: Any = None, *,
 
 #: Axis labels of the signals controllers report.
 SIGNAL_LABELS = {"lambda": r"$\lambda$", "energy": r"$\mathcal{L}_c$ [J]",
-                 "kinetic": r"$T$ [J]", "elastic": r"$U$ [J]"}
+                 "kinetic": r"$T$ [J]", "potential": r"$U$ [J]"}
 
 
 def _signal_label(name: str) -> str:

@@ -1,4 +1,4 @@
-"""Canonical system of a DMP: the phase s(t) that drives the forcing term (paper, eq. 1)."""
+"""Canonical system of a DMP: the phase s(t) that drives the forcing term (paper, equation 1)."""
 
 from __future__ import annotations
 

@@ -2,7 +2,8 @@
 
 Nah, Lachner and Hogan, *Robot Control based on Motor Primitives: A Comparison of Two
 Approaches*. One module per example; each variant is a function returning a :class:`PaperRun`.
-The setups follow the authors' simulations as documented in the project's SETUP notes (start
+The setups follow the authors' simulations as written down in the documentation's page
+:doc:`/paper_setups` (start
 times, initial configurations, the link inertia actually used); each module's docstring says
 where that departs from the paper's captions.
 

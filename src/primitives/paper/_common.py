@@ -1,4 +1,4 @@
-"""Setup shared by the planar examples (SETUP.md section 1), written with the public API."""
+"""Setup shared by the planar examples (setups page section 1), written with the public API."""
 
 from __future__ import annotations
 

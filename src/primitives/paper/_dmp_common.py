@@ -1,6 +1,6 @@
 """The DMP side of the examples: imitation of the demonstrations and the controllers' set-up.
 
-Parameters as in SETUP.md: discrete DMPs with alpha_z = 10, beta_z = 2.5, alpha_s = 1, N = 50
+Parameters as in the setups page: discrete DMPs with alpha_z = 10, beta_z = 2.5, alpha_s = 1, N = 50
 Gaussian bases, P = 100 samples of a minimum-jerk demonstration of duration D from 0 and
 tau = D; rhythmic DMPs with N = 50 von Mises bases, h_i = 125, r = 1, tau = period / (2 pi)
 and 100 samples over one period, both ends included.
@@ -148,7 +148,7 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
 # --- examples 7 and 8: goal changes ----------------------------------------------------
 def switching_goal(start: np.ndarray, t0: float, g_old: np.ndarray, t_switch: float,
                    g_new: np.ndarray, alpha_g: float, tau: float) -> Trajectory:
-    """Return the goal of the sequence runs (SETUP.md) as a trajectory.
+    """Return the goal of the sequence runs (setups page) as a trajectory.
 
     ``start`` until ``t0``, ``g_old`` until ``t_switch``, then
     ``g_new + (g_old - g_new) exp(-alpha_g (t - t_switch) / tau)``: a step to ``g_old`` at

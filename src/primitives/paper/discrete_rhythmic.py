@@ -5,7 +5,7 @@ oscillation. Joint space: start q = (0.5, 0.5), dq = pi (0.1, 0.3);
 q0 = sub(3.5 s, 1 s, (0.5, 0.5) -> (1.5, 1.5)) + sub(8.5 s, 1 s, 0 -> (-1, -1)) + q_A sin(pi t),
 Kq = 150, Bq = 50, 10 s. Task space: from rest at q_init (off the virtual trajectory);
 p0 = 0.3 (cos pi t, sin pi t) + sub(3.5 s, 1 s, (-0.47, 0.90) -> (0.53, 0.90))
-+ sub(8.5 s, 1 s, 0 -> (-1, 0)), Kp = 60, Bp = 20, 12 s (SETUP.md; the caption says the
++ sub(8.5 s, 1 s, 0 -> (-1, 0)), Kp = 60, Bp = 20, 12 s (setups page; the caption says the
 parameters of example 5). DMP (12 s): the rhythmic DMP of example 5 whose goal is the output of
 a critically damped second-order goal system (alpha_z = 10, beta_z = 2.5, tau = 1/pi) driven
 by a step goal; task DMP start q = IK(-0.47, 1.20), dq = J^-1 (-0.3 pi, 0).

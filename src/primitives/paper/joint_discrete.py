@@ -1,7 +1,7 @@
 """Example 1: a goal-directed discrete movement in joint space (paper Fig. "discrete joint").
 
 2-link arm from q = (0, 0) at rest to the goal (1, 1) rad; both movements start at t0 = 0.3 s
-and last 1 s (the start time is not in the paper; SETUP.md). EDA: Kq = 150, Bq = 50 on a
+and last 1 s (the start time is not in the paper; setups page). EDA: Kq = 150, Bq = 50 on a
 minimum-jerk virtual trajectory. DMP: the minimum-jerk trajectory imitated by a DMP
 (N = 50, P = 100, alpha_z = 10, beta_z = 2.5, alpha_s = 1, tau = T = 1 s, least squares),
 executed by inverse dynamics without feedback. Like the authors' figures (tracking to 1e-14),

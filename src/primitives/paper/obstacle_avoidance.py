@@ -2,7 +2,7 @@
 
 Start and goal as in example 2; no physical obstacle. Obstacle point o = (-0.001, 1.1176381):
 the paper says (0, 1.14) with a 2 cm offset; the figure used a 1 mm offset to -x, so the arm
-passes on the +x side (SETUP.md). EDA (t0 = 0.3 s): Kp = 60, Bp = 20 plus the repeller
+passes on the +x side (setups page). EDA (t0 = 0.3 s): Kp = 60, Bp = 20 plus the repeller
 k = 0.1, n = 6. DMP (t0 = 0), integrated online with the coupling term computed from the
 measured end-effector state: C = 300 R dp exp(-3 theta) with the fixed -90 degree rotation
 R = [[0, 1], [-1, 0]] and no theta factor (the authors' variant of Hoffmann's term); C = 0 at

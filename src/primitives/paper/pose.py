@@ -67,7 +67,7 @@ def learn_pose_dmp(samples: int = 200) -> dmp.PoseDMP:
 
     Both parts of the demonstration run from ``T0`` for ``D`` (the EDA variant's virtual
     trajectory, sampled at ``samples`` points), and are fitted with one ``tau = D`` on one
-    canonical system (N = 50, alpha_z = 10, beta_z = 2.5, alpha_s = 1, as SETUP's DMPs).
+    canonical system (N = 50, alpha_z = 10, beta_z = 2.5, alpha_s = 1, as the setups page's DMPs).
     """
     p_s, R_s, p_g, R_g = start_and_goal()
     p0 = eda.Submovement(start=p_s, goal=p_g, duration=D, t0=T0)

@@ -2,7 +2,7 @@
 
 Start p_i; first goal g_old = p_i + (-0.7, 0.7); the new goal g_new = g_old + (1.5, 0.5).
 EDA (5 s): sub(0.3 s, 1 s, p_i -> g_old) + sub(0.8 s, 1 s, 0 -> g_new - g_old), the second
-added without changing the first; **Kp = 90, Bp = 60** (the caption says 60/20; SETUP.md).
+added without changing the first; **Kp = 90, Bp = 60** (the caption says 60/20; setups page).
 DMP (5 s, as long as the EDA; the authors ran 4 s): the movement starts at 0.5 s with weights
 learned for p_i -> g_old; the goal is p_i until 0.5 s, g_old until 1.0 s, then
 g_new + (g_old - g_new) exp(-(t - 1)) (alpha_g = 1, tau = 1).

@@ -2,7 +2,7 @@
 
 2-link arm from q_init = (pi/12, 5 pi/6) at rest (tip p_i = (0, 0.5176)) to p_i + (0, 1.2), and,
 in the singular variants, to (0, 2.0): the fully stretched arm. Both approaches start at t0 = 0
-and last D = 1 s (SETUP.md). EDA: Kp = 60, Bp = 20 N/m, N s/m. DMP: a task-space DMP, inverse
+and last D = 1 s (setups page). EDA: Kp = 60, Bp = 20 N/m, N s/m. DMP: a task-space DMP, inverse
 kinematics (analytic, q2 >= 0 branch), J^-1 and inverse dynamics; the exact inverse stops at
 the stretch (the paper: "halted near 0.99 s"). ``dmp-damped`` is the remedy the paper
 describes: a damped least-squares inverse J# = (J^T J + 0.1^2 I)^-1 J^T plus joint PD (50, 30).

@@ -1,7 +1,7 @@
 """Example 3: a discrete movement with unexpected physical contact (paper Fig. "contact").
 
 The 2-link arm of example 2 reaches toward p_i + (0, 1.2) through a fixed 0.2 m box centred at
-(0, 1.2); between 1.0 s and 2.0 s the box slides away in -x by 0.5 mm per 1 ms step (SETUP.md).
+(0, 1.2); between 1.0 s and 2.0 s the box slides away in -x by 0.5 mm per 1 ms step (setups page).
 **The EDA starts at 0.3 s, the DMP at 0.** DMP: inverse dynamics alone bounces back; with joint
 PD (Kq = 50, Bq = 30, on the IK of the DMP trajectory) it recovers toward the goal. Its weights
 were learned by locally weighted regression. EDA: Kp = 60, Bp = 20, and with energy modulation
