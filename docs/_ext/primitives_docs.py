@@ -191,7 +191,8 @@ def public_bases(app, name, obj, options, bases: list) -> None:
             todo[:0] = [x for x in b.__bases__ if x is not object]
         elif b not in out:
             out.append(b)
-    bases[:] = out
+    # only private bases (DMP, the robot models): say "object" rather than an empty "Bases:"
+    bases[:] = out or [object]
 
 
 def keep_abstract_private(app, what, name, obj, skip, options):
