@@ -14,6 +14,7 @@ import sys
 import warnings
 from pathlib import Path
 
+import numpydoc.docscrape
 import numpydoc.xref
 
 import primitives
@@ -43,6 +44,7 @@ extensions = [
     "matplotlib.sphinxext.plot_directive",
     "sphinx_gallery.gen_gallery",
     "primitives_docs",
+    "notebook_outputs",  # the downloadable notebooks get the outputs of this build
 ]
 
 templates_path = ["_templates"]
@@ -70,9 +72,11 @@ autodoc_default_options = {"members": True, "show-inheritance": True}
 autoclass_content = "class"
 
 numpydoc_show_class_members = False
-# controllers document what they report every tick in a "Signals" section, laid out as
-# notes (prose)
-numpydoc_custom_sections = [("Signals", "notes_style")]
+# Controllers document what they report every tick in a "Signals" section, which numpydoc does
+# not know: primitives_docs.signals_section turns it into a "Signals" rubric of the extended
+# summary before numpydoc reads the docstring. numpydoc's signature handler reads the raw
+# docstring too; registering the name keeps it from warning "Unknown section Signals".
+numpydoc.docscrape.NumpyDocString.sections["Signals"] = []
 numpydoc_class_members_toctree = False
 numpydoc_attributes_as_param_list = True
 numpydoc_xref_param_type = True
@@ -143,8 +147,6 @@ sphinx_gallery_conf = {
     "download_all_examples": False,
     "remove_config_comments": True,
     "first_notebook_cell": None,
-    # the downloadable notebooks carry the build's figures, embedded (base64) after their cell
-    "notebook_images": True,
     # figures at 1x and 2x (the 2x one opens on click, see _static/primitives.js)
     "image_srcset": ["2x"],
     # a figure returned by a cell's last line is shown as a figure, not as "<Figure size ...>"

@@ -40,6 +40,7 @@ API_MODULES = [
     "primitives.dmp",
     "primitives.control",
     "primitives.paper",
+    "primitives.plotting",
 ]
 
 #: The paper's examples (issue 7's gallery names), in the paper's order.
@@ -195,6 +196,37 @@ def public_bases(app, name, obj, options, bases: list) -> None:
     bases[:] = out or [object]
 
 
+_SECTIONS = {"Parameters", "Returns", "Yields", "Receives", "Other Parameters", "Raises",
+             "Warns", "Warnings", "See Also", "Notes", "References", "Examples", "Attributes",
+             "Methods", "Signals"}
+
+
+def _is_header(lines: list[str], k: int) -> bool:
+    return (k + 1 < len(lines) and lines[k].strip() in _SECTIONS
+            and set(lines[k + 1].strip()) == {"-"})
+
+
+def signals_section(app, what, name, obj, options, lines: list[str]) -> None:
+    """Move a numpydoc ``Signals`` section into a rubric of the extended summary.
+
+    numpydoc knows no such section and would drop it; as a rubric before the first section it
+    is rendered as written.
+    """
+    starts = [k for k in range(len(lines)) if _is_header(lines, k)]
+    sig = [k for k in starts if lines[k].strip() == "Signals"]
+    if not sig:
+        return
+    i = sig[0]
+    end = next((k for k in starts if k > i), len(lines))
+    body = lines[i + 2:end]
+    del lines[i:end]
+    first = next((k for k in range(len(lines)) if _is_header(lines, k)), len(lines))
+    block = [".. rubric:: Signals", "", *body]
+    if block[-1].strip():
+        block.append("")
+    lines[first:first] = block
+
+
 def keep_abstract_private(app, what, name, obj, skip, options):
     """Document private *abstract* methods: they are the contract for subclasses."""
     if name.startswith("_") and not name.startswith("__") and getattr(
@@ -235,6 +267,7 @@ def setup(app):
     """Register the role and the API-page writer (before Sphinx lists the source files)."""
     app.add_role("example", example_role)
     app.connect("autodoc-process-bases", public_bases)
+    app.connect("autodoc-process-docstring", signals_section, priority=400)  # before numpydoc
     app.connect("autodoc-skip-member", keep_abstract_private)
     app.connect("missing-reference", resolve_reexported)
     app.connect("config-inited", write_api_pages)  # before Sphinx lists the sources
