@@ -69,8 +69,8 @@ print(dmp)
 # %%
 # The paper's figure
 # ------------------
-# Joint trajectories against the minimum-jerk reference (dotted), and the arm drawn at six
-# instants. The DMP's curves lie on the reference; the EDA's trail it.
+# The arm drawn at six instants for each approach, then each joint against the minimum-jerk
+# plan (dotted). The DMP's curves lie on the plan; the EDA's trail it and overshoot.
 example_figure(paper.example("joint-discrete"), [dmp_run, eda_run])
 
 # %%

@@ -58,8 +58,10 @@ print(Z)
 #
 # The paper's figure
 # ------------------
-# Single movement (left) and sequence (right) for both. The arm's posture along the way differs
-# between the two approaches: each resolves the redundancy its own way.
+# Single movement (top row) and sequence (bottom row): the arm for each approach, and the hand's
+# coordinates over time on one time axis, with ``g_old``, ``g_new`` and ``t_g`` marked. The
+# arm's posture along the way differs between the two approaches: each resolves the redundancy
+# its own way.
 example_figure(paper.example("redundancy"), list(runs.values()))
 
 # %%

@@ -79,11 +79,12 @@ assert len(stretch_record) == len(runs["dmp-singular"].record)
 # %%
 # The paper's figure
 # ------------------
-# Hand positions against the minimum-jerk reference, and the arm at six instants. To the
-# reachable goal both arrive; the DMP exactly on the reference, the EDA behind it and
-# overshooting. Toward the stretch the DMP stops short of 1 s, and the EDA swings through the
-# stretched configuration into the other elbow posture and back. The bottom row is the ratio
-# of the Jacobian's singular values, 0 at the singularity.
+# (A-D) the arm at six instants against the minimum-jerk plan; the hand height of both
+# approaches; (E) the ratio of the Jacobian's singular values, 0 at the singularity, for the
+# runs toward the stretch. To the reachable goal both arrive: the DMP exactly on the plan, the
+# EDA behind it and overshooting. Toward the stretch the exact DMP stops at 0.994 s (the red
+# cross), the damped one (dashed) gets close, and the EDA swings through the stretched
+# configuration into the other elbow posture and back (the grey circles).
 example_figure(paper.example("task-discrete"), list(runs.values()))
 
 # %%

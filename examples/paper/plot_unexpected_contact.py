@@ -57,9 +57,12 @@ print(Z)
 # %%
 # The paper's figure
 # ------------------
-# Without feedback the DMP bounces off the box and drifts away; with joint PD it is held near its
-# plan and recovers toward the goal once the box has gone. Both EDAs wait at the box and then
-# reach the goal. The bottom row shows the modulated EDA's ``lambda`` and energy.
+# Row by row as in the paper: (A, E) the arm at the moment of contact, with the box where it
+# stands and where it slides to, and the hand's paths of both variants; (B, C, F, G) each
+# variant's time-lapse; (D, H) the hand height, without the remedy dotted and with it solid.
+# Without feedback the DMP bounces off the box and drifts away; with joint PD it is held near
+# its plan and recovers toward the goal once the box has gone. Both EDAs wait at the box and
+# then reach the goal. The bottom row shows the modulated EDA's ``lambda`` and ``L_c``.
 example_figure(paper.example("unexpected-contact"), list(runs.values()))
 
 # %%
