@@ -1,9 +1,9 @@
 """The DMP side of the examples: imitation of the demonstrations and the controllers' set-up.
 
-Parameters as in the authors' simulations: discrete DMPs with alpha_z = 10, beta_z = 2.5,
-alpha_s = 1, N = 50 Gaussian bases, P = 100 samples of a minimum-jerk demonstration of
-duration D from 0 and tau = D; rhythmic DMPs with N = 50 von Mises bases, h_i = 125, r = 1,
-tau = period / (2 pi) and 100 samples over one period, both ends included.
+Parameters as in the setups page: discrete DMPs with alpha_z = 10, beta_z = 2.5, alpha_s = 1, N = 50
+Gaussian bases, P = 100 samples of a minimum-jerk demonstration of duration D from 0 and
+tau = D; rhythmic DMPs with N = 50 von Mises bases, h_i = 125, r = 1, tau = period / (2 pi)
+and 100 samples over one period, both ends included.
 """
 
 from __future__ import annotations
@@ -148,7 +148,7 @@ def rhythmic_with_moving_goal(variant: str, space: str) -> PaperRun:
 # --- examples 7 and 8: goal changes ----------------------------------------------------
 def switching_goal(start: np.ndarray, t0: float, g_old: np.ndarray, t_switch: float,
                    g_new: np.ndarray, alpha_g: float, tau: float) -> Trajectory:
-    """Return the goal of the sequence runs (examples 7 and 8) as a trajectory.
+    """Return the goal of the sequence runs (setups page) as a trajectory.
 
     ``start`` until ``t0``, ``g_old`` until ``t_switch``, then
     ``g_new + (g_old - g_new) exp(-alpha_g (t - t_switch) / tau)``: a step to ``g_old`` at
@@ -163,7 +163,7 @@ def switching_goal(start: np.ndarray, t0: float, g_old: np.ndarray, t_switch: fl
 
 def sequencing_dmp(start: np.ndarray, g_old: np.ndarray, g_new: np.ndarray) -> PaperRun:
     """Example 7, DMP: weights from p_i -> g_old; the goal then filtered toward g_new."""
-    run_time, t0, t_switch = 4.0, 0.5, 1.0
+    run_time, t0, t_switch = 5.0, 0.5, 1.0
     times = np.arange(0.0, run_time, DT)
     model = imitate_minimum_jerk(start[:2], g_old[:2], 1.0)
     goal = switching_goal(start[:2], t0, g_old[:2], t_switch, g_new[:2], alpha_g=1.0, tau=1.0)

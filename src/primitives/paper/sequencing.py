@@ -2,10 +2,10 @@
 
 Start p_i; first goal g_old = p_i + (-0.7, 0.7); the new goal g_new = g_old + (1.5, 0.5).
 EDA (5 s): sub(0.3 s, 1 s, p_i -> g_old) + sub(0.8 s, 1 s, 0 -> g_new - g_old), the second
-added without changing the first; **Kp = 90, Bp = 60** (the caption says 60/20; SETUP.md).
-DMP (4 s): the movement starts at 0.5 s with weights learned for p_i -> g_old; the goal is p_i
-until 0.5 s, g_old until 1.0 s, then g_new + (g_old - g_new) exp(-(t - 1)) (alpha_g = 1,
-tau = 1).
+added without changing the first; **Kp = 90, Bp = 60** (the caption says 60/20; setups page).
+DMP (5 s, as long as the EDA; the authors ran 4 s): the movement starts at 0.5 s with weights
+learned for p_i -> g_old; the goal is p_i until 0.5 s, g_old until 1.0 s, then
+g_new + (g_old - g_new) exp(-(t - 1)) (alpha_g = 1, tau = 1).
 """
 
 from __future__ import annotations
@@ -15,6 +15,9 @@ import numpy as np
 from .. import eda
 from ._common import Q_INIT, minimum_jerk, p_i, planar2, task_run
 from ._registry import PaperRun
+
+#: When the second movement starts: the EDA's second submovement, the DMP's goal switch [s].
+T_G_EDA, T_G_DMP = 0.8, 1.0
 
 
 def goals() -> tuple[np.ndarray, np.ndarray]:
@@ -27,7 +30,7 @@ def run_eda() -> PaperRun:
     """Two submovements superimposed; one task impedance."""
     g_old, g_new = goals()
     p0 = minimum_jerk(p_i(), g_old, 1.0, 0.3) + eda.Submovement(
-        start=0.0, goal=g_new - g_old, duration=1.0, t0=0.8
+        start=0.0, goal=g_new - g_old, duration=1.0, t0=T_G_EDA
     )
     record = (
         planar2()

@@ -1,7 +1,7 @@
 """Example 3: a discrete movement with unexpected physical contact (paper Fig. "contact").
 
 The 2-link arm of example 2 reaches toward p_i + (0, 1.2) through a fixed 0.2 m box centred at
-(0, 1.2); between 1.0 s and 2.0 s the box slides away in -x by 0.5 mm per 1 ms step (SETUP.md).
+(0, 1.2); between 1.0 s and 2.0 s the box slides away in -x by 0.5 mm per 1 ms step (setups page).
 **The EDA starts at 0.3 s, the DMP at 0.** DMP: inverse dynamics alone bounces back; with joint
 PD (Kq = 50, Bq = 30, on the IK of the DMP trajectory) it recovers toward the goal. Its weights
 were learned by locally weighted regression. EDA: Kp = 60, Bp = 20, and with energy modulation
@@ -18,6 +18,8 @@ from ._common import Q_INIT, minimum_jerk, p_i, planar2, task_run
 from ._registry import PaperRun
 
 D, DURATION, EDA_T0 = 1.0, 3.0, 0.3
+#: The box slides in -x by this much every physics step [m] within this window [s].
+BOX_STEP, BOX_WINDOW = -0.0005, (1.0, 2.0)
 
 
 def goal() -> np.ndarray:
@@ -28,7 +30,7 @@ def goal() -> np.ndarray:
 def simulation() -> Simulation:
     """The box scene, with the box sliding away over [1, 2] s."""
     sim = planar2("planar2-box").simulation()
-    sim.at(1.0, 2.0, lambda s: s.move_body("box", dx=[-0.0005, 0.0, 0.0]))
+    sim.at(*BOX_WINDOW, lambda s: s.move_body("box", dx=[BOX_STEP, 0.0, 0.0]))
     return sim
 
 

@@ -135,22 +135,7 @@ class Record:
             raise FileFormatError(f"{path} lacks the array {exc}") from exc
 
     def plot(self, *, reference: npt.ArrayLike | None = None, ax: Any = None) -> Figure:
-        """Joint traces and the end-effector path (matplotlib); returns the figure."""
-        import matplotlib.pyplot as plt
+        """Plot the run; see :func:`primitives.plotting.plot_record`. Returns the figure."""
+        from ..plotting import plot_record
 
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-        for j in range(self.q.shape[1]):
-            a1.plot(self.t, self.q[:, j], label=f"q{j + 1}")
-        a1.set(xlabel="t [s]", ylabel="q [rad]")
-        a1.legend(loc="best", fontsize="small")
-        if "ee" in self.frames:
-            p = self.frames["ee"]
-            a2.plot(p[:, 0], p[:, 1], label="ee")
-            if reference is not None:
-                r = np.atleast_2d(np.asarray(reference, dtype=float))
-                if r.shape[-1] == 3:
-                    a2.plot(r[:, 0], r[:, 1], "k:", lw=1, label="reference")
-            a2.set(xlabel="x [m]", ylabel="y [m]", aspect="equal")
-            a2.legend(loc="best", fontsize="small")
-        fig.tight_layout()
-        return fig
+        return plot_record(self, reference=reference, ax=ax)

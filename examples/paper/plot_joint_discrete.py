@@ -15,6 +15,8 @@ start at rest at ``q = (0, 0)``; both movements start at ``t0 = 0.3 s``, a time 
 not give.
 """
 
+# sphinx_gallery_thumbnail_number = 2
+
 # %%
 # The two runs, as the paper made them
 # ------------------------------------
@@ -67,8 +69,8 @@ print(dmp)
 # %%
 # The paper's figure
 # ------------------
-# Joint trajectories against the minimum-jerk reference (dotted), and the arm drawn at six
-# instants. The DMP's curves lie on the reference; the EDA's trail it.
+# The arm drawn at six instants for each approach, then each joint against the minimum-jerk
+# plan (dotted). The DMP's curves lie on the plan; the EDA's trail it and overshoot.
 example_figure(paper.example("joint-discrete"), [dmp_run, eda_run])
 
 # %%
