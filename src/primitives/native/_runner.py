@@ -1,0 +1,248 @@
+"""Run compiled programs through ``mujoco.rollout`` and turn what the callback wrote into records.
+
+MuJoCo's control callback is one pointer for the whole process. While at least one native run
+is under way the compiled callback is installed; it acts only on the ``MjData`` objects of the
+runs registered with it (looked up by address), so any other simulation of the process, on any
+thread, steps as before. The first run saves the previous callback, the last run to finish
+restores it, and the registry rows of a run are cleared however it ends.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import TYPE_CHECKING, Any
+
+import mujoco
+import numpy as np
+
+from ..errors import ControllerError, InvalidParameterError, SimulationDiverged
+from . import _kernel as K
+from ._program import Program, frame_id
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..robots.library import RobotArm
+    from ..simulation import Record
+
+_FULL = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
+_CTRL = int(mujoco.mjtState.mjSTATE_CTRL)
+
+
+class CallbackBusy(Exception):
+    """Another MuJoCo control callback is installed: the native path would displace it."""
+
+
+class _Installed:
+    """Process-wide bookkeeping of the installed callback and the registry rows in use."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.users = 0
+        self.previous: Any = None
+
+    @contextmanager
+    def slots(self, contexts: list[tuple[int, int]]) -> Iterator[None]:
+        """Register ``(data address, context address)`` rows for the duration of a run."""
+        cfunc, registry = K.compiled()
+        rows: list[int] = []
+        with self.lock:
+            current = mujoco.get_mjcb_control()
+            if self.users == 0 and current is not None and current is not cfunc.ctypes:
+                raise CallbackBusy(
+                    "a MuJoCo control callback is already installed (mujoco.set_mjcb_control)")
+            free = [i for i in range(K.REGISTRY_SLOTS) if registry[i, 0] == 0]
+            if len(free) < len(contexts):
+                raise CallbackBusy(f"more than {K.REGISTRY_SLOTS} native simulations at once")
+            for i, (data_address, context_address) in zip(free, contexts):
+                registry[i, 1] = context_address  # the context first: the callback may look
+                registry[i, 0] = data_address
+                rows.append(i)
+            if self.users == 0:
+                self.previous = current
+                mujoco.set_mjcb_control(cfunc.ctypes)
+            self.users += 1
+        try:
+            yield
+        finally:
+            with self.lock:
+                for i in rows:
+                    registry[i, 0] = 0
+                    registry[i, 1] = 0
+                self.users -= 1
+                if self.users == 0:
+                    mujoco.set_mjcb_control(self.previous)
+                    self.previous = None
+
+
+INSTALLED = _Installed()
+
+
+class _DataPool:
+    """Reusable ``MjData`` per model (making one costs about as much as a few hundred steps)."""
+
+    def __init__(self, models: int = 8) -> None:
+        self.lock = threading.Lock()
+        self.free: dict[int, tuple[mujoco.MjModel, list[mujoco.MjData]]] = {}
+        self.models = models
+
+    def take(self, model: mujoco.MjModel, count: int) -> list[mujoco.MjData]:
+        with self.lock:
+            _, free = self.free.get(id(model), (model, []))
+            out = [free.pop() for _ in range(min(count, len(free)))]
+        return out + [mujoco.MjData(model) for _ in range(count - len(out))]
+
+    def give(self, model: mujoco.MjModel, datas: list[mujoco.MjData]) -> None:
+        with self.lock:
+            if id(model) not in self.free and len(self.free) >= self.models:
+                self.free.pop(next(iter(self.free)))
+            entry = self.free.setdefault(id(model), (model, []))  # keeps the model alive
+            entry[1].extend(datas)
+
+
+DATA = _DataPool()
+
+
+def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
+    """The dof each actuator drives; every dof needs exactly one torque motor."""
+    idx = np.array([model.jnt_dofadr[model.actuator_trnid[a, 0]] for a in range(model.nu)],
+                   dtype=np.int64)
+    if sorted(idx.tolist()) != list(range(model.nv)):
+        raise InvalidParameterError("every joint needs exactly one torque motor")
+    return idx
+
+
+def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarray:
+    ctx = np.zeros(K.CTX_SIZE, dtype=np.int64)
+    ctx[K.C_QPOS], ctx[K.C_QVEL], ctx[K.C_CTRL] = (d.qpos.ctypes.data, d.qvel.ctypes.data,
+                                                   d.ctrl.ctypes.data)
+    ctx[K.C_SITE_XPOS], ctx[K.C_SITE_XMAT] = d.site_xpos.ctypes.data, d.site_xmat.ctypes.data
+    ctx[K.C_XPOS], ctx[K.C_XMAT] = d.xpos.ctypes.data, d.xmat.ctypes.data
+    ctx[K.C_SUBCOM], ctx[K.C_XANCHOR] = d.subtree_com.ctypes.data, d.xanchor.ctypes.data
+    ctx[K.C_XAXIS] = d.xaxis.ctypes.data
+    number = d.warning.number  # a strided view of the live warning table
+    ctx[K.C_WARN] = number.ctypes.data + K._BADQACC * number.strides[0]
+    ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
+    ctx[K.C_LASTROW] = -1
+    number[K._BADQACC] = 0  # the callback counts from zero
+    return ctx
+
+
+def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarray,
+            dq0: np.ndarray, frames: Sequence[str], threads: int, max_velocity: float,
+            ) -> list[Record]:
+    """Run one episode per program (initial states ``q0[e], dq0[e]``); records in order.
+
+    Raises the first episode's :class:`SimulationDiverged` or :class:`ControllerError` (with
+    ``.record``, and ``.records`` for all episodes as far as they went).
+    """
+    m = arm.mj_model
+    n, nu, nb = m.nv, m.nu, len(programs)
+    ctrl_index = actuator_dofs(m)
+    frame_ids = np.array([frame_id(m, f) for f in frames], dtype=np.int64).reshape(-1, 2)
+    nf = len(frames)
+    Q, DQ, TAU = (np.empty((nb * steps, n)) for _ in range(3))
+    P, R = np.empty((nb * steps, nf, 3)), np.empty((nb * steps, nf, 9))
+    SAT = np.zeros(nb * steps)
+    status = np.zeros((nb, 2), dtype=np.int64)
+    episodes = np.array([[p.ops.ctypes.data, p.ops.shape[0], p.params.ctypes.data,
+                          p.grid.ctypes.data] for p in programs], dtype=np.int64)
+    run = np.zeros(K.RUN_SIZE, dtype=np.int64)
+    run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU]] = n, steps, nb, nf, nu
+    for slot, arr in ((K.R_Q, Q), (K.R_DQ, DQ), (K.R_TAU, TAU), (K.R_P, P), (K.R_R, R),
+                      (K.R_SAT, SAT), (K.R_STATUS, status), (K.R_FRAMES, frame_ids),
+                      (K.R_EPISODES, episodes), (K.R_CTRLIDX, ctrl_index)):
+        run[slot] = arr.ctypes.data
+    run.view(np.float64)[K.R_VMAX2] = max_velocity**2
+
+    # initial states as Simulation.run makes them: reset, set q and dq, forward
+    threads = max(1, min(int(threads), nb))
+    datas = DATA.take(m, threads)
+    d0 = datas[0]
+    init = np.empty((nb, mujoco.mj_stateSize(m, _FULL)))
+    for e in range(nb):
+        mujoco.mj_resetData(m, d0)
+        d0.qpos[:], d0.qvel[:] = q0[e], dq0[e]
+        mujoco.mj_forward(m, d0)
+        mujoco.mj_getState(m, d0, init[e], _FULL)
+    for d in datas:
+        mujoco.mj_resetData(m, d)
+    control = np.zeros((nb, steps, nu))
+    control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)  # row index
+    scratch = [np.zeros(4 * n + 8) for _ in datas]
+    ctxs = [_context(d, run, s) for d, s in zip(datas, scratch)]
+    keep = (programs, Q, DQ, TAU, P, R, SAT, status, episodes, run, scratch, ctxs, frame_ids)
+    from mujoco import rollout
+
+    try:
+        with INSTALLED.slots([(d._address, c.ctypes.data) for d, c in zip(datas, ctxs)]):
+            with rollout.Rollout(nthread=threads if threads > 1 else 0) as pool:
+                state, _ = pool.rollout(m, datas, init, control, control_spec=_CTRL,
+                                        nstep=steps)
+    finally:
+        del keep
+        DATA.give(m, datas)
+    # what the callback could not see: a warning in, or a bad velocity after, the last step
+    for d, c in zip(datas, ctxs):
+        if int(d.warning.number[K._BADQACC]) != 0 and c[K.C_LASTROW] >= 0:
+            e, k = divmod(int(c[K.C_LASTROW]), steps)
+            if status[e, 1] == K.OK:
+                status[e] = k + 1, K.BAD_ACCELERATION
+    v = state[:, -1, 1 + m.nq: 1 + m.nq + n]
+    for e in range(nb):
+        if status[e, 1] == K.OK and not float(v[e] @ v[e]) < max_velocity**2:
+            status[e] = steps, K.BAD_VELOCITY
+    return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, status,
+                    [p.saturation for p in programs])
+
+
+def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ: np.ndarray,
+             TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, status: np.ndarray,
+             saturation: list[bool]) -> list[Record]:
+    from .. import Record
+
+    dt = float(arm.mj_model.opt.timestep)
+    times = np.arange(steps) * dt
+    out: list[Record] = []
+    first_error: Exception | None = None
+    for e in range(len(saturation)):
+        rows, code = int(status[e, 0]), int(status[e, 1])
+        keep = steps if code == K.OK else rows
+        sl = slice(e * steps, e * steps + keep)
+        error = None if code == K.OK else _error(code, keep, dt, Q[sl], DQ[sl])
+        meta = {"robot": arm.name, "dt": dt, "control_model": "mujoco",
+                "stopped": None if error is None else str(error), "engine": "native"}
+        signals = {"saturated": _ro(SAT[sl].reshape(-1))} if saturation[e] else {}
+        rec = Record(_ro(times[:keep]), _ro(Q[sl]), _ro(DQ[sl]), _ro(TAU[sl]),
+                     {f: _ro(P[sl, i]) for i, f in enumerate(frames)},
+                     {f: _ro(R[sl, i].reshape(-1, 3, 3)) for i, f in enumerate(frames)},
+                     signals, meta)
+        out.append(rec)
+        if error is not None:
+            error.record = rec  # type: ignore[attr-defined]
+            first_error = first_error or error
+    if first_error is not None:
+        first_error.records = out  # type: ignore[attr-defined]
+        raise first_error
+    return out
+
+
+def _ro(a: np.ndarray) -> np.ndarray:
+    a = np.array(a)
+    a.setflags(write=False)
+    return a
+
+
+def _error(code: int, rows: int, dt: float, Q: np.ndarray, DQ: np.ndarray) -> Exception:
+    if code == K.BAD_TORQUE:
+        t = rows * dt
+        return ControllerError(
+            f"the controller returned non-finite torques at t = {t:.4f} s", time=t,
+            q=Q[-1] if rows else None, dq=DQ[-1] if rows else None)
+    t = max(rows - 1, 0) * dt
+    why = ("MuJoCo warnings: ['mjWARN_BADQACC']" if code == K.BAD_ACCELERATION
+           else "joint speed above max_velocity or not finite")
+    return SimulationDiverged(
+        f"the simulation diverged at t = {t + dt:.4f} s ({why}); last good state "
+        f"q = {Q[-1] if rows else None}, dq = {DQ[-1] if rows else None}",
+        time=t, q=Q[-1] if rows else None, dq=DQ[-1] if rows else None)

@@ -1,0 +1,96 @@
+"""What cannot run natively runs on the Python path, with a warning that says why."""
+
+from __future__ import annotations
+
+import ctypes
+
+import mujoco
+import numpy as np
+import pytest
+
+import primitives as pm
+from primitives import native
+from primitives.eda import JointDamping, RotationalImpedance, TaskImpedance, TorqueLimit
+from primitives.errors import ShapeError, UnknownNameError
+from primitives.native import NativeFallbackWarning
+
+pytest.importorskip("numba", reason="the native path needs numba (the dev extra installs it)")
+
+
+@pytest.fixture(scope="module")
+def planar2() -> pm.robots.RobotArm:
+    return pm.robots.load("planar2")
+
+
+def _python(arm, action, duration=0.3):
+    return pm.Simulation(arm, control_model="mujoco").run(action, duration)
+
+
+@pytest.mark.parametrize("make, part", [
+    (lambda p: RotationalImpedance(5, 1, np.eye(3)), "RotationalImpedance"),
+    (lambda p: TaskImpedance(100, 10, p) + pm.actions.FunctionAction(lambda r, t: -r.dq),
+     "FunctionAction"),
+    (lambda p: TaskImpedance(100, 10, p) + TorqueLimit(JointDamping(1.0), 2.0), "TorqueLimit"),
+])
+def test_an_unsupported_part_falls_back_with_a_warning_naming_it(planar2, make, part):
+    action = make(planar2.forward_kinematics(planar2.home))
+    with pytest.warns(NativeFallbackWarning, match=part):
+        rec = native.run(planar2, action, 0.3)
+    assert rec.meta.get("engine") != "native"
+    np.testing.assert_array_equal(rec.q, _python(planar2, action).q)
+    assert native.unsupported_reason(planar2, action) is not None
+    with pytest.warns(NativeFallbackWarning, match=part):
+        recs = native.run_batch(planar2, [JointDamping(1.0), action], 0.3)
+    np.testing.assert_array_equal(recs[1].q, rec.q)
+
+
+def test_a_plain_function_falls_back(planar2):
+    with pytest.warns(NativeFallbackWarning, match="FunctionAction"):
+        rec = native.run(planar2, lambda robot, t: -robot.dq, 0.3, dq=[1.0, 0.0])
+    assert rec.dq[-1, 0] < rec.dq[0, 0]
+
+
+def test_without_numba_the_python_path_runs(planar2, monkeypatch):
+    monkeypatch.setattr(native, "available", lambda: False)
+    with pytest.warns(NativeFallbackWarning, match="numba is not installed"):
+        rec = native.run(planar2, JointDamping(1.0), 0.3, dq=[1.0, 0.0])
+    np.testing.assert_array_equal(rec.q, pm.Simulation(planar2, control_model="mujoco").run(
+        JointDamping(1.0), 0.3, dq=[1.0, 0.0]).q)
+
+
+def test_a_foreign_control_callback_is_not_displaced(planar2):
+    calls = []
+
+    @ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
+    def foreign(m, d):
+        calls.append(1)
+
+    mujoco.set_mjcb_control(foreign)
+    try:
+        with pytest.warns(NativeFallbackWarning, match="already installed"):
+            native.run(planar2, JointDamping(1.0), 0.01)
+        assert mujoco.get_mjcb_control() is foreign
+        assert calls  # the Python path stepped with the user's callback in place
+    finally:
+        mujoco.set_mjcb_control(None)
+
+
+def test_supported_actions_do_not_warn(planar2, recwarn):
+    rec = native.run(planar2, JointDamping(1.0), 0.3)
+    assert rec.meta["engine"] == "native"
+    assert not [w for w in recwarn if issubclass(w.category, NativeFallbackWarning)]
+    assert native.unsupported_reason(planar2, JointDamping(1.0)) is None
+
+
+def test_bad_input_raises_as_the_python_path_does(planar2):
+    p = planar2.forward_kinematics(planar2.home)
+    with pytest.raises(UnknownNameError, match="tool"):
+        native.run(planar2, TaskImpedance(100, 10, p, frame="tool"), 0.3)
+    with pytest.raises(ShapeError, match="3 dimensions"):
+        native.run(planar2, pm.eda.JointImpedance(1, 1, [0, 0, 0]), 0.3)
+    with pytest.raises(pm.InvalidParameterError, match="duration"):
+        native.run(planar2, JointDamping(1.0), 0.0005)
+    with pytest.raises(ShapeError, match="q"):
+        native.run(planar2, JointDamping(1.0), 0.3, q=[0.0, 0.0, 0.0])
+    with pytest.raises(ShapeError, match="3 rows for 2 actions"):
+        native.run_batch(planar2, [JointDamping(1.0)] * 2, 0.3, q=np.zeros((3, 2)))

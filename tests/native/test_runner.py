@@ -1,0 +1,191 @@
+"""The native closed loop against the Python path: same records to 1e-12, same errors.
+
+The independent truth is the Python path (``Simulation.run``), which computes every term with
+NumPy from the MuJoCo backend (``control_model="mujoco"``) or from Pinocchio (the default); the
+native path computes them in compiled code inside ``mj_step``.
+"""
+
+from __future__ import annotations
+
+import threading
+
+import mujoco
+import numpy as np
+import pytest
+
+import primitives as pm
+from primitives import native
+from primitives.eda import (
+    GravityCompensation,
+    JointDamping,
+    JointImpedance,
+    Repeller,
+    Submovement,
+    TaskImpedance,
+    TorqueLimit,
+)
+from primitives.errors import ControllerError, SimulationDiverged
+from primitives.native import _kernel
+
+pytest.importorskip("numba", reason="the native path needs numba (the dev extra installs it)")
+
+TOL = 1e-12
+
+
+def _planar2_actions(arm: pm.robots.RobotArm) -> dict[str, pm.Action]:
+    q0 = np.array([0.3, 1.2])
+    p0 = arm.forward_kinematics(q0)
+    sub = Submovement(start=p0, goal=p0 + [0.3, 0.2, 0.0], duration=0.6, t0=0.05)
+    qsub = Submovement(start=q0, goal=q0 + [0.4, -0.3], duration=0.5)
+    obstacle = p0 + [0.15, 0.12, 0.0]
+    return {
+        "joint impedance": JointImpedance([50, 30], [5, 4], qsub),
+        "task impedance": TaskImpedance(800, 40, sub),
+        "joint damping": JointDamping(0.7),
+        "repeller": Repeller(obstacle, k=2e-5, n=6),
+        "gravity": GravityCompensation() + TaskImpedance(300, 20, p0),
+        "task + repeller": TaskImpedance([800, 600, 0], 40, sub) + Repeller(obstacle, k=2e-5, n=6),
+        "weighted sum": 0.5 * JointImpedance(60, 6, qsub) + 2.0 * JointDamping([0.3, 0.2])
+        + TaskImpedance(400, 30, sub) - 0.25 * TaskImpedance(100, 5, p0, frame="link2"),
+        "torque limit": TorqueLimit(TaskImpedance(800, 40, sub) + JointDamping(0.5), 4.0),
+    }
+
+
+def _assert_same(a: pm.Record, b: pm.Record) -> None:
+    assert len(a) == len(b)
+    np.testing.assert_array_equal(a.t, b.t)
+    for name in ("q", "dq"):
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=0, atol=TOL)
+    scale = max(1.0, float(np.abs(b.tau).max()))
+    np.testing.assert_allclose(a.tau, b.tau, rtol=0, atol=TOL * scale)
+    assert set(a.frames) == set(b.frames) and set(a.signals) == set(b.signals)
+    for f in b.frames:
+        np.testing.assert_allclose(a.frames[f], b.frames[f], rtol=0, atol=TOL)
+        np.testing.assert_allclose(a.rotations[f], b.rotations[f], rtol=0, atol=TOL)
+    for s in b.signals:
+        np.testing.assert_array_equal(np.asarray(a.signals[s], float),
+                                      np.asarray(b.signals[s], float))
+
+
+@pytest.fixture(scope="module")
+def planar2() -> pm.robots.RobotArm:
+    return pm.robots.load("planar2")
+
+
+@pytest.mark.parametrize("case", list(_planar2_actions(pm.robots.load("planar2"))))
+def test_every_supported_action_equals_the_python_path(planar2, case):
+    action = _planar2_actions(planar2)[case]
+    q0 = [0.3, 1.2]
+    frames = ("ee", "link2")
+    rec = native.run(planar2, action, 0.8, q=q0, dq=[0.1, -0.2], frames=frames)
+    assert rec.meta["engine"] == "native" and rec.stopped is None
+    for model in ("mujoco", "pinocchio"):
+        ref = pm.Simulation(planar2, control_model=model).run(action, 0.8, q=q0, dq=[0.1, -0.2],
+                                                              frames=frames)
+        _assert_same(rec, ref)
+
+
+def test_the_torque_limit_saturates_and_reports_it(planar2):
+    action = _planar2_actions(planar2)["torque limit"]
+    rec = native.run(planar2, action, 0.8, q=[0.3, 1.2])
+    sat = rec.signals["saturated"]
+    assert 0 < sat.sum() < len(sat)  # the limit acts on some ticks, not all
+    assert np.abs(rec.tau).max() == pytest.approx(4.0)
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5", "planar5"])
+def test_gravity_task_and_damping_on_the_spatial_arms(name):
+    arm = pm.robots.load(name)
+    q0 = np.asarray(arm.home) + 0.05
+    p0 = arm.forward_kinematics(q0)
+    sub = Submovement(start=p0, goal=p0 + [0.1, 0.05, -0.05], duration=0.4)
+    action = TaskImpedance(500, 30, sub) + JointDamping(2.0) + GravityCompensation()
+    rec = native.run(arm, action, 0.6, q=q0)
+    for model in ("mujoco", "pinocchio"):
+        _assert_same(rec, pm.Simulation(arm, control_model=model).run(action, 0.6, q=q0))
+
+
+def test_gravity_compensation_alone_holds_the_panda_still():
+    arm = pm.robots.load("panda")  # gravity on: without compensation the arm falls
+    rec = native.run(arm, GravityCompensation(), 0.3)
+    assert np.abs(rec.q - arm.home).max() < 1e-9
+    fall = native.run(arm, JointDamping(0.0), 0.3)
+    assert np.abs(fall.q - arm.home).max() > 1e-3
+
+
+def test_a_batch_equals_one_run_per_action_on_any_number_of_threads(planar2):
+    q0 = np.array([0.3, 1.2])
+    p0 = planar2.forward_kinematics(q0)
+    actions = [TaskImpedance(800, 40, Submovement(
+        start=p0, goal=p0 + [0.2 * np.cos(a), 0.2 * np.sin(a), 0.0], duration=0.5))
+        for a in np.linspace(0.0, 6.0, 7)]
+    starts = q0 + 0.05 * np.arange(7)[:, None]
+    one = native.run_batch(planar2, actions, 0.6, q=starts, threads=1)
+    two = native.run_batch(planar2, actions, 0.6, q=starts, threads=2)
+    for e, (a, b) in enumerate(zip(one, two)):
+        np.testing.assert_array_equal(a.q, b.q)  # the thread count changes nothing
+        ref = pm.Simulation(planar2, control_model="mujoco").run(actions[e], 0.6, q=starts[e])
+        _assert_same(b, ref)
+
+
+def test_divergence_stops_at_the_same_step_as_the_python_path(planar2):
+    stiff = JointImpedance(4e6, 0.0, [1.0, 1.0])  # explicit Euler at 1 ms cannot hold this
+    with pytest.raises(SimulationDiverged) as nat:
+        native.run(planar2, stiff, 0.5, max_velocity=50.0)
+    with pytest.raises(SimulationDiverged) as ref:
+        pm.Simulation(planar2, control_model="mujoco", max_velocity=50.0).run(stiff, 0.5)
+    assert nat.value.time == pytest.approx(ref.value.time)
+    _assert_same(nat.value.record, ref.value.record)
+    assert "diverged" in nat.value.record.stopped
+    _assert_clean()
+
+
+def test_a_non_finite_torque_is_a_controller_error(planar2):
+    p = planar2.forward_kinematics([0.3, 1.2])
+    huge = Repeller(p + [0.0, 1e-4, 0.0], k=1e300, n=6, epsilon=0.0)  # |F| overflows
+    with pytest.raises(ControllerError) as nat:
+        native.run(planar2, huge, 0.1, q=[0.3, 1.2])
+    with pytest.raises(ControllerError) as ref:
+        pm.Simulation(planar2, control_model="mujoco").run(huge, 0.1, q=[0.3, 1.2])
+    assert nat.value.time == ref.value.time == 0.0
+    assert len(nat.value.record) == len(ref.value.record) == 0
+    _assert_clean()
+
+
+def _assert_clean() -> None:
+    """No registry row and no callback left behind."""
+    _, registry = _kernel.compiled()
+    assert not registry.any()
+    assert mujoco.get_mjcb_control() is None
+
+
+def test_concurrent_runs_in_threads_each_get_their_own_result(planar2):
+    acts = _planar2_actions(planar2)
+    cases = ["task impedance", "joint impedance", "weighted sum", "task + repeller"]
+    serial = {c: native.run(planar2, acts[c], 1.0, q=[0.3, 1.2]) for c in cases}
+    python = pm.Simulation(planar2, control_model="mujoco").run(acts["repeller"], 1.0)
+    results: dict[str, pm.Record] = {}
+    errors: list[BaseException] = []
+
+    def work(case: str) -> None:
+        try:
+            for _ in range(3):
+                if case == "python":  # a Python-path run steps while the callback is installed
+                    results[case] = pm.Simulation(planar2, control_model="mujoco").run(
+                        acts["repeller"], 1.0)
+                else:
+                    results[case] = native.run(planar2, acts[case], 1.0, q=[0.3, 1.2])
+        except BaseException as exc:  # pragma: no cover - reported below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=work, args=(c,)) for c in [*cases, "python"]]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    for c in cases:
+        np.testing.assert_array_equal(results[c].q, serial[c].q)
+        np.testing.assert_array_equal(results[c].tau, serial[c].tau)
+    np.testing.assert_array_equal(results["python"].q, python.q)
+    _assert_clean()
