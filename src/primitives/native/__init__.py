@@ -22,6 +22,7 @@ compiled on the first native run (about a second), never at import.
 
 from __future__ import annotations
 
+import functools
 import warnings
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
@@ -45,6 +46,11 @@ class NativeFallbackWarning(UserWarning):
 
 def available() -> bool:
     """True when numba is installed (the native path can compile)."""
+    return _numba_found()
+
+
+@functools.cache
+def _numba_found() -> bool:
     import importlib.util
 
     return importlib.util.find_spec("numba") is not None

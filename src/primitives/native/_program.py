@@ -26,6 +26,7 @@ from ..eda.impedance import (
     TorqueLimit,
 )
 from ..errors import ShapeError, UnknownNameError
+from ..trajectory import Trajectory
 from . import _kernel as K
 
 SUPPORTED = (JointImpedance, TaskImpedance, JointDamping, Repeller, GravityCompensation,
@@ -140,12 +141,11 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
         for w, term in members:
             if isinstance(term, TaskImpedance):
                 Kp, Bp = np.array(term.stiffness), np.array(term.damping)
-                s = term.virtual.sample(times)
-                F0 = s.positions @ Kp.T + s.velocities @ Bp.T  # as the Python binding
+                F0 = _grid_force(term.virtual, Kp, Bp, times)
                 b.op(K.TASK, fid, np.concatenate([[w], Kp.ravel(), Bp.ravel()]), F0)
             else:
                 assert isinstance(term, Repeller)
-                o = term.obstacle.sample(times).positions
+                o = term.obstacle._evaluate(times, 0)
                 b.op(K.REPEL, fid, np.array([w, term.k, 0.5 * term.n, term.epsilon**2]), o)
         b.op(K.APPLY, fid)
     for w, term in pairs:
@@ -154,8 +154,7 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
                 raise ShapeError(f"virtual has {term.virtual.n_dims} dimensions; "
                                  f"the robot has {n} joints")
             Kq, Bq = np.array(term.stiffness), np.array(term.damping)
-            s = term.virtual.sample(times)
-            f0 = s.positions @ Kq.T + s.velocities @ Bq.T
+            f0 = _grid_force(term.virtual, Kq, Bq, times)
             b.op(K.JOINT, params=np.concatenate([[w], Kq.ravel(), Bq.ravel()]), grid=f0)
         elif isinstance(term, JointDamping):
             b.op(K.DAMP, params=np.concatenate([[w], (-_gain(term.damping, n, "damping")).ravel()]))
@@ -168,6 +167,12 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
             raise ShapeError(f"limits has shape {limits.shape}; the robot has {n} joints")
         b.op(K.LIMIT, params=np.asarray(limits, dtype=float))
     return b.program(lim is not None)
+
+
+def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.ndarray
+                ) -> np.ndarray:
+    # the Python binding's K x0 + B dx0 on the grid, from the values its sample() would hold
+    return virtual._evaluate(times, 0) @ K.T + virtual._evaluate(times, 1) @ B.T
 
 
 def _gravity_params(model: mujoco.MjModel, w: float) -> np.ndarray:

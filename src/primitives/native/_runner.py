@@ -51,7 +51,7 @@ class _Installed:
             if self.users == 0 and current is not None and current is not cfunc.ctypes:
                 raise CallbackBusy(
                     "a MuJoCo control callback is already installed (mujoco.set_mjcb_control)")
-            free = [i for i in range(K.REGISTRY_SLOTS) if registry[i, 0] == 0]
+            free = np.flatnonzero(registry[:, 0] == 0).tolist()
             if len(free) < len(contexts):
                 raise CallbackBusy(f"more than {K.REGISTRY_SLOTS} native simulations at once")
             for i, (data_address, context_address) in zip(free, contexts):
@@ -228,7 +228,7 @@ def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
-    a = np.array(a)
+    a = a.view()  # a read-only view of the run's buffers, which nobody else holds
     a.setflags(write=False)
     return a
 

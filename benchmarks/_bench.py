@@ -1,0 +1,76 @@
+"""Shared parts of the native and scaling benchmarks: pinned BLAS, the machine, interleaving.
+
+Import this module first (before numpy): it pins BLAS to one thread.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import importlib.metadata  # noqa: E402
+import platform  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
+
+
+def arguments(description: str) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--quick", action="store_true",
+                        help="a short run that only checks the benchmark works (CI)")
+    return parser.parse_args()
+
+
+def _version(dist: str) -> str:
+    try:
+        return importlib.metadata.version(dist)
+    except importlib.metadata.PackageNotFoundError:
+        return "-"
+
+
+def machine() -> str:
+    """CPU, cores, load and the versions that matter, one block of text."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    versions = ", ".join(f"{d} {_version(d)}" for d in ("numpy", "mujoco", "pin", "numba"))
+    return (f"machine: {cpu}, {os.cpu_count()} cores, load {load:.2f}; "
+            f"Python {platform.python_version()}, {versions}; BLAS threads pinned to 1")
+
+
+def interleaved(cases: dict[str, Callable[[], float]], repeats: int) -> dict[str, float]:
+    """Median of ``repeats`` calls of every case, the cases taken in turn in every round."""
+    values: dict[str, list[float]] = {k: [] for k in cases}
+    for _ in range(repeats):
+        for name, case in cases.items():
+            values[name].append(case())
+    return {k: statistics.median(v) for k, v in values.items()}
+
+
+def timed(fn: Callable[[], object], per: float = 1.0) -> Callable[[], float]:
+    """A case: seconds of one call of ``fn``, divided by ``per``."""
+    def case() -> float:
+        t0 = time.perf_counter()
+        fn()
+        return (time.perf_counter() - t0) / per
+    return case
+
+
+def cold(code: str, repeats: int) -> float:
+    """Median wall time [s] of ``python -c code`` in a fresh interpreter, minus a bare one."""
+    def once(src: str) -> float:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", src], check=True, env=os.environ.copy())
+        return time.perf_counter() - t0
+    rows = interleaved({"bare": lambda: once("pass"), "code": lambda: once(code)}, repeats)
+    return rows["code"] - rows["bare"]
