@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy import special
 
 from .._validation import as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError, UnknownNameError
@@ -134,6 +133,9 @@ class BetaProfile(Profile):
 
     def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
         """Return the derivative of order 0, 1 or 2 of ``s`` at ``u`` in [0, 1]."""
+        # imported here: scipy.special costs ~0.15 s to import, and only this profile needs it
+        from scipy import special
+
         a, b = self.a, self.b
         if order == 0:
             return special.betainc(a + 1.0, b + 1.0, u)
