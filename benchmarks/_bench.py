@@ -66,11 +66,26 @@ def timed(fn: Callable[[], object], per: float = 1.0) -> Callable[[], float]:
     return case
 
 
-def cold(code: str, repeats: int) -> float:
-    """Median wall time [s] of ``python -c code`` in a fresh interpreter, minus a bare one."""
-    def once(src: str) -> float:
+def cold(code: str, repeats: int) -> tuple[float, float]:
+    """Median wall and CPU time [s] of ``python -c code`` in a fresh interpreter, each minus a
+    bare interpreter's (CPU time counts the child and what it waits for; it is less sensitive
+    than wall time to other work on a shared machine)."""
+    import resource
+
+    def once(src: str) -> tuple[float, float]:
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-c", src], check=True, env=os.environ.copy())
-        return time.perf_counter() - t0
-    rows = interleaved({"bare": lambda: once("pass"), "code": lambda: once(code)}, repeats)
-    return rows["code"] - rows["bare"]
+        wall = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+
+    walls: dict[str, list[float]] = {"bare": [], "code": []}
+    cpus: dict[str, list[float]] = {"bare": [], "code": []}
+    for _ in range(repeats):
+        for key, src in (("bare", "pass"), ("code", code)):
+            w, c = once(src)
+            walls[key].append(w)
+            cpus[key].append(c)
+    med = statistics.median
+    return (med(walls["code"]) - med(walls["bare"]), med(cpus["code"]) - med(cpus["bare"]))

@@ -176,10 +176,10 @@ def first_use(quick: bool) -> list[str]:
     repeats = 1 if quick else 3
     setup = ("import primitives as pm, numpy as np; arm = pm.robots.load('planar2'); "
              "Z = pm.eda.JointDamping(1.0)")
-    base = _bench.cold(setup, repeats)
-    numba = _bench.cold(setup + "; import numba", repeats) - base
+    base = _bench.cold(setup, repeats)[0]
+    numba = _bench.cold(setup + "; import numba", repeats)[0] - base
     first = _bench.cold(setup + "; from primitives import native; native.run(arm, Z, 0.01)",
-                        repeats) - base
+                        repeats)[0] - base
     return [f"first native run in a fresh process: {first:.2f} s "
             f"(of which importing numba {numba:.2f} s, the rest compiling the callback)"]
 
