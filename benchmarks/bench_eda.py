@@ -145,7 +145,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--control-model", default="pinocchio", choices=["pinocchio", "mujoco"])
+    parser.add_argument("--quick", action="store_true", help="300 ticks: checks it runs (CI)")
     args = parser.parse_args()
+    if args.quick:
+        args.steps = 300
     print(f"median per tick [us], {args.steps} ticks, control model {args.control_model!r}")
     head = (f"{'case':<14}{'mj_step':>9}{'update':>8}{'library':>9}{'warm':>7}{'numpy':>8}"
             f"{'lib/step':>10}{'upd+lib/step':>14}{'numpy/step':>12}")

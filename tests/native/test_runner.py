@@ -25,7 +25,6 @@ from primitives.eda import (
     TorqueLimit,
 )
 from primitives.errors import ControllerError, SimulationDiverged
-from primitives.native import _kernel
 
 pytest.importorskip("numba", reason="the native path needs numba (the dev extra installs it)")
 
@@ -154,6 +153,8 @@ def test_a_non_finite_torque_is_a_controller_error(planar2):
 
 def _assert_clean() -> None:
     """No registry row and no callback left behind."""
+    from primitives.native import _kernel
+
     _, registry = _kernel.compiled()
     assert not registry.any()
     assert mujoco.get_mjcb_control() is None

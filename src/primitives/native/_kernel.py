@@ -1,13 +1,16 @@
 """The compiled control callback: a small interpreter of impedance programs, run inside MuJoCo.
 
-Compiled with numba on first use (never at import). MuJoCo calls the callback from ``mj_step``
-with its ``mjModel*`` and ``mjData*``; the callback finds the data's slot in a registry (a table
-of ``(data address, context address)`` rows), reads the row index that the rollout wrote into
-``ctrl[0]`` just before the step, interprets the episode's program and writes the torque into
-``ctrl``. A data that is not in the registry (another simulation stepping in the same process)
-is left untouched.
+MuJoCo calls the callback from ``mj_step`` with its ``mjModel*`` and ``mjData*``; the callback
+finds the data's slot in a registry (a table of ``(data address, context address)`` rows),
+reads the row index that the rollout wrote into ``ctrl[0]`` just before the step, interprets the
+episode's program and writes the torque into ``ctrl``. A data that is not in the registry
+(another simulation stepping in the same process) is left untouched.
 
-The layouts below are shared with :mod:`primitives.native._runner`, which fills them.
+This module imports numba: it is imported only by a native run. The interpreter,
+:func:`control`, is compiled on first use and cached on disk by numba (it holds no address of
+this process); :func:`compiled` wraps it, once per process, in the C callback that carries the
+addresses (the registry, ``mj_jacSite``, ``mj_jacBody``). The layouts are in
+:mod:`primitives.native._layout`.
 """
 
 from __future__ import annotations
@@ -20,27 +23,301 @@ from typing import Any
 
 import numpy as np
 
-# --- program op codes: rows of (kind, frame kind, frame id, param offset, grid offset, 0) ---
-JAC, TASK, REPEL, APPLY, JOINT, DAMP, GRAV, LIMIT = range(1, 9)
-OP_WIDTH = 6
-SITE, BODY = 0, 1
+from ._layout import (
+    APPLY,
+    BAD_ACCELERATION,
+    BAD_TORQUE,
+    BAD_VELOCITY,
+    BADQACC,
+    C_CTRL,
+    C_LASTROW,
+    C_QPOS,
+    C_QVEL,
+    C_RUN,
+    C_SCRATCH,
+    C_SITE_XMAT,
+    C_SITE_XPOS,
+    C_SUBCOM,
+    C_WARN,
+    C_XANCHOR,
+    C_XAXIS,
+    C_XMAT,
+    C_XPOS,
+    CTX_SIZE,
+    DAMP,
+    EPISODE_WIDTH,
+    GRAV,
+    JAC,
+    JOINT,
+    LIMIT,
+    OK,
+    OP_WIDTH,
+    R_CTRLIDX,
+    R_DQ,
+    R_EPISODES,
+    R_FRAMES,
+    R_NBATCH,
+    R_NFRAME,
+    R_NSTEP,
+    R_NU,
+    R_NV,
+    R_P,
+    R_Q,
+    R_R,
+    R_SAT,
+    R_STATUS,
+    R_TAU,
+    R_VMAX2,
+    REGISTRY_SLOTS,
+    REPEL,
+    RUN_SIZE,
+    SITE,
+    TASK,
+)
 
-# --- per-data context (int64 slots) --------------------------------------------------------
-(C_QPOS, C_QVEL, C_CTRL, C_SITE_XPOS, C_SITE_XMAT, C_XPOS, C_XMAT, C_SUBCOM, C_XANCHOR,
- C_XAXIS, C_WARN, C_SCRATCH, C_RUN, C_LASTROW, _C_SPARE) = range(15)
-CTX_SIZE = 16
+# numba's decorators confuse type checkers; everything below is typed by numba itself
+numba: Any = importlib.import_module("numba")
+_types: Any = numba.types
+_cgutils: Any = importlib.import_module("numba.core.cgutils")
+_intrinsic: Any = importlib.import_module("numba.extending").intrinsic
+carray = numba.carray
 
-# --- per-run table (int64 slots; R_VMAX2 holds the bits of a float64) ------------------------
-(R_NV, R_NSTEP, R_NBATCH, R_NFRAME, R_Q, R_DQ, R_TAU, R_P, R_R, R_SAT, R_STATUS, R_FRAMES,
- R_EPISODES, R_VMAX2, R_CTRLIDX, R_NU) = range(16)
-RUN_SIZE = 16
-EPISODE_WIDTH = 4  # ops address, number of ops, params address, grid address
 
-# status codes per episode: (rows kept, code)
-OK, BAD_TORQUE, BAD_VELOCITY, BAD_ACCELERATION = 0, 1, 2, 3
+@_intrinsic
+def as_pointer(typingctx: Any, address: Any) -> Any:
+    """``(void*) address``."""
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        return builder.inttoptr(args[0], _cgutils.voidptr_t)
+    return _types.voidptr(address), codegen
 
-REGISTRY_SLOTS = 256
-_BADQACC = 5  # mjtWarning.mjWARN_BADQACC, checked against mujoco when compiling
+
+@_intrinsic
+def as_address(typingctx: Any, pointer: Any) -> Any:
+    """``(int64) pointer``."""
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        return builder.ptrtoint(args[0], _cgutils.intp_t)
+    return _types.int64(pointer), codegen
+
+
+@_intrinsic
+def call_jacobian(typingctx: Any, function: Any, m: Any, d: Any, jacp: Any, index: Any) -> Any:
+    """``((void (*)(m, d, jacp, jacr, int)) function)(m, d, jacp, NULL, index)``."""
+    from llvmlite import ir
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        vp = _cgutils.voidptr_t
+        fnty = ir.FunctionType(ir.VoidType(), [vp, vp, vp, vp, ir.IntType(32)])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        idx = builder.trunc(args[4], ir.IntType(32))
+        builder.call(fn, [args[1], args[2], args[3], _cgutils.get_null_value(vp), idx])
+        return context.get_dummy_value()
+    return _types.void(function, m, d, jacp, index), codegen
+
+
+@numba.njit(inline="always")
+def f64(address: int, shape: Any) -> Any:
+    """A float64 array over memory we own, at ``address``."""
+    return carray(as_pointer(address), shape, dtype=np.float64)
+
+
+# An explicit signature: compiled (or loaded from numba's cache) when this module is imported,
+# with plain int64 addresses, so the cache entry is the same in every process.
+@numba.njit(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
+                        _types.int64), cache=True, error_model="numpy")
+def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
+            ) -> None:  # pragma: no cover - runs in compiled code
+    """One control tick for the data ``d``, if it is registered (see the module docstring)."""
+    reg = carray(as_pointer(reg_address), (REGISTRY_SLOTS, 2), dtype=np.int64)
+    me = as_address(d)
+    ca = 0
+    for slot in range(REGISTRY_SLOTS):
+        if reg[slot, 0] == me:
+            ca = reg[slot, 1]
+            break
+    if ca == 0:
+        return
+    ctx = carray(as_pointer(ca), CTX_SIZE, dtype=np.int64)
+    run = carray(as_pointer(ctx[C_RUN]), RUN_SIZE, dtype=np.int64)
+    runf = f64(ctx[C_RUN], RUN_SIZE)
+    nv, nstep, nbatch, nframe, nu = run[R_NV], run[R_NSTEP], run[R_NBATCH], run[R_NFRAME], \
+        run[R_NU]
+    ctrl = f64(ctx[C_CTRL], nu)
+    status = carray(as_pointer(run[R_STATUS]), (nbatch, 2), dtype=np.int64)
+    # a BADQACC warning since the last call: the step after the last row went wrong. The
+    # counter is zeroed here, as MuJoCo's automatic reset would zero it before counting.
+    warn = carray(as_pointer(ctx[C_WARN]), 1, dtype=np.int32)
+    if warn[0] != 0:
+        warn[0] = 0
+        last = ctx[C_LASTROW]
+        if last >= 0:
+            el = last // nstep
+            if status[el, 1] == OK:
+                status[el, 0] = last - el * nstep + 1
+                status[el, 1] = BAD_ACCELERATION
+    r = np.int64(ctrl[0])
+    if not (0 <= r < nbatch * nstep):
+        return
+    ctx[C_LASTROW] = r
+    e = r // nstep
+    k = r - e * nstep
+    if status[e, 1] != OK:
+        for a in range(nu):
+            ctrl[a] = 0.0
+        return
+    q = f64(ctx[C_QPOS], nv)
+    dq = f64(ctx[C_QVEL], nv)
+    if k > 0:
+        v2 = 0.0
+        for i in range(nv):
+            v2 += dq[i] * dq[i]
+        if not v2 < runf[R_VMAX2]:
+            status[e, 0] = k
+            status[e, 1] = BAD_VELOCITY
+            for a in range(nu):
+                ctrl[a] = 0.0
+            return
+    scratch = f64(ctx[C_SCRATCH], 4 * nv + 8)
+    jac = scratch[: 3 * nv]
+    tau = scratch[3 * nv: 4 * nv]
+    fp = scratch[4 * nv:]  # force (3), position (3), saturated flag
+    for i in range(nv):
+        tau[i] = 0.0
+    vx = 0.0
+    vy = 0.0
+    vz = 0.0
+    ep = carray(as_pointer(run[R_EPISODES]), (nbatch, EPISODE_WIDTH), dtype=np.int64)
+    nops = ep[e, 1]
+    ops = carray(as_pointer(ep[e, 0]), (nops, OP_WIDTH), dtype=np.int64)
+    par = ep[e, 2]
+    grid = ep[e, 3]
+    fp[6] = 0.0
+    for o in range(nops):
+        kind = ops[o, 0]
+        po = ops[o, 3]
+        go = ops[o, 4]
+        if kind == JAC:
+            fid = ops[o, 2]
+            if ops[o, 1] == SITE:
+                pos = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
+                call_jacobian(jac_site, m, d, as_pointer(ctx[C_SCRATCH]), fid)
+            else:
+                pos = f64(ctx[C_XPOS] + 24 * fid, 3)
+                call_jacobian(jac_body, m, d, as_pointer(ctx[C_SCRATCH]), fid)
+            fp[3], fp[4], fp[5] = pos[0], pos[1], pos[2]
+            vx = 0.0
+            vy = 0.0
+            vz = 0.0
+            for j in range(nv):
+                vx += jac[j] * dq[j]
+                vy += jac[nv + j] * dq[j]
+                vz += jac[2 * nv + j] * dq[j]
+            fp[0], fp[1], fp[2] = 0.0, 0.0, 0.0
+        elif kind == TASK:
+            p = f64(par + 8 * po, 19)  # weight, K (3x3), B (3x3)
+            F0 = f64(grid + 8 * (go + 3 * k), 3)
+            w = p[0]
+            for i in range(3):
+                s = (p[1 + 3 * i] * fp[3] + p[2 + 3 * i] * fp[4] + p[3 + 3 * i] * fp[5]
+                     + p[10 + 3 * i] * vx + p[11 + 3 * i] * vy + p[12 + 3 * i] * vz)
+                fp[i] += w * (F0[i] - s)
+        elif kind == REPEL:
+            p = f64(par + 8 * po, 4)  # weight, k, n/2, epsilon^2
+            ob = f64(grid + 8 * (go + 3 * k), 3)
+            dx = fp[3] - ob[0]
+            dy = fp[4] - ob[1]
+            dz = fp[5] - ob[2]
+            r2 = dx * dx + dy * dy + dz * dz + p[3]
+            s = p[1] * r2 ** -p[2] if r2 > 0.0 else 0.0
+            fp[0] += p[0] * (s * dx)
+            fp[1] += p[0] * (s * dy)
+            fp[2] += p[0] * (s * dz)
+        elif kind == APPLY:
+            for j in range(nv):
+                tau[j] += fp[0] * jac[j] + fp[1] * jac[nv + j] + fp[2] * jac[2 * nv + j]
+        elif kind == JOINT:
+            p = f64(par + 8 * po, 1 + 2 * nv * nv)  # weight, K, B
+            f0 = f64(grid + 8 * (go + nv * k), nv)
+            w = p[0]
+            for i in range(nv):
+                s = 0.0
+                for j in range(nv):
+                    s += p[1 + nv * i + j] * q[j] + p[1 + nv * nv + nv * i + j] * dq[j]
+                tau[i] += w * (f0[i] - s)
+        elif kind == DAMP:
+            p = f64(par + 8 * po, 1 + nv * nv)  # weight, minus B
+            w = p[0]
+            for i in range(nv):
+                s = 0.0
+                for j in range(nv):
+                    s += p[1 + nv * i + j] * dq[j]
+                tau[i] += w * s
+        elif kind == GRAV:
+            # G_i = -m_sub g . (a_i x (c_sub - x_i)) for a hinge, -m_sub g . a_i for a slide
+            p = f64(par + 8 * po, 4 + 4 * nv)  # weight, gravity, (joint, body, type, mass)
+            w = p[0]
+            for i in range(nv):
+                jnt = np.int64(p[4 + 4 * i])
+                body = np.int64(p[5 + 4 * i])
+                mass = p[7 + 4 * i]
+                ax = f64(ctx[C_XAXIS] + 24 * jnt, 3)
+                if p[6 + 4 * i] == 0.0:
+                    an = f64(ctx[C_XANCHOR] + 24 * jnt, 3)
+                    c = f64(ctx[C_SUBCOM] + 24 * body, 3)
+                    rx = c[0] - an[0]
+                    ry = c[1] - an[1]
+                    rz = c[2] - an[2]
+                    ux = ax[1] * rz - ax[2] * ry
+                    uy = ax[2] * rx - ax[0] * rz
+                    uz = ax[0] * ry - ax[1] * rx
+                else:
+                    ux, uy, uz = ax[0], ax[1], ax[2]
+                tau[i] += w * (-mass * (p[1] * ux + p[2] * uy + p[3] * uz))
+        elif kind == LIMIT:
+            lim = f64(par + 8 * po, nv)
+            for i in range(nv):
+                if tau[i] > lim[i]:
+                    tau[i] = lim[i]
+                    fp[6] = 1.0
+                elif tau[i] < -lim[i]:
+                    tau[i] = -lim[i]
+                    fp[6] = 1.0
+    t2 = 0.0
+    for i in range(nv):
+        t2 += tau[i] * tau[i]
+    if not (t2 - t2 == 0.0):  # NaN or inf (overflow of the square too)
+        status[e, 0] = k
+        status[e, 1] = BAD_TORQUE
+        for a in range(nu):
+            ctrl[a] = 0.0
+        return
+    Q = f64(run[R_Q] + 8 * nv * r, nv)
+    DQ = f64(run[R_DQ] + 8 * nv * r, nv)
+    TAU = f64(run[R_TAU] + 8 * nv * r, nv)
+    for i in range(nv):
+        Q[i] = q[i]
+        DQ[i] = dq[i]
+        TAU[i] = tau[i]
+    if nframe > 0:
+        frames = carray(as_pointer(run[R_FRAMES]), (nframe, 2), dtype=np.int64)
+        P = f64(run[R_P] + 24 * nframe * r, (nframe, 3))
+        R = f64(run[R_R] + 72 * nframe * r, (nframe, 9))
+        for fr in range(nframe):
+            fid = frames[fr, 1]
+            if frames[fr, 0] == SITE:
+                src_p = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
+                src_r = f64(ctx[C_SITE_XMAT] + 72 * fid, 9)
+            else:
+                src_p = f64(ctx[C_XPOS] + 24 * fid, 3)
+                src_r = f64(ctx[C_XMAT] + 72 * fid, 9)
+            for i in range(3):
+                P[fr, i] = src_p[i]
+            for i in range(9):
+                R[fr, i] = src_r[i]
+    sat = f64(run[R_SAT] + 8 * r, 1)
+    sat[0] = fp[6]
+    idx = carray(as_pointer(run[R_CTRLIDX]), nu, dtype=np.int64)
+    for a in range(nu):
+        ctrl[a] = tau[idx[a]]
 
 
 def _libmujoco() -> ctypes.CDLL:
@@ -57,242 +334,23 @@ def _libmujoco() -> ctypes.CDLL:
 
 @functools.cache
 def compiled() -> tuple[Any, np.ndarray]:
-    """Compile the callback once per process; returns ``(cfunc, registry)``.
+    """The C callback of this process and its registry, made on first use.
 
     The registry is an int64 array of shape (REGISTRY_SLOTS, 2) whose address is compiled into
     the callback; the runner writes and clears its rows.
     """
     import mujoco
 
-    # numba's decorators confuse type checkers; everything compiled here is typed by numba
-    numba: Any = importlib.import_module("numba")
-    carray, types = numba.carray, numba.types
-    cgutils: Any = importlib.import_module("numba.core.cgutils")
-    intrinsic: Any = importlib.import_module("numba.extending").intrinsic
-
-    if int(mujoco.mjtWarning.mjWARN_BADQACC) != _BADQACC:  # pragma: no cover
+    if int(mujoco.mjtWarning.mjWARN_BADQACC) != BADQACC:  # pragma: no cover
         raise RuntimeError("this MuJoCo numbers its warnings differently")
-
-    @intrinsic
-    def as_pointer(typingctx: Any, address: Any) -> Any:
-        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
-            return builder.inttoptr(args[0], cgutils.voidptr_t)
-        return types.voidptr(address), codegen
-
-    @intrinsic
-    def as_address(typingctx: Any, pointer: Any) -> Any:
-        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
-            return builder.ptrtoint(args[0], cgutils.intp_t)
-        return types.int64(pointer), codegen
-
     lib = _libmujoco()
-    proto = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
-                             ctypes.c_void_p, ctypes.c_int)
-    jac_site = proto(ctypes.cast(lib.mj_jacSite, ctypes.c_void_p).value or 0)
-    jac_body = proto(ctypes.cast(lib.mj_jacBody, ctypes.c_void_p).value or 0)
-
+    jac_site = int(ctypes.cast(lib.mj_jacSite, ctypes.c_void_p).value or 0)
+    jac_body = int(ctypes.cast(lib.mj_jacBody, ctypes.c_void_p).value or 0)
     registry = np.zeros((REGISTRY_SLOTS, 2), dtype=np.int64)
-    reg_address = registry.ctypes.data
-    f8, i8, i4 = np.float64, np.int64, np.int32
-    nslots = REGISTRY_SLOTS
+    reg_address = int(registry.ctypes.data)
 
-    def f64(address: int, shape: Any) -> Any:
-        return carray(as_pointer(address), shape, dtype=f8)
-
-    f64 = numba.njit(inline="always")(f64)
-
-    @numba.cfunc(types.void(types.voidptr, types.voidptr), nopython=True, error_model="numpy")
+    @numba.cfunc(_types.void(_types.voidptr, _types.voidptr), error_model="numpy")
     def callback(m: Any, d: Any) -> None:  # pragma: no cover - runs in compiled code
-        reg = carray(as_pointer(reg_address), (nslots, 2), dtype=i8)
-        me = as_address(d)
-        ca = 0
-        for slot in range(nslots):
-            if reg[slot, 0] == me:
-                ca = reg[slot, 1]
-                break
-        if ca == 0:
-            return
-        ctx = carray(as_pointer(ca), CTX_SIZE, dtype=i8)
-        run = carray(as_pointer(ctx[C_RUN]), RUN_SIZE, dtype=i8)
-        runf = f64(ctx[C_RUN], RUN_SIZE)
-        nv, nstep, nbatch, nframe, nu = run[R_NV], run[R_NSTEP], run[R_NBATCH], run[R_NFRAME], \
-            run[R_NU]
-        ctrl = f64(ctx[C_CTRL], nu)
-        status = carray(as_pointer(run[R_STATUS]), (nbatch, 2), dtype=i8)
-        # a BADQACC warning since the last call: the step after the last row went wrong. The
-        # counter is zeroed here, as MuJoCo's automatic reset would zero it before counting.
-        warn = carray(as_pointer(ctx[C_WARN]), 1, dtype=i4)
-        if warn[0] != 0:
-            warn[0] = 0
-            last = ctx[C_LASTROW]
-            if last >= 0:
-                el = last // nstep
-                if status[el, 1] == OK:
-                    status[el, 0] = last - el * nstep + 1
-                    status[el, 1] = BAD_ACCELERATION
-        r = np.int64(ctrl[0])
-        if not (0 <= r < nbatch * nstep):
-            return
-        ctx[C_LASTROW] = r
-        e = r // nstep
-        k = r - e * nstep
-        if status[e, 1] != OK:
-            for a in range(nu):
-                ctrl[a] = 0.0
-            return
-        q = f64(ctx[C_QPOS], nv)
-        dq = f64(ctx[C_QVEL], nv)
-        if k > 0:
-            v2 = 0.0
-            for i in range(nv):
-                v2 += dq[i] * dq[i]
-            if not v2 < runf[R_VMAX2]:
-                status[e, 0] = k
-                status[e, 1] = BAD_VELOCITY
-                for a in range(nu):
-                    ctrl[a] = 0.0
-                return
-        scratch = f64(ctx[C_SCRATCH], 4 * nv + 8)
-        jac = scratch[: 3 * nv]
-        tau = scratch[3 * nv: 4 * nv]
-        fp = scratch[4 * nv:]  # force (3), position (3), saturated flag
-        for i in range(nv):
-            tau[i] = 0.0
-        vx = 0.0
-        vy = 0.0
-        vz = 0.0
-        ep = carray(as_pointer(run[R_EPISODES]), (nbatch, EPISODE_WIDTH), dtype=i8)
-        nops = ep[e, 1]
-        ops = carray(as_pointer(ep[e, 0]), (nops, OP_WIDTH), dtype=i8)
-        par = ep[e, 2]
-        grid = ep[e, 3]
-        fp[6] = 0.0
-        for o in range(nops):
-            kind = ops[o, 0]
-            po = ops[o, 3]
-            go = ops[o, 4]
-            if kind == JAC:
-                fid = ops[o, 2]
-                if ops[o, 1] == SITE:
-                    pos = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
-                    jac_site(m, d, as_pointer(ctx[C_SCRATCH]), as_pointer(0), fid)
-                else:
-                    pos = f64(ctx[C_XPOS] + 24 * fid, 3)
-                    jac_body(m, d, as_pointer(ctx[C_SCRATCH]), as_pointer(0), fid)
-                fp[3], fp[4], fp[5] = pos[0], pos[1], pos[2]
-                vx = 0.0
-                vy = 0.0
-                vz = 0.0
-                for j in range(nv):
-                    vx += jac[j] * dq[j]
-                    vy += jac[nv + j] * dq[j]
-                    vz += jac[2 * nv + j] * dq[j]
-                fp[0], fp[1], fp[2] = 0.0, 0.0, 0.0
-            elif kind == TASK:
-                p = f64(par + 8 * po, 19)  # weight, K (3x3), B (3x3)
-                F0 = f64(grid + 8 * (go + 3 * k), 3)
-                w = p[0]
-                for i in range(3):
-                    s = (p[1 + 3 * i] * fp[3] + p[2 + 3 * i] * fp[4] + p[3 + 3 * i] * fp[5]
-                         + p[10 + 3 * i] * vx + p[11 + 3 * i] * vy + p[12 + 3 * i] * vz)
-                    fp[i] += w * (F0[i] - s)
-            elif kind == REPEL:
-                p = f64(par + 8 * po, 4)  # weight, k, n/2, epsilon^2
-                ob = f64(grid + 8 * (go + 3 * k), 3)
-                dx = fp[3] - ob[0]
-                dy = fp[4] - ob[1]
-                dz = fp[5] - ob[2]
-                r2 = dx * dx + dy * dy + dz * dz + p[3]
-                s = p[1] * r2 ** -p[2] if r2 > 0.0 else 0.0
-                fp[0] += p[0] * (s * dx)
-                fp[1] += p[0] * (s * dy)
-                fp[2] += p[0] * (s * dz)
-            elif kind == APPLY:
-                for j in range(nv):
-                    tau[j] += fp[0] * jac[j] + fp[1] * jac[nv + j] + fp[2] * jac[2 * nv + j]
-            elif kind == JOINT:
-                p = f64(par + 8 * po, 1 + 2 * nv * nv)  # weight, K, B
-                f0 = f64(grid + 8 * (go + nv * k), nv)
-                w = p[0]
-                for i in range(nv):
-                    s = 0.0
-                    for j in range(nv):
-                        s += p[1 + nv * i + j] * q[j] + p[1 + nv * nv + nv * i + j] * dq[j]
-                    tau[i] += w * (f0[i] - s)
-            elif kind == DAMP:
-                p = f64(par + 8 * po, 1 + nv * nv)  # weight, minus B
-                w = p[0]
-                for i in range(nv):
-                    s = 0.0
-                    for j in range(nv):
-                        s += p[1 + nv * i + j] * dq[j]
-                    tau[i] += w * s
-            elif kind == GRAV:
-                # G_i = -m_sub g . (a_i x (c_sub - x_i)) for a hinge, -m_sub g . a_i for a slide
-                p = f64(par + 8 * po, 4 + 4 * nv)  # weight, gravity, (joint, body, type, mass)
-                w = p[0]
-                for i in range(nv):
-                    jnt = np.int64(p[4 + 4 * i])
-                    body = np.int64(p[5 + 4 * i])
-                    mass = p[7 + 4 * i]
-                    ax = f64(ctx[C_XAXIS] + 24 * jnt, 3)
-                    if p[6 + 4 * i] == 0.0:
-                        an = f64(ctx[C_XANCHOR] + 24 * jnt, 3)
-                        c = f64(ctx[C_SUBCOM] + 24 * body, 3)
-                        rx = c[0] - an[0]
-                        ry = c[1] - an[1]
-                        rz = c[2] - an[2]
-                        ux = ax[1] * rz - ax[2] * ry
-                        uy = ax[2] * rx - ax[0] * rz
-                        uz = ax[0] * ry - ax[1] * rx
-                    else:
-                        ux, uy, uz = ax[0], ax[1], ax[2]
-                    tau[i] += w * (-mass * (p[1] * ux + p[2] * uy + p[3] * uz))
-            elif kind == LIMIT:
-                lim = f64(par + 8 * po, nv)
-                for i in range(nv):
-                    if tau[i] > lim[i]:
-                        tau[i] = lim[i]
-                        fp[6] = 1.0
-                    elif tau[i] < -lim[i]:
-                        tau[i] = -lim[i]
-                        fp[6] = 1.0
-        t2 = 0.0
-        for i in range(nv):
-            t2 += tau[i] * tau[i]
-        if not (t2 - t2 == 0.0):  # NaN or inf (overflow of the square too)
-            status[e, 0] = k
-            status[e, 1] = BAD_TORQUE
-            for a in range(nu):
-                ctrl[a] = 0.0
-            return
-        Q = f64(run[R_Q] + 8 * nv * r, nv)
-        DQ = f64(run[R_DQ] + 8 * nv * r, nv)
-        TAU = f64(run[R_TAU] + 8 * nv * r, nv)
-        for i in range(nv):
-            Q[i] = q[i]
-            DQ[i] = dq[i]
-            TAU[i] = tau[i]
-        if nframe > 0:
-            frames = carray(as_pointer(run[R_FRAMES]), (nframe, 2), dtype=i8)
-            P = f64(run[R_P] + 24 * nframe * r, (nframe, 3))
-            R = f64(run[R_R] + 72 * nframe * r, (nframe, 9))
-            for fr in range(nframe):
-                fid = frames[fr, 1]
-                if frames[fr, 0] == SITE:
-                    src_p = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
-                    src_r = f64(ctx[C_SITE_XMAT] + 72 * fid, 9)
-                else:
-                    src_p = f64(ctx[C_XPOS] + 24 * fid, 3)
-                    src_r = f64(ctx[C_XMAT] + 72 * fid, 9)
-                for i in range(3):
-                    P[fr, i] = src_p[i]
-                for i in range(9):
-                    R[fr, i] = src_r[i]
-        sat = f64(run[R_SAT] + 8 * r, 1)
-        sat[0] = fp[6]
-        idx = carray(as_pointer(run[R_CTRLIDX]), nu, dtype=i8)
-        for a in range(nu):
-            ctrl[a] = tau[idx[a]]
+        control(m, d, reg_address, jac_site, jac_body)
 
     return callback, registry

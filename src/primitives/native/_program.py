@@ -27,7 +27,7 @@ from ..eda.impedance import (
 )
 from ..errors import ShapeError, UnknownNameError
 from ..trajectory import Trajectory
-from . import _kernel as K
+from . import _layout as K
 
 SUPPORTED = (JointImpedance, TaskImpedance, JointDamping, Repeller, GravityCompensation,
              TorqueLimit)

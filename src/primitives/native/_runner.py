@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from ..errors import ControllerError, InvalidParameterError, SimulationDiverged
-from . import _kernel as K
+from . import _layout as K
 from ._program import Program, frame_id
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -44,7 +44,9 @@ class _Installed:
     @contextmanager
     def slots(self, contexts: list[tuple[int, int]]) -> Iterator[None]:
         """Register ``(data address, context address)`` rows for the duration of a run."""
-        cfunc, registry = K.compiled()
+        from ._kernel import compiled  # numba: imported by the first native run
+
+        cfunc, registry = compiled()
         rows: list[int] = []
         with self.lock:
             current = mujoco.get_mjcb_control()
@@ -121,10 +123,10 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
     ctx[K.C_SUBCOM], ctx[K.C_XANCHOR] = d.subtree_com.ctypes.data, d.xanchor.ctypes.data
     ctx[K.C_XAXIS] = d.xaxis.ctypes.data
     number = d.warning.number  # a strided view of the live warning table
-    ctx[K.C_WARN] = number.ctypes.data + K._BADQACC * number.strides[0]
+    ctx[K.C_WARN] = number.ctypes.data + K.BADQACC * number.strides[0]
     ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
     ctx[K.C_LASTROW] = -1
-    number[K._BADQACC] = 0  # the callback counts from zero
+    number[K.BADQACC] = 0  # the callback counts from zero
     return ctx
 
 
@@ -184,7 +186,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
         DATA.give(m, datas)
     # what the callback could not see: a warning in, or a bad velocity after, the last step
     for d, c in zip(datas, ctxs):
-        if int(d.warning.number[K._BADQACC]) != 0 and c[K.C_LASTROW] >= 0:
+        if int(d.warning.number[K.BADQACC]) != 0 and c[K.C_LASTROW] >= 0:
             e, k = divmod(int(c[K.C_LASTROW]), steps)
             if status[e, 1] == K.OK:
                 status[e] = k + 1, K.BAD_ACCELERATION
