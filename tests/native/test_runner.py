@@ -139,6 +139,29 @@ def test_divergence_stops_at_the_same_step_as_the_python_path(planar2):
     _assert_clean()
 
 
+def test_a_bad_acceleration_stops_at_the_same_step_as_the_python_path(planar2):
+    stiff = JointImpedance(4e6, 0.0, [1.0, 1.0])
+    with pytest.raises(SimulationDiverged, match="BADQACC") as nat:
+        native.run(planar2, stiff, 0.5, max_velocity=1e150)  # only MuJoCo's own check acts
+    with pytest.raises(SimulationDiverged, match="BADQACC") as ref:
+        pm.Simulation(planar2, control_model="mujoco", max_velocity=1e150).run(stiff, 0.5)
+    assert nat.value.time == pytest.approx(ref.value.time)
+    _assert_same(nat.value.record, ref.value.record)
+
+
+def test_a_diverging_episode_leaves_the_others_of_its_batch_alone(planar2):
+    stiff, calm = JointImpedance(4e6, 0.0, [1.0, 1.0]), JointImpedance(50, 10, [0.5, 0.5])
+    with pytest.raises(SimulationDiverged) as exc:
+        native.run_batch(planar2, [calm, stiff, calm, stiff], 0.4, threads=2, max_velocity=50.0)
+    recs = exc.value.records
+    assert [r.stopped is None for r in recs] == [True, False, True, False]
+    assert exc.value.record is recs[1]
+    ref = pm.Simulation(planar2, control_model="mujoco").run(calm, 0.4)
+    for r in (recs[0], recs[2]):
+        _assert_same(r, ref)
+    _assert_clean()
+
+
 def test_a_non_finite_torque_is_a_controller_error(planar2):
     p = planar2.forward_kinematics([0.3, 1.2])
     huge = Repeller(p + [0.0, 1e-4, 0.0], k=1e300, n=6, epsilon=0.0)  # |F| overflows

@@ -29,8 +29,10 @@ from ._layout import (
     BAD_TORQUE,
     BAD_VELOCITY,
     BADQACC,
+    C_BIAS,
     C_CTRL,
     C_LASTROW,
+    C_PASSIVE,
     C_QPOS,
     C_QVEL,
     C_RUN,
@@ -120,6 +122,31 @@ def f64(address: int, shape: Any) -> Any:
     return carray(as_pointer(address), shape, dtype=np.float64)
 
 
+@numba.njit(inline="always")
+def park(ctx: Any, run: Any, rows: int, first: int, nv: int, nu: int
+         ) -> None:  # pragma: no cover - runs in compiled code
+    """Hold a stopped episode still for the rest of its rollout.
+
+    No torque, no velocity, the forces of this step cleared, back at its first recorded state:
+    MuJoCo does not go on integrating a diverged state (and warning about it) while the other
+    episodes of the batch run.
+    """
+    ctrl = f64(ctx[C_CTRL], nu)
+    for a in range(nu):
+        ctrl[a] = 0.0
+    q = f64(ctx[C_QPOS], nv)
+    dq = f64(ctx[C_QVEL], nv)
+    bias = f64(ctx[C_BIAS], nv)
+    passive = f64(ctx[C_PASSIVE], nv)
+    q0 = f64(run[R_Q] + 8 * nv * first, nv)
+    for i in range(nv):
+        if rows > 0:
+            q[i] = q0[i]
+        dq[i] = 0.0
+        bias[i] = 0.0
+        passive[i] = 0.0
+
+
 # An explicit signature: compiled (or loaded from numba's cache) when this module is imported,
 # with plain int64 addresses, so the cache entry is the same in every process.
 @numba.njit(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
@@ -161,8 +188,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
     e = r // nstep
     k = r - e * nstep
     if status[e, 1] != OK:
-        for a in range(nu):
-            ctrl[a] = 0.0
+        park(ctx, run, status[e, 0], e * nstep, nv, nu)
         return
     q = f64(ctx[C_QPOS], nv)
     dq = f64(ctx[C_QVEL], nv)
@@ -173,8 +199,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
         if not v2 < runf[R_VMAX2]:
             status[e, 0] = k
             status[e, 1] = BAD_VELOCITY
-            for a in range(nu):
-                ctrl[a] = 0.0
+            park(ctx, run, k, e * nstep, nv, nu)
             return
     scratch = f64(ctx[C_SCRATCH], 4 * nv + 8)
     jac = scratch[: 3 * nv]
@@ -287,8 +312,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
     if not (t2 - t2 == 0.0):  # NaN or inf (overflow of the square too)
         status[e, 0] = k
         status[e, 1] = BAD_TORQUE
-        for a in range(nu):
-            ctrl[a] = 0.0
+        park(ctx, run, k, e * nstep, nv, nu)
         return
     Q = f64(run[R_Q] + 8 * nv * r, nv)
     DQ = f64(run[R_DQ] + 8 * nv * r, nv)

@@ -9,7 +9,7 @@ SITE, BODY = 0, 1
 
 # --- per-data context (int64 slots) --------------------------------------------------------
 (C_QPOS, C_QVEL, C_CTRL, C_SITE_XPOS, C_SITE_XMAT, C_XPOS, C_XMAT, C_SUBCOM, C_XANCHOR,
- C_XAXIS, C_WARN, C_SCRATCH, C_RUN, C_LASTROW, _C_SPARE) = range(15)
+ C_XAXIS, C_WARN, C_SCRATCH, C_RUN, C_LASTROW, C_BIAS, C_PASSIVE) = range(16)
 CTX_SIZE = 16
 
 # --- per-run table (int64 slots; R_VMAX2 holds the bits of a float64) ------------------------

@@ -122,6 +122,7 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
     ctx[K.C_XPOS], ctx[K.C_XMAT] = d.xpos.ctypes.data, d.xmat.ctypes.data
     ctx[K.C_SUBCOM], ctx[K.C_XANCHOR] = d.subtree_com.ctypes.data, d.xanchor.ctypes.data
     ctx[K.C_XAXIS] = d.xaxis.ctypes.data
+    ctx[K.C_BIAS], ctx[K.C_PASSIVE] = d.qfrc_bias.ctypes.data, d.qfrc_passive.ctypes.data
     number = d.warning.number  # a strided view of the live warning table
     ctx[K.C_WARN] = number.ctypes.data + K.BADQACC * number.strides[0]
     ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
@@ -155,7 +156,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
                       (K.R_SAT, SAT), (K.R_STATUS, status), (K.R_FRAMES, frame_ids),
                       (K.R_EPISODES, episodes), (K.R_CTRLIDX, ctrl_index)):
         run[slot] = arr.ctypes.data
-    run.view(np.float64)[K.R_VMAX2] = max_velocity**2
+    run.view(np.float64)[K.R_VMAX2] = min(max_velocity, 1e150) ** 2
 
     # initial states as Simulation.run makes them: reset, set q and dq, forward
     threads = max(1, min(int(threads), nb))
@@ -192,7 +193,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
                 status[e] = k + 1, K.BAD_ACCELERATION
     v = state[:, -1, 1 + m.nq: 1 + m.nq + n]
     for e in range(nb):
-        if status[e, 1] == K.OK and not float(v[e] @ v[e]) < max_velocity**2:
+        if status[e, 1] == K.OK and not float(v[e] @ v[e]) < min(max_velocity, 1e150) ** 2:
             status[e] = steps, K.BAD_VELOCITY
     return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, status,
                     [p.saturation for p in programs])
