@@ -46,9 +46,9 @@ class _Installed:
         """Register ``(data address, context address)`` rows for the duration of a run."""
         from ._kernel import compiled  # numba: imported by the first native run
 
-        cfunc, registry = compiled()
         rows: list[int] = []
         with self.lock:
+            cfunc, registry = compiled()  # under the lock: one callback and registry, ever
             current = mujoco.get_mjcb_control()
             if self.users == 0 and current is not None and current is not cfunc.ctypes:
                 raise CallbackBusy(
