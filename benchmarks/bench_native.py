@@ -181,7 +181,8 @@ def first_use(quick: bool) -> list[str]:
     first = _bench.cold(setup + "; from primitives import native; native.run(arm, Z, 0.01)",
                         repeats)[0] - base
     return [f"first native run in a fresh process: {first:.2f} s "
-            f"(of which importing numba {numba:.2f} s, the rest compiling the callback)"]
+            f"(of which importing numba {numba:.2f} s; the rest is numba's start-up, loading its "
+            f"cached interpreter and compiling the small per-process callback)"]
 
 
 def main() -> None:

@@ -2,6 +2,7 @@
 
     python benchmarks/run_all.py --quick     # what CI runs: every benchmark must run, in short
     python benchmarks/run_all.py             # the full tables, for a quiet machine
+    python benchmarks/run_all.py --write-docs native scaling coldstart   # and docs/speed.rst's
 
 With ``--quick`` a benchmark must accept ``--quick`` (a short mode); one that does not is run
 without it only when it declares no ``argparse`` options at all, and is otherwise reported as
@@ -39,6 +40,9 @@ def command(path: Path, quick: bool) -> list[str]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="every benchmark in its short mode")
+    parser.add_argument("--write-docs", action="store_true",
+                        help="also save each output as docs/_speed_<name>.txt (docs/speed.rst "
+                        "includes those of native, scaling and coldstart)")
     parser.add_argument("only", nargs="*", help="run only benchmarks whose name contains these")
     args = parser.parse_args()
     env = os.environ.copy()
@@ -50,7 +54,15 @@ def main() -> int:
         cmd = command(path, args.quick)
         print(f"=== {path.name} {' '.join(cmd[2:])}", flush=True)
         t0 = time.perf_counter()
-        done = subprocess.run(cmd, env=env, cwd=HERE.parent)
+        if args.write_docs:
+            done = subprocess.run(cmd, env=env, cwd=HERE.parent, stdout=subprocess.PIPE,
+                                  text=True)
+            print(done.stdout, end="")
+            if done.returncode == 0:
+                name = path.stem.removeprefix("bench_")
+                (HERE.parent / "docs" / f"_speed_{name}.txt").write_text(done.stdout)
+        else:
+            done = subprocess.run(cmd, env=env, cwd=HERE.parent)
         print(f"=== {path.name}: {'ok' if done.returncode == 0 else 'FAILED'} "
               f"in {time.perf_counter() - t0:.1f} s", flush=True)
         if done.returncode != 0:
