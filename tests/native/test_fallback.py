@@ -94,3 +94,16 @@ def test_bad_input_raises_as_the_python_path_does(planar2):
         native.run(planar2, JointDamping(1.0), 0.3, q=[0.0, 0.0, 0.0])
     with pytest.raises(ShapeError, match="3 rows for 2 actions"):
         native.run_batch(planar2, [JointDamping(1.0)] * 2, 0.3, q=np.zeros((3, 2)))
+
+
+def test_numba_is_imported_by_the_first_native_run_only():
+    import subprocess
+    import sys
+
+    code = ("import sys, primitives as pm; from primitives import native; "
+            "arm = pm.robots.load('planar2'); "
+            "assert native.unsupported_reason(arm, pm.eda.JointDamping(1.0)) is None; "
+            "assert 'numba' not in sys.modules, 'numba imported early'; "
+            "native.run(arm, pm.eda.JointDamping(1.0), 0.01); "
+            "assert 'numba' in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
