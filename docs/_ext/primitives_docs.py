@@ -40,6 +40,7 @@ API_MODULES = [
     "primitives.dmp",
     "primitives.control",
     "primitives.paper",
+    "primitives.native",
 ]
 
 #: The paper's examples (issue 7's gallery names), in the paper's order.
