@@ -57,13 +57,22 @@ def interleaved(cases: dict[str, Callable[[], float]], repeats: int) -> dict[str
     return {k: statistics.median(v) for k, v in values.items()}
 
 
-def timed(fn: Callable[[], object], per: float = 1.0) -> Callable[[], float]:
-    """A case: seconds of one call of ``fn``, divided by ``per``."""
+def timed(fn: Callable[[], object], per: float = 1.0,
+          clock: Callable[[], float] = time.perf_counter) -> Callable[[], float]:
+    """A case: seconds of one call of ``fn`` on ``clock``, divided by ``per``.
+
+    ``time.process_time`` (CPU time of this process) is the clock for single-threaded loops on a
+    shared machine: time taken by other processes is not counted. Wall time (the default) is the
+    clock whenever threads are meant to overlap.
+    """
     def case() -> float:
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        return (time.perf_counter() - t0) / per
+        return (clock() - t0) / per
     return case
+
+
+CPU = time.process_time
 
 
 def cold(code: str, repeats: int) -> tuple[float, float]:

@@ -14,7 +14,6 @@ repeats; BLAS pinned to one thread.
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import _bench  # before numpy: pins BLAS to one thread
 import mujoco
@@ -32,10 +31,10 @@ def bare_loop(arm: pm.robots.RobotArm, steps: int) -> float:
     m = arm.mj_model
     d = mujoco.MjData(m)
     d.qpos[:] = arm.home
-    t0 = time.perf_counter()
+    t0 = _bench.CPU()
     for _ in range(steps):
         mujoco.mj_step(m, d)
-    return (time.perf_counter() - t0) / steps
+    return (_bench.CPU() - t0) / steps
 
 
 def bare_rollout(arm: pm.robots.RobotArm, steps: int) -> float:
@@ -46,9 +45,9 @@ def bare_rollout(arm: pm.robots.RobotArm, steps: int) -> float:
     state = np.empty((1, mujoco.mj_stateSize(m, mujoco.mjtState.mjSTATE_FULLPHYSICS)))
     mujoco.mj_getState(m, d, state[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
     control = np.zeros((1, steps, m.nu))
-    t0 = time.perf_counter()
+    t0 = _bench.CPU()
     rollout.rollout(m, d, state, control)
-    return (time.perf_counter() - t0) / steps
+    return (_bench.CPU() - t0) / steps
 
 
 def actions(arm: pm.robots.RobotArm) -> pm.Action:
@@ -63,7 +62,9 @@ def actions(arm: pm.robots.RobotArm) -> pm.Action:
 
 def per_step(quick: bool) -> list[str]:
     steps, repeats = (500, 3) if quick else (3000, 9)
-    lines = [f"{'robot':8s} {'loop (whole run, recording t q dq tau ee)':44s} "
+    lines = ["per-step CPU time of this process (other jobs' time not counted), "
+             f"runs of {steps} steps",
+             f"{'robot':8s} {'loop (whole run, recording t q dq tau ee)':44s} "
              f"{'us/step':>8s} {'x bare':>7s} {'x rollout':>9s}"]
     for name in ("planar2", "panda"):
         lines += _per_step_robot(pm.robots.load(name), steps, repeats)
@@ -81,11 +82,12 @@ def _per_step_robot(arm: pm.robots.RobotArm, steps: int, repeats: int) -> list[s
     cases = {
         "bare mj_step (Python loop)": lambda: bare_loop(arm, steps),
         "bare mujoco.rollout (C loop)": lambda: bare_rollout(arm, steps),
-        "native.run": _bench.timed(lambda: native.run(arm, Z, steps * dt, q=q0), steps),
+        "native.run": _bench.timed(
+            lambda: native.run(arm, Z, steps * dt, q=q0), steps, _bench.CPU),
         "Simulation.run, mujoco model": _bench.timed(
-            lambda: sim_mj.run(Z, steps * dt, q=q0), steps),
+            lambda: sim_mj.run(Z, steps * dt, q=q0), steps, _bench.CPU),
         "Simulation.run, pinocchio model": _bench.timed(
-            lambda: sim_pin.run(Z, steps * dt, q=q0), steps),
+            lambda: sim_pin.run(Z, steps * dt, q=q0), steps, _bench.CPU),
     }
     res = _bench.interleaved(cases, repeats)
     base, roll = res["bare mj_step (Python loop)"], res["bare mujoco.rollout (C loop)"]
@@ -146,27 +148,30 @@ def learning(quick: bool) -> list[str]:
     sim_pin, sim_mj = pm.Simulation(arm), pm.Simulation(arm, control_model="mujoco")
     native.run(arm, policy(0), 0.01, q=q0)  # compile outside the timing
     per = float(count)
+    cpu = _bench.CPU
     cases = {
         "Python path (pinocchio model)": _bench.timed(
-            lambda: [cost(sim_pin.run(policy(e), 1.5, q=q0)) for e in range(count)], per),
+            lambda: [cost(sim_pin.run(policy(e), 1.5, q=q0)) for e in range(count)], per, cpu),
         "Python path (mujoco model)": _bench.timed(
-            lambda: [cost(sim_mj.run(policy(e), 1.5, q=q0)) for e in range(count)], per),
+            lambda: [cost(sim_mj.run(policy(e), 1.5, q=q0)) for e in range(count)], per, cpu),
         "native.run, one at a time": _bench.timed(
-            lambda: [cost(native.run(arm, policy(e), 1.5, q=q0)) for e in range(count)], per),
-        "native.run_batch, 2 threads": _bench.timed(
+            lambda: [cost(native.run(arm, policy(e), 1.5, q=q0)) for e in range(count)], per,
+            cpu),
+        "native.run_batch, 2 threads (wall)": _bench.timed(
             lambda: [cost(r) for r in native.run_batch(
                 arm, [policy(e) for e in range(count)], 1.5, q=q0, threads=2)], per),
         "  of which the DMP rollouts": _bench.timed(
-            lambda: [policy(e) for e in range(count)], per),
+            lambda: [policy(e) for e in range(count)], per, cpu),
     }
     res = _bench.interleaved(cases, repeats)
     base = res["Python path (pinocchio model)"]
     lines = [f"learning episodes, planar2 1.5 s, TaskImpedance on a DMP rollout "
-             f"(3-D, 20 basis), {count} per round:"]
+             f"(3-D, 20 basis), {count} per round (CPU time, but the 2-thread row):"]
     for k, v in res.items():
         lines.append(f"  {k:34s} {v * 1e3:8.2f} ms/episode {1 / v:8.1f} episodes/s "
                      f"{base / v:6.1f}x")
-    best = base / min(res["native.run, one at a time"], res["native.run_batch, 2 threads"])
+    best = base / min(res["native.run, one at a time"],
+                      res["native.run_batch, 2 threads (wall)"])
     lines.append(f"  goal: >= {GOALS['learning']}x the Python path: {best:.1f}x "
                  f"({'met' if best >= GOALS['learning'] else 'NOT met'})")
     return lines

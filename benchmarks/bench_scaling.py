@@ -60,10 +60,10 @@ def row(arm: pm.robots.RobotArm, action: pm.Action, steps: int, repeats: int
     native.run(arm, action, 2 * dt, q=q0)  # compiled once per process, outside the timing
     sim_mj, sim_pin = pm.Simulation(arm, control_model="mujoco"), pm.Simulation(arm)
     cases = dict(zip(LOOPS, (
-        _bench.timed(lambda: bare(arm, steps), steps / 1e6),
-        _bench.timed(lambda: native.run(arm, action, steps * dt, q=q0), steps / 1e6),
-        _bench.timed(lambda: sim_mj.run(action, steps * dt, q=q0), steps / 1e6),
-        _bench.timed(lambda: sim_pin.run(action, steps * dt, q=q0), steps / 1e6),
+        _bench.timed(lambda: bare(arm, steps), steps / 1e6, _bench.CPU),
+        _bench.timed(lambda: native.run(arm, action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
+        _bench.timed(lambda: sim_mj.run(action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
+        _bench.timed(lambda: sim_pin.run(action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
     )))
     return _bench.interleaved(cases, repeats)
 
@@ -79,6 +79,7 @@ def main() -> None:
     steps, repeats = (300, 3) if args.quick else (2000, 7)
     print(_bench.machine())
     head = " ".join(f"{k:>15s}" for k in LOOPS)
+    print(f"per-step CPU time of this process (other jobs' time not counted), {steps} steps")
     print(f"us/step and x bare    {head}")
     arms = {n: pm.robots.load(n) for n in ("planar2", "planar5", "ur5", "panda")}
     print("-- DOF (TaskImpedance + JointDamping + Repeller)")

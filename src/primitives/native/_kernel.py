@@ -157,7 +157,8 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
     reg = carray(as_pointer(reg_address), (REGISTRY_SLOTS, 2), dtype=np.int64)
     me = as_address(d)
     ca = 0
-    for slot in range(REGISTRY_SLOTS):
+    # row 0 holds the number of rows in use (a bound), the slots follow
+    for slot in range(1, min(reg[0, 0], REGISTRY_SLOTS)):
         if reg[slot, 0] == me:
             ca = reg[slot, 1]
             break
@@ -361,7 +362,8 @@ def compiled() -> tuple[Any, np.ndarray]:
     """The C callback of this process and its registry, made on first use.
 
     The registry is an int64 array of shape (REGISTRY_SLOTS, 2) whose address is compiled into
-    the callback; the runner writes and clears its rows.
+    the callback: row 0 holds one past the highest row in use, rows 1 and up ``(data address,
+    context address)``; the runner writes and clears them.
     """
     import mujoco
 

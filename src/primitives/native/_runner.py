@@ -53,13 +53,14 @@ class _Installed:
             if self.users == 0 and current is not None and current is not cfunc.ctypes:
                 raise CallbackBusy(
                     "a MuJoCo control callback is already installed (mujoco.set_mjcb_control)")
-            free = np.flatnonzero(registry[:, 0] == 0).tolist()
+            free = (1 + np.flatnonzero(registry[1:, 0] == 0)).tolist()
             if len(free) < len(contexts):
-                raise CallbackBusy(f"more than {K.REGISTRY_SLOTS} native simulations at once")
+                raise CallbackBusy(f"more than {K.REGISTRY_SLOTS - 1} native simulations at once")
             for i, (data_address, context_address) in zip(free, contexts):
                 registry[i, 1] = context_address  # the context first: the callback may look
                 registry[i, 0] = data_address
                 rows.append(i)
+            registry[0, 0] = max(int(registry[0, 0]), max(rows, default=0) + 1)
             if self.users == 0:
                 self.previous = current
                 mujoco.set_mjcb_control(cfunc.ctypes)
@@ -71,6 +72,8 @@ class _Installed:
                 for i in rows:
                     registry[i, 0] = 0
                     registry[i, 1] = 0
+                used = np.flatnonzero(registry[1:, 0])
+                registry[0, 0] = int(used[-1]) + 2 if used.size else 0
                 self.users -= 1
                 if self.users == 0:
                     mujoco.set_mjcb_control(self.previous)
