@@ -45,6 +45,7 @@ API_MODULES = [
     "primitives.paper",
     "primitives.learn",
     "primitives.plotting",
+    "primitives.native",
 ]
 
 #: The paper's examples (issue 7's gallery names), in the paper's order.

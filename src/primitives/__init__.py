@@ -10,6 +10,7 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 from . import _factories
+from ._startup import prefer_bundled_glfw as _prefer_bundled_glfw
 from ._version import __version__
 from .errors import (
     ControllerError,
@@ -23,6 +24,8 @@ from .errors import (
     SingularityError,
     UnknownNameError,
 )
+
+_prefer_bundled_glfw()  # before anything imports mujoco: saves ~0.2 s of a cold start
 
 __all__ = [
     "__version__",
