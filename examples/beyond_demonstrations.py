@@ -62,7 +62,7 @@ for d in demos:
 for dmp, style, label in ((plain, "-", "fit_many"), (aligned, "--", "fit_many, DTW"),
                           (dropped, ":", "5 % of samples dropped")):
     ax.plot(*dmp.rollout(times).position(times).T, style, lw=2, label=label)
-new = plain.rollout(times, start=plain.start_position + [0.03, -0.02])
+new = plain.rollout(times, start=plain.demo_start + [0.03, -0.02])
 ax.plot(*new.position(times).T, "-.", lw=2, label="new start")
 ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal", title="GShape: 7 recordings, one DMP")
 ax.legend(loc="best", fontsize=8)

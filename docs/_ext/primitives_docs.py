@@ -39,8 +39,13 @@ API_MODULES = [
     "primitives.robots",
     "primitives.eda",
     "primitives.dmp",
+    "primitives.promp",
+    "primitives.demonstrations",
     "primitives.control",
     "primitives.paper",
+    "primitives.learn",
+    "primitives.plotting",
+    "primitives.native",
 ]
 
 #: The paper's examples (issue 7's gallery names), in the paper's order.
@@ -147,13 +152,15 @@ def example_role(name, rawtext, text, lineno, inliner, options=None, content=Non
     else:
         title, target = "", text
     stem = target.strip().removesuffix(".py")
-    if not (EXAMPLES / f"{stem}.py").is_file():
+    found = sorted(EXAMPLES.rglob(f"{stem}.py"))  # examples/paper/, examples/beyond/, ...
+    if not found:
         if os.environ.get("PRIMITIVES_DOCS_ALLOW_MISSING_EXAMPLES") == "1":
             return [nodes.literal(rawtext, stem)], []  # while the examples are being written
         msg = inliner.reporter.warning(
             f"gallery example examples/{stem}.py does not exist", line=lineno)
         return [nodes.literal(rawtext, stem)], [msg]
-    ref = f"sphx_glr_auto_examples_{stem}.py"
+    rel = found[0].relative_to(EXAMPLES).with_suffix("").as_posix().replace("/", "_")
+    ref = f"sphx_glr_auto_examples_{rel}.py"
     node = pending_xref(rawtext, refdomain="std", reftype="ref", reftarget=ref,
                         refexplicit=bool(title), refwarn=True)
     node += nodes.inline(rawtext, title or stem)
@@ -190,7 +197,39 @@ def public_bases(app, name, obj, options, bases: list) -> None:
             todo[:0] = [x for x in b.__bases__ if x is not object]
         elif b not in out:
             out.append(b)
-    bases[:] = out
+    # only private bases (DMP, the robot models): say "object" rather than an empty "Bases:"
+    bases[:] = out or [object]
+
+
+_SECTIONS = {"Parameters", "Returns", "Yields", "Receives", "Other Parameters", "Raises",
+             "Warns", "Warnings", "See Also", "Notes", "References", "Examples", "Attributes",
+             "Methods", "Signals"}
+
+
+def _is_header(lines: list[str], k: int) -> bool:
+    return (k + 1 < len(lines) and lines[k].strip() in _SECTIONS
+            and set(lines[k + 1].strip()) == {"-"})
+
+
+def signals_section(app, what, name, obj, options, lines: list[str]) -> None:
+    """Move a numpydoc ``Signals`` section into a rubric of the extended summary.
+
+    numpydoc knows no such section and would drop it; as a rubric before the first section it
+    is rendered as written.
+    """
+    starts = [k for k in range(len(lines)) if _is_header(lines, k)]
+    sig = [k for k in starts if lines[k].strip() == "Signals"]
+    if not sig:
+        return
+    i = sig[0]
+    end = next((k for k in starts if k > i), len(lines))
+    body = lines[i + 2:end]
+    del lines[i:end]
+    first = next((k for k in range(len(lines)) if _is_header(lines, k)), len(lines))
+    block = [".. rubric:: Signals", "", *body]
+    if block[-1].strip():
+        block.append("")
+    lines[first:first] = block
 
 
 def keep_abstract_private(app, what, name, obj, skip, options):
@@ -233,6 +272,7 @@ def setup(app):
     """Register the role and the API-page writer (before Sphinx lists the source files)."""
     app.add_role("example", example_role)
     app.connect("autodoc-process-bases", public_bases)
+    app.connect("autodoc-process-docstring", signals_section, priority=400)  # before numpydoc
     app.connect("autodoc-skip-member", keep_abstract_private)
     app.connect("missing-reference", resolve_reexported)
     app.connect("config-inited", write_api_pages)  # before Sphinx lists the sources

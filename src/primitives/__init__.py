@@ -9,17 +9,23 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from . import _factories
+from ._startup import prefer_bundled_glfw as _prefer_bundled_glfw
 from ._version import __version__
 from .errors import (
     ControllerError,
     FileFormatError,
+    FileWriteError,
     InvalidParameterError,
+    MissingFileError,
     PrimitivesError,
     ShapeError,
     SimulationDiverged,
     SingularityError,
     UnknownNameError,
 )
+
+_prefer_bundled_glfw()  # before anything imports mujoco: saves ~0.2 s of a cold start
 
 __all__ = [
     "__version__",
@@ -45,11 +51,13 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "MissingFileError",
+    "FileWriteError",
 ]
 
 _SUBMODULES = {"robots", "dmp", "eda", "control", "paper", "plotting", "actions", "trajectory",
                "orientation", "simulation", "errors", "rotations"}
-_SUBMODULES |= {"demonstrations"}
+_SUBMODULES |= {"demonstrations", "promp", "learn"}
 _LAZY = {
     "Action": "actions",
     "Superposition": "actions",
@@ -67,6 +75,16 @@ if TYPE_CHECKING:  # pragma: no cover
     from .orientation import OrientationTrajectory
     from .simulation import Record, Simulation
     from .trajectory import Constant, SampledTrajectory, Trajectory
+
+
+def _simulation_of(arm: Any, **kwargs: Any) -> Any:
+    """``arm.simulation(**kwargs)``: the robots floor asks for it through ``_factories``."""
+    from .simulation import Simulation
+
+    return Simulation(arm, **kwargs)
+
+
+_factories.provide_simulation(_simulation_of)
 
 
 def __getattr__(name: str) -> Any:

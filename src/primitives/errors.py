@@ -19,6 +19,8 @@ __all__ = [
     "SimulationDiverged",
     "ControllerError",
     "FileFormatError",
+    "MissingFileError",
+    "FileWriteError",
     "FitWarning",
 ]
 
@@ -99,3 +101,11 @@ class FitWarning(UserWarning):
     (e.g. ``DMP.fit_report``). Turn it into an error with
     ``warnings.simplefilter("error", FitWarning)``.
     """
+
+
+class MissingFileError(PrimitivesError, FileNotFoundError):
+    """A file that should be read does not exist (also a ``FileNotFoundError``)."""
+
+
+class FileWriteError(PrimitivesError, OSError):
+    """A file could not be written: no such folder, no permission, a folder in the way."""

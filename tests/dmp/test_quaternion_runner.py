@@ -45,10 +45,10 @@ def test_stepping_on_the_grid_equals_the_batch_rollout(fitted, kw):
 def test_a_constant_coupling_adds_to_the_forcing_term(fitted):
     # a pure coupling on a DMP with zero weights: rotating about z from rest at the goal,
     # tau d(eta)/dt = -alpha_z eta + C at start -> initial angular acceleration C / tau^2
-    run = start_quaternion(fitted, start=fitted.goal_orientation, goal=fitted.goal_orientation,
+    run = start_quaternion(fitted, start=fitted.demo_goal, goal=fitted.demo_goal,
                            t0=0.0, forcing_window=True)
-    free = start_quaternion(fitted, start=fitted.goal_orientation,
-                            goal=fitted.goal_orientation)
+    free = start_quaternion(fitted, start=fitted.demo_goal,
+                            goal=fitted.demo_goal)
     run.step(1e-4, coupling=[0.0, 0.0, 5.0])
     free.step(1e-4)
     dw = (run.angular_velocity - free.angular_velocity) / 1e-4

@@ -120,7 +120,7 @@ class FinalVelocityDMP:
         s = np.exp(-model.alpha_s / tau * ts0)
         w = lstsq_operator(model.forcing_term.design_matrix(s)) @ (f / scale)
         fitted = model._copy_with(weights=np.ascontiguousarray(w.T), tau=tau,
-                                  start_position=np.array(y0), goal_position=np.array(g),
+                                  demo_start=np.array(y0), demo_goal=np.array(g),
                                   amplitude=np.array(model.amplitude), scaled=scaled)
         return cls(fitted, readonly(np.array(vf)))
 
@@ -134,7 +134,7 @@ class FinalVelocityDMP:
              t0: float = 0.0) -> MovingGoal:
         """The effective goal trajectory the rollout is attracted to."""
         n = self.dmp.n_dims
-        g = self.dmp.goal_position if goal is None else as_vector(goal, "goal", n)
+        g = self.dmp.demo_goal if goal is None else as_vector(goal, "goal", n)
         vf = self.final_velocity if final_velocity is None else as_vector(
             final_velocity, "final_velocity", n)
         tau_ = self.dmp.tau if tau is None else float(tau)

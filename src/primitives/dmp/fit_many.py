@@ -96,7 +96,7 @@ def fit_many(dmp: DMP, demos: Any, align: str | None, ridge: float | None) -> DM
     # the residual of several demonstrations includes their spread: reported, not warned
     report = FitReport(total, total / np.where(ex > 0, ex, 1.0), cond, rho, "many", per)
     out = dmp._copy_with(weights=np.ascontiguousarray(w.T), tau=tau,
-                         start_position=y0.mean(axis=0), goal_position=g.mean(axis=0),
+                         demo_start=y0.mean(axis=0), demo_goal=g.mean(axis=0),
                          amplitude=np.array(dmp.amplitude), scaled=scaled)
     object.__setattr__(out, "_fit_report", report)
     report.warn(stacklevel=4)

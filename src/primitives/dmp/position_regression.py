@@ -43,7 +43,7 @@ most a few micrometres; it also bounds the weights when basis functions outnumbe
 in a phase interval.
 
 The start and goal stay the first and last samples, as for every fit (the documented
-meaning of ``start_position`` and ``goal_position``); on noisy data the rollout so ends
+meaning of ``demo_start`` and ``demo_goal``); on noisy data the rollout so ends
 within the sensor noise of the true goal.
 """
 

@@ -38,12 +38,12 @@ def start_quaternion(dmp: QuaternionDMP, *, start: npt.ArrayLike | None = None,
     ``time`` [s] is the runner's clock at the start (it rests at ``start`` before ``t0``),
     ``velocity`` the world-axis angular velocity [rad/s] at ``t0``.
     """
-    q0 = dmp.start_orientation if start is None else _orientation(start, "start")
+    q0 = dmp.demo_start if start is None else _orientation(start, "start")
     if goal is None and start is None:
-        g = dmp.goal_orientation
+        g = dmp.demo_goal
     else:
-        g_in = dmp.goal_orientation if goal is None else _orientation(goal, "goal")
-        demo_side = float(dmp.goal_orientation @ dmp.start_orientation) >= 0.0
+        g_in = dmp.demo_goal if goal is None else _orientation(goal, "goal")
+        demo_side = float(dmp.demo_goal @ dmp.demo_start) >= 0.0
         g = _align(g_in, q0, demo_side)
     tau_ = dmp.tau if tau is None else positive(tau, "tau")
     if not (math.isfinite(t0) and math.isfinite(time)):

@@ -173,8 +173,8 @@ def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.nda
     reports = []
     rel = relative_residual(rms, ya)
     for i in range(weights.shape[0]):
-        d = dmp._copy_with(weights=weights[i], tau=tau, start_position=np.array(y0[i]),
-                           goal_position=np.array(g[i]), amplitude=np.array(amplitude[i]),
+        d = dmp._copy_with(weights=weights[i], tau=tau, demo_start=np.array(y0[i]),
+                           demo_goal=np.array(g[i]), amplitude=np.array(amplitude[i]),
                            scaled=np.array(scaled[i]))
         rep = FitReport(rms[i], rel[i], cond, ridge, method, rms[i][None])
         object.__setattr__(d, "_fit_report", rep)

@@ -14,11 +14,10 @@ from .impedance import (
     GravityCompensation,
     JointDamping,
     JointImpedance,
-    Repeller,
     RotationalImpedance,
     TaskImpedance,
-    TorqueLimit,
 )
+from .limits import TorqueLimit
 from .orientation import (
     FixedOrientation,
     OrientationSubmovement,
@@ -27,7 +26,10 @@ from .orientation import (
     rotvec_from_rotation,
 )
 from .oscillation import FourierSeries, Oscillation
+from .repeller import Repeller
 from .submovement import PROFILES, BetaProfile, MinimumJerk, MinimumSnap, Profile, Submovement
+from .tank import EnergyTank
+from .variable import Schedule, VariableTaskImpedance
 
 __all__ = [
     "Submovement",
@@ -53,4 +55,7 @@ __all__ = [
     "TorqueLimit",
     "EnergyLimited",
     "energy_modulation",
+    "Schedule",
+    "VariableTaskImpedance",
+    "EnergyTank",
 ]

@@ -30,9 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy import special
 
-from .._validation import as_vector, positive, readonly
+from .._validation import as_real_array, as_vector, positive, readonly, real
 from ..errors import InvalidParameterError, ShapeError, UnknownNameError
 from ..trajectory import Trajectory
 from ._format import fmt as _fmt
@@ -134,6 +133,9 @@ class BetaProfile(Profile):
 
     def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
         """Return the derivative of order 0, 1 or 2 of ``s`` at ``u`` in [0, 1]."""
+        # imported here: scipy.special costs ~0.15 s to import, and only this profile needs it
+        from scipy import special
+
         a, b = self.a, self.b
         if order == 0:
             return special.betainc(a + 1.0, b + 1.0, u)
@@ -149,6 +151,10 @@ class BetaProfile(Profile):
         return self.a / (self.a + self.b)
 
 
+#: The speed profiles a :class:`Submovement` accepts by name: ``"minimum_jerk"`` (the paper's,
+#: a quintic with its speed peak at mid-movement), ``"minimum_snap"`` (a degree-7 polynomial,
+#: smoother at both ends) and ``"skewed"`` (a beta profile, ``a = 2``, ``b = 4``, whose speed
+#: peaks at a third of the movement). Pass a :class:`Profile` instance for any other.
 PROFILES: dict[str, Profile] = {
     "minimum_jerk": MinimumJerk(),
     "minimum_snap": MinimumSnap(),
@@ -226,20 +232,26 @@ class Submovement(Trajectory):
             raise InvalidParameterError("give exactly one of goal and displacement")
         if duration is None:
             raise InvalidParameterError("duration is required")
-        end = np.atleast_1d(np.asarray(goal if goal is not None else displacement, dtype=float))
-        end = as_vector(end, "goal" if goal is not None else "displacement")
-        s = np.asarray(start, dtype=float)
+        end_name = "goal" if goal is not None else "displacement"
+        end_value = goal if goal is not None else displacement
+        assert end_value is not None  # exactly one is given (checked above)
+        end = np.atleast_1d(as_real_array(end_value, end_name))
+        end = as_vector(end, end_name)
+        if end.shape[0] == 0:
+            raise ShapeError(f"{end_name} must have at least one dimension; got shape (0,)")
+        s = as_real_array(start, "start")
         if s.ndim == 0:
             s = as_vector(s, "start", end.shape[0], broadcast=True)
         else:
             s = as_vector(s, "start")
             if s.shape != end.shape:
                 raise ShapeError(
-                    f"start and goal must have the same shape; got {s.shape} and {end.shape}"
-                )
+                    f"start and {end_name} must have the same shape; got {s.shape} and "
+                    f"{end.shape}")
         g = end if goal is not None else s + end
-        if not np.isfinite(t0):
-            raise InvalidParameterError(f"t0 must be finite; got {t0!r}")
+        if not np.all(np.isfinite(g)):
+            raise InvalidParameterError(f"start + displacement must be finite; got {g.tolist()}")
+        t0 = real(t0, "t0")
         object.__setattr__(self, "start", readonly(s))
         object.__setattr__(self, "goal", readonly(np.array(g)))
         object.__setattr__(self, "duration", positive(duration, "duration"))

@@ -54,7 +54,7 @@ def run_eda() -> PaperRun:
     R0 = eda.OrientationSubmovement(R_s, R_g, duration=D, t0=T0)
     Z = (
         eda.TaskImpedance(1600, 800, virtual=p0, frame="ee")
-        + eda.RotationalImpedance(80, 8, virtual_orientation=R0, frame="ee")
+        + eda.RotationalImpedance(80, 8, virtual=R0, frame="ee")
         + eda.JointDamping([20, 20, 20, 20, 20, 20, 2])
         + eda.GravityCompensation()
     )
@@ -67,7 +67,7 @@ def learn_pose_dmp(samples: int = 200) -> dmp.PoseDMP:
 
     Both parts of the demonstration run from ``T0`` for ``D`` (the EDA variant's virtual
     trajectory, sampled at ``samples`` points), and are fitted with one ``tau = D`` on one
-    canonical system (N = 50, alpha_z = 10, beta_z = 2.5, alpha_s = 1, as SETUP's DMPs).
+    canonical system (N = 50, alpha_z = 10, beta_z = 2.5, alpha_s = 1, as the setups page's DMPs).
     """
     p_s, R_s, p_g, R_g = start_and_goal()
     p0 = eda.Submovement(start=p_s, goal=p_g, duration=D, t0=T0)
@@ -139,6 +139,6 @@ def run_dmp() -> PaperRun:
     )
     record = arm.simulation().run(controller, duration=DURATION, q=Q_START)
     m = len(record.t)
-    p_g = pose.position.goal_position
+    p_g = pose.position.demo_goal
     return task_run("pose", "dmp", record, ref.position.positions[:m], p_g,
                     R_ref=R_ref[:m])

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from .._factories import simulation_factory
 from ..errors import PrimitivesError, UnknownNameError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -70,6 +71,14 @@ class RobotArm:
         """Position of ``frame`` at configuration ``q``, shape (3,) [m]."""
         return self.model.forward_kinematics(q, frame)
 
+    def frame_pose(self, q: npt.ArrayLike, frame: str = "ee") -> tuple[np.ndarray, np.ndarray]:
+        """Position (3,) [m] and rotation (3, 3) (frame to world) of ``frame`` at ``q``.
+
+        The pose counterpart of :meth:`forward_kinematics`; neither changes the state of
+        :attr:`model`.
+        """
+        return self.model.frame_pose(q, frame)
+
     def mujoco_model(self) -> MujocoModel:
         """A :class:`MujocoModel` (the protocol computed by MuJoCo) with its own data."""
         from .mujoco_model import MujocoModel
@@ -77,15 +86,30 @@ class RobotArm:
         return MujocoModel(self._mj_model)
 
     def simulation(self, **kwargs: object) -> Simulation:
-        """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`)."""
-        from ..simulation import Simulation
+        """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`).
 
-        return Simulation(self, **kwargs)  # type: ignore[arg-type]
+        The simulation floor sits above the robots floor, so the factory is looked up, not
+        imported: the package registers it (see :mod:`primitives._factories`).
+        """
+        sim: Simulation = simulation_factory()(self, **kwargs)
+        return sim
 
     def __post_init__(self) -> None:
-        home = np.array(self.home, dtype=float)
+        from .._validation import as_vector  # local: the module's imports are arranged elsewhere
+
+        home = as_vector(self.home, "home", self.model.dof)  # one finite angle per joint
         home.setflags(write=False)  # the default start of every simulation of this arm
         object.__setattr__(self, "home", home)
+
+    def __reduce__(self) -> tuple[object, ...]:
+        # A loaded arm pickles as its name (and home): the worker loads it again, cheaply and
+        # without shipping the compiled models. Any other arm pickles its models by value.
+        cached = _load_cached.cache_info().currsize and self.name in _LOADERS and (
+            _load_cached(self.name).mj_model is self._mj_model
+            and _load_cached(self.name).model.pinocchio_model is self.model.pinocchio_model)
+        if cached:
+            return (_reload, (self.name, self.home.tolist()))
+        return (RobotArm, (self.name, self.model, self._mj_model, self.home.tolist()))
 
     def __repr__(self) -> str:
         return f"RobotArm({self.name!r}, dof={self.dof})"
@@ -238,6 +262,11 @@ def available() -> dict[str, str]:
 @functools.cache
 def _load_cached(name: str) -> RobotArm:
     return _LOADERS[name][0]()
+
+
+def _reload(name: str, home: list[float]) -> RobotArm:
+    arm = load(name)
+    return RobotArm(arm.name, arm.model, arm.mj_model, np.array(home))
 
 
 def load(name: str) -> RobotArm:
