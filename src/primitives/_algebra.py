@@ -93,6 +93,11 @@ def sum_repr(terms: Sequence[object], weights: Sequence[float]) -> str:
     return " + ".join(repr(t) if w == 1.0 else f"{w:g} * ({t!r})" for w, t in zip(weights, terms))
 
 
+# Operands no primitive can be added to, and that have no addition with a primitive of their
+# own: our error instead of Python's TypeError. Other objects get NotImplemented as usual.
+_PLAIN = (numbers.Number, str, bytes, list, tuple, dict, np.ndarray, type(None))
+
+
 class Superposable:
     """Mixin: ``a + b``, ``sum([...])``, ``w * a``, ``a * w``, ``-a`` and ``a - b``.
 
@@ -108,12 +113,25 @@ class Superposable:
 
     def __add__(self, other: object) -> Any:
         if not isinstance(other, self._KIND):
+            if isinstance(other, _PLAIN):
+                raise self._not_addable(other)
             return NotImplemented
         return self._SUM(*flatten(self._SUM, [(1.0, self), (1.0, other)]))
 
+    def _not_addable(self, other: object) -> InvalidParameterError:
+        kind = self._KIND.__name__
+        hint = (" (wrap a constant position in primitives.Constant)"
+                if kind == "Trajectory" and isinstance(other, _PLAIN) else "")
+        return InvalidParameterError(
+            f"+ and - combine one {kind} with another: cannot combine {type(other).__name__} "
+            f"{other!r:.40} with {type(self).__name__}{hint}")
+
     def __radd__(self, other: object) -> Any:
-        if isinstance(other, int | float) and other == 0:  # sum([...]) starts from 0
+        if isinstance(other, numbers.Real) and not isinstance(other, bool) and other == 0:
+            # sum([...]) starts from 0 (also np.sum's NumPy zero)
             return self
+        if isinstance(other, _PLAIN + (Superposable,)):  # e.g. an action plus a trajectory
+            raise self._not_addable(other)
         return NotImplemented
 
     def __rmul__(self, weight: object) -> Any:
@@ -130,7 +148,14 @@ class Superposable:
     def __neg__(self) -> Any:
         return -1.0 * self
 
+    def __rsub__(self, other: object) -> Any:
+        if isinstance(other, _PLAIN + (Superposable,)):
+            raise self._not_addable(other)
+        return NotImplemented
+
     def __sub__(self, other: object) -> Any:
         if not isinstance(other, self._KIND):
+            if isinstance(other, _PLAIN):
+                raise self._not_addable(other)
             return NotImplemented
         return self + (-1.0 * other)
