@@ -113,7 +113,7 @@ class Superposable:
 
     def __add__(self, other: object) -> Any:
         if not isinstance(other, self._KIND):
-            if isinstance(other, _PLAIN):
+            if isinstance(other, _PLAIN + (Superposable,)):
                 raise self._not_addable(other)
             return NotImplemented
         return self._SUM(*flatten(self._SUM, [(1.0, self), (1.0, other)]))
@@ -155,7 +155,7 @@ class Superposable:
 
     def __sub__(self, other: object) -> Any:
         if not isinstance(other, self._KIND):
-            if isinstance(other, _PLAIN):
+            if isinstance(other, _PLAIN + (Superposable,)):
                 raise self._not_addable(other)
             return NotImplemented
         return self + (-1.0 * other)
