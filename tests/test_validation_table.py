@@ -204,7 +204,7 @@ ROWS: list[tuple[str, Callable[[], object], type[Exception], str]] = [
     ("action + trajectory", lambda: Z + SUB, InvalidParameterError,
      "combine one Action with another: cannot combine Submovement"),
     ("trajectory - action", lambda: SUB - Z, InvalidParameterError,
-     "combine one Action with another"),
+     "combine one Trajectory with another: cannot combine JointImpedance"),
     ("trajectory + list", lambda: SUB + [1.0, 2.0], InvalidParameterError,
      "wrap a constant position in primitives.Constant"),
     ("as_action", lambda: pm.actions.as_action(3.0), InvalidParameterError, "controller must"),
