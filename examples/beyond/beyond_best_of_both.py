@@ -49,12 +49,6 @@ print(dmp)
 # same shape to another goal: the arc over the obstacle scales with the new displacement. The
 # rollout starts at 0.5 s, so the arm first rests at its home posture.
 duration = 5.0
-# sphinx_gallery_start_ignore
-import os  # noqa: E402
-
-if os.environ.get("PRIMITIVES_DOCS_FAST") == "1":
-    duration = 4.0  # the docs build's shortened run (CI)
-# sphinx_gallery_end_ignore
 dt = panda.mj_model.opt.timestep
 times = np.arange(0, duration, dt)
 t0 = 0.5
