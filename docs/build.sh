@@ -6,7 +6,10 @@
 #   PRIMITIVES_DOCS_FAST=1 bash docs/build.sh # shortened simulations (CI)
 #   bash docs/build.sh --clean                # from scratch (removes generated pages too)
 #
-# Needs the docs extra: python -m pip install -e ".[docs]"
+# Needs the docs extra: python -m pip install -e ".[docs]". No OpenGL is needed: the MuJoCo
+# renders of the robots (_static/robots/*.png) are committed, made by docs/render_robots.py
+# (MUJOCO_GL=egl, on a machine with libEGL). The gallery's notebooks get the outputs of this
+# build (docs/_ext/notebook_outputs.py).
 set -euo pipefail
 cd "$(dirname "$0")"
 if [ "${1:-}" = "--clean" ]; then
