@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from ..actions import Action, Superposition
-from ..eda.impedance import (
+from ..eda import (
     GravityCompensation,
     JointDamping,
     JointImpedance,
