@@ -68,7 +68,7 @@ def test_covariance_is_symmetric_psd_and_matches_std():
 
 
 def test_file_round_trip(tmp_path):
-    p = _fitted().condition(0.5, position=[1, 0.5, 1], std=0.01)
+    p = _fitted().condition(0.5, position=[1, np.nan, np.nan], std=0.01)  # 2, 3: no spread
     f = tmp_path / "reach.promp.npz"
     p.save(f)
     q = ProMP.load(f)

@@ -8,14 +8,14 @@ them, or of plain ``(t, y)`` pairs, through :func:`as_demonstrations`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_matrix, as_times, readonly
+from .._validation import as_matrix, as_times, positive, readonly, real
 from ..errors import InvalidParameterError, PrimitivesError, ShapeError
 
 __all__ = ["Demonstration", "as_demonstrations", "DemonstrationLike"]
@@ -77,7 +77,7 @@ class Demonstration:
         for key, arr in (("times", t), ("positions", p), ("velocities", v),
                          ("accelerations", a)):
             object.__setattr__(self, key, None if arr is None else readonly(np.array(arr)))
-        object.__setattr__(self, "name", str(name))
+        object.__setattr__(self, "name", "" if name is None else str(name))
 
     @property
     def n_dims(self) -> int:
@@ -124,11 +124,8 @@ class Demonstration:
         Velocities and accelerations are scaled with the time (by ``1/c`` and ``1/c^2`` for a
         time stretch ``c``); ``retimed(0.0, 1.0)`` is the time-normalised demonstration.
         """
-        d = self.duration if duration is None else float(duration)
-        if not np.isfinite(d) or d <= 0.0:
-            raise InvalidParameterError(f"duration must be finite and positive; got {duration!r}")
-        if not np.isfinite(start_time):
-            raise InvalidParameterError(f"start_time must be finite; got {start_time!r}")
+        d = self.duration if duration is None else positive(duration, "duration")
+        start_time = real(start_time, "start_time")
         c = d / self.duration
         v = None if self.velocities is None else self.velocities / c
         a = None if self.accelerations is None else self.accelerations / c**2
@@ -141,6 +138,8 @@ class Demonstration:
     def select(self, keep: npt.ArrayLike | slice) -> Demonstration:
         """The samples that a boolean mask, an index array or a slice ``keep`` selects."""
         idx = keep if isinstance(keep, slice) else np.asarray(keep)
+        if not isinstance(idx, slice) and idx.size == 0:
+            idx = idx.astype(int)  # an empty selection: refused below as too few samples
         v = None if self.velocities is None else self.velocities[idx]
         a = None if self.accelerations is None else self.accelerations[idx]
         return Demonstration(self.times[idx], self.positions[idx], v, a, self.name)
@@ -186,7 +185,8 @@ def as_demonstrations(demos: Iterable[DemonstrationLike] | Demonstration, name: 
     """
     if isinstance(demos, Demonstration):
         demos = [demos]
-    if isinstance(demos, np.ndarray) or not isinstance(demos, Iterable):
+    if (isinstance(demos, np.ndarray | str | bytes | Mapping)
+            or not isinstance(demos, Iterable)):
         raise InvalidParameterError(
             f"{name} must be a sequence of (t, y) pairs or Demonstrations; "
             f"got {type(demos).__name__}")

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError, PrimitivesError, UnknownNameError
+from .._validation import positive
+from ..errors import FileFormatError, MissingFileError, PrimitivesError, UnknownNameError
 from .demonstration import Demonstration
 
 __all__ = ["read_csv", "lasa", "lasa_shapes"]
@@ -67,8 +68,8 @@ def read_csv(path: str | os.PathLike[str], time: int | str = 0,
 
     Raises
     ------
-    FileNotFoundError
-        No such file.
+    MissingFileError
+        No such file (a ``FileNotFoundError``).
     FileFormatError
         Empty, ragged or non-numeric content, naming the line and column; times that do not
         strictly increase.
@@ -77,6 +78,9 @@ def read_csv(path: str | os.PathLike[str], time: int | str = 0,
     """
     p = Path(path)
     where = os.fspath(path)
+    scale = positive(time_scale, "time_scale")
+    if not p.is_file():
+        raise MissingFileError(f"no such file: {where!r}")
     text = p.read_text(encoding="utf-8-sig")
     lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
              if ln.strip() and not ln.lstrip().startswith("#")]
@@ -111,7 +115,7 @@ def read_csv(path: str | os.PathLike[str], time: int | str = 0,
     if not cols:
         raise FileFormatError(f"{where} has no value column besides the time column")
     try:
-        return Demonstration(values[:, it] * float(time_scale), values[:, cols],
+        return Demonstration(values[:, it] * scale, values[:, cols],
                              name=p.stem if name is None else name)
     except PrimitivesError as exc:
         raise FileFormatError(f"{where}: {exc}") from exc

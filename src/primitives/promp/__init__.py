@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from .basis import Basis
 from .blend import TrajectoryDistribution, blend, coactivate
-from .condition import CONDITION_LIMIT, ConditioningWarning
+from .condition import CONDITION_LIMIT, MISS_LIMIT, ConditioningWarning
 from .impedance import VariabilityImpedance, stiffness_from_covariance
 from .mean import ProMPMean
 from .promp import ProMP
@@ -24,6 +24,7 @@ __all__ = [
     "Basis",
     "ConditioningWarning",
     "CONDITION_LIMIT",
+    "MISS_LIMIT",
     "coactivate",
     "blend",
     "TrajectoryDistribution",

@@ -28,10 +28,15 @@ from ..errors import InvalidParameterError, ShapeError
 if TYPE_CHECKING:
     from .promp import ProMP
 
-__all__ = ["condition", "ConditioningWarning", "CONDITION_LIMIT"]
+__all__ = ["condition", "ConditioningWarning", "CONDITION_LIMIT", "MISS_LIMIT"]
 
 CONDITION_LIMIT = 1e10
 """Condition number of ``S`` above which :func:`condition` warns."""
+
+MISS_LIMIT = 10.0
+"""How many of its ``std`` the conditioned mean may miss a via-point value by before
+:func:`condition` warns (a prior with almost no variance there, as where all demonstrations
+pass through the same point)."""
 
 
 class ConditioningWarning(RuntimeWarning):
@@ -70,7 +75,9 @@ def condition(promp: ProMP, t: npt.ArrayLike, position: npt.ArrayLike | None = N
     ----------
     promp : ProMP
     t : float or array_like, shape (k,)
-        The via-point times [s] (any times, any order, several at once).
+        The via-point times [s] (any order, several at once). Outside ``[0, duration]`` the
+        distribution is held (as :meth:`ProMP.mean` is): a position there constrains the end
+        (or start) position, and a non-zero velocity there cannot be met (a warning says so).
     position : array_like, shape (D,) or (k, D), optional
         Desired positions; a NaN leaves that dimension free at that time.
     velocity : array_like, shape (D,) or (k, D), optional
@@ -89,7 +96,9 @@ def condition(promp: ProMP, t: npt.ArrayLike, position: npt.ArrayLike | None = N
     -----
     ConditioningWarning
         The observations' prior covariance ``S`` has a condition number above
-        :data:`CONDITION_LIMIT`.
+        :data:`CONDITION_LIMIT`, or the result misses a via-point value by more than
+        :data:`MISS_LIMIT` times its ``std`` (where the demonstrations agree exactly, the prior
+        is nearly certain and a via-point there hardly moves the mean).
     """
     ts = np.atleast_1d(as_times(np.atleast_1d(np.asarray(t, dtype=float)), "t",
                                 strictly_increasing=False))
@@ -123,7 +132,8 @@ def condition(promp: ProMP, t: npt.ArrayLike, position: npt.ArrayLike | None = N
     S = H @ L + np.diag(var)
     lam = np.linalg.eigvalsh(S)  # S is symmetric positive semi-definite
     c = lam[-1] / lam[0] if lam[0] > 0 else np.inf
-    if not c < CONDITION_LIMIT:
+    poor = not c < CONDITION_LIMIT
+    if poor:
         warnings.warn(
             f"conditioning on {len(obs)} via-point value(s) is poorly conditioned "
             f"(condition number {c:.3g} > {CONDITION_LIMIT:g}): via-points too close together, "
@@ -138,4 +148,11 @@ def condition(promp: ProMP, t: npt.ArrayLike, position: npt.ArrayLike | None = N
         X = np.linalg.lstsq(S, rhs, rcond=None)[0]
     new_mu = mu + L @ X[:, 0]
     new_cov = cov - L @ X[:, 1:]
+    miss = np.abs(H @ new_mu - np.asarray(obs)) / np.sqrt(np.asarray(var))
+    if not poor and miss.max() > MISS_LIMIT:  # one warning per call
+        warnings.warn(
+            f"the conditioned mean misses a via-point value by {miss.max():.3g} times its std: "
+            "the prior (the demonstrations) leaves almost no variance there, so the via-point "
+            "barely moves it; fit with a larger regularization or use a larger std",
+            ConditioningWarning, stacklevel=3)
     return promp._replace(mean=new_mu, covariance=0.5 * (new_cov + new_cov.T))

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._validation import positive
+from .._validation import integer, positive
 from ..demonstrations import DemonstrationLike, as_demonstrations
 from ..errors import InvalidParameterError
 
@@ -68,6 +68,8 @@ def fit(promp: ProMP, demos: Iterable[DemonstrationLike], *, method: str = "ridg
         raise InvalidParameterError(f"method must be one of ['ridge', 'em']; got {method!r}")
     positive(ridge, "ridge", allow_zero=True)
     positive(regularization, "regularization", allow_zero=True)
+    integer(iterations, "iterations", minimum=1)
+    positive(tol, "tol", allow_zero=True)
     ds = as_demonstrations(demos, "demos", n_dims=promp.n_dims)
     basis, D = promp.basis, promp.n_dims
     K = basis.size

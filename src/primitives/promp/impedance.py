@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import positive, readonly
+from .._validation import positive, readonly, real
 from ..actions import BoundTaskAction, TaskSpaceAction
 from ..errors import InvalidParameterError, ShapeError, UnknownNameError
 from ..robots.protocol import Robot
@@ -126,8 +126,7 @@ class VariabilityImpedance(TaskSpaceAction):
                                 1e-9)
         if not isinstance(frame, str):
             raise InvalidParameterError(f"frame must be a frame name; got {frame!r}")
-        if not np.isfinite(t0):
-            raise InvalidParameterError(f"t0 must be finite; got {t0!r}")
+        t0 = real(t0, "t0")
         for key, value in (("promp", promp), ("stiffness_bounds", _bounds(stiffness)),
                            ("reference_std", positive(reference_std, "reference_std")),
                            ("damping_ratio", positive(damping_ratio, "damping_ratio",

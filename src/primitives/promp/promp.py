@@ -88,6 +88,10 @@ class ProMP:
         cov = np.eye(n) if covariance is None else as_matrix(covariance, "covariance", (n, n))
         if not np.allclose(cov, cov.T, rtol=1e-9, atol=1e-12 * max(1.0, np.abs(cov).max())):
             raise InvalidParameterError("covariance must be symmetric")
+        low = float(np.linalg.eigvalsh(0.5 * (cov + cov.T))[0])
+        if low < -1e-9 * max(float(np.abs(cov).max()), 1e-300):
+            raise InvalidParameterError(
+                f"covariance must be positive semi-definite; its smallest eigenvalue is {low:.3g}")
         nz = np.zeros(n_dims) if noise is None else as_vector(noise, "noise", int(n_dims))
         if np.any(nz < 0):
             raise InvalidParameterError(f"noise variances must be >= 0; got {nz.tolist()}")
@@ -171,6 +175,10 @@ class ProMP:
         """``n`` weight vectors drawn from ``N(mu_w, Sigma_w)``, shape (n, D * size)."""
         if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
             raise InvalidParameterError(f"n must be a positive integer; got {n!r}")
+        if not (seed is None or isinstance(seed, np.random.Generator)
+                or (isinstance(seed, int | np.integer) and not isinstance(seed, bool))):
+            raise InvalidParameterError(
+                f"seed must be None, an integer or a numpy Generator; got {seed!r}")
         rng = np.random.default_rng(seed)
         lam, V = np.linalg.eigh(self.weight_covariance)
         root = V * np.sqrt(np.maximum(lam, 0.0))
@@ -235,7 +243,8 @@ class ProMP:
         Parameters
         ----------
         t : float or array_like, shape (k,)
-            The via-point times [s].
+            The via-point times [s]; outside ``[0, duration]`` the distribution is held, so a
+            position there constrains the end (or start) position.
         position : array_like, shape (D,) or (k, D), optional
             Desired positions; a NaN leaves that dimension free at that time.
         velocity : array_like, shape (D,) or (k, D), optional
@@ -254,7 +263,9 @@ class ProMP:
         -----
         ConditioningWarning
             The observations' prior covariance is nearly singular (condition number above
-            :data:`~primitives.promp.CONDITION_LIMIT`).
+            :data:`~primitives.promp.CONDITION_LIMIT`), or the result misses a via-point by
+            more than :data:`~primitives.promp.MISS_LIMIT` times its ``std``: where the
+            demonstrations agree exactly the prior is nearly certain.
         """
         from .condition import condition
 
