@@ -23,6 +23,7 @@ from primitives.errors import (
     MissingFileError,
     PrimitivesError,
     ShapeError,
+    SimulationDiverged,
     UnknownNameError,
 )
 
@@ -190,6 +191,9 @@ ROWS: list[tuple[str, Callable[[Path], object], type[Exception], str]] = [
      ShapeError, r"torque must have shape \(3,\)"),
     ("push the world", lambda _: ARM.simulation().push("world", [0, 0, 1], 0, 1),
      InvalidParameterError, r"frame 'world' is fixed in the world"),
+    ("push hard enough to diverge",
+     lambda _: ARM.simulation().push("ee", [0, 1e9, 0], 0, 1).run(pm.eda.JointDamping(1.0), 0.5),
+     SimulationDiverged, r"diverged at t = 0.0010 s"),
 ]
 
 
