@@ -8,6 +8,7 @@ correct result, checked against an independent truth (the data's own statistics,
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from pathlib import Path
 
@@ -40,6 +41,11 @@ def _csv(tmp: Path, name: str, text: str) -> Path:
     f = tmp / name
     f.write_text(text)
     return f
+
+
+def _in(folder: Path, call: Callable[[], object]) -> object:
+    with contextlib.chdir(folder):  # MuJoCo writes MUJOCO_LOG.TXT where it runs
+        return call()
 
 
 ROWS: list[tuple[str, Callable[[Path], object], type[Exception], str]] = [
@@ -192,7 +198,8 @@ ROWS: list[tuple[str, Callable[[Path], object], type[Exception], str]] = [
     ("push the world", lambda _: ARM.simulation().push("world", [0, 0, 1], 0, 1),
      InvalidParameterError, r"frame 'world' is fixed in the world"),
     ("push hard enough to diverge",
-     lambda _: ARM.simulation().push("ee", [0, 1e9, 0], 0, 1).run(pm.eda.JointDamping(1.0), 0.5),
+     lambda d: _in(d, lambda: ARM.simulation().push("ee", [0, 1e9, 0], 0, 1).run(
+         pm.eda.JointDamping(1.0), 0.5)),
      SimulationDiverged, r"diverged at t = 0.0010 s"),
 ]
 
