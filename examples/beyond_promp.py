@@ -26,6 +26,8 @@ Three things follow from the distribution and from nothing else:
   less where the demonstrations agree than where they vary.
 """
 
+# sphinx_gallery_thumbnail_number = 4
+
 # %%
 # Seven demonstrations, placed in front of the robot
 # --------------------------------------------------
