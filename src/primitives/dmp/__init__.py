@@ -11,6 +11,7 @@ from .coupling import ObstacleCoupling, rotation_about
 from .dmp import DMP
 from .forcing_term import ForcingTerm, default_centers, default_widths
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal
+from .period import PeriodWarning
 from .persistence import FORMAT_VERSION, QUATERNION_FORMAT_VERSION
 from .pose import PoseDMP, PoseRollout
 from .quaternion import QuaternionDMP
@@ -35,6 +36,7 @@ __all__ = [
     "DMPRollout",
     "DMPRunner",
     "FORMAT_VERSION",
+    "PeriodWarning",
     "QuaternionDMP",
     "QuaternionRollout",
     "PoseDMP",

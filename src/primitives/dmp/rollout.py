@@ -20,7 +20,7 @@ from .._validation import as_vector, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import SampledTrajectory, Trajectory
 from ._base import Coupling, GoalFilter
-from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
+from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
 
 if TYPE_CHECKING:
     from .dmp import DMP
@@ -108,12 +108,38 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
         h_max = MAX_STEP * tau_ if dmp.kind == "discrete" \
             else MAX_STEP_RHYTHMIC * 2.0 * math.pi * tau_
         grid, out = integration_nodes(ts[k0:], t0, h_max)
-        gg = goals[k0:] if out is None else goal_traj.position(grid)
+        hold, schedule = "linear", None
+        if isinstance(goal_traj, GoalSchedule):
+            hold, schedule = "step", goal_traj
+        elif isinstance(goal_traj, FilteredGoal):
+            hold, schedule = "step", goal_traj.schedule
+        if schedule is not None:  # goal jumps are nodes: the held goal is then exact
+            grid, out = with_breakpoints(grid, out, schedule.times)
+        t_end = t0 + tau_ if (forcing_window and dmp.kind == "discrete") else math.inf
+        if math.isfinite(t_end):  # so is the end of the forcing window
+            grid, out = with_breakpoints(grid, out, np.array([t_end]))
         f = forcing_on(dmp, grid, st, g_ref, tau_, t0, amp, forcing_window)
-        k = dmp.transformation.stiffness
-        u = gg + f / k
-        y, v = dmp.transformation.propagate(grid, u, st, v0, tau_)
-        a = (k * (u - y) - dmp.alpha_z * tau_ * v) / (tau_ * tau_)
+        f_start = f
+        if math.isfinite(t_end) and np.any(grid == t_end):
+            f_start = f.copy()  # the forcing term at t_end: its left limit ends a step,
+            f_start[grid == t_end] = 0.0  # the step from t_end starts from zero
+        filt = goal_filter if isinstance(goal_traj, FilteredGoal) else None
+        if schedule is None:
+            gg = goals[k0:] if out is None else goal_traj.position(grid)
+            gin = gg
+        else:
+            gin = schedule.value(grid)  # right-continuous: the goal held over each step
+            gg = gin if filt is None else goal_traj.position(grid)
+        states = None
+        if filt is not None:
+            assert isinstance(goal_traj, FilteredGoal)
+            states = goal_traj.position(grid)[:, None, :]
+            if filt.n_states == 2:
+                states = np.stack([states[:, 0], goal_traj.velocity(grid)], axis=1)
+        tr = dmp.transformation
+        y, v = tr.propagate(grid, f, st, v0, tau_, gin, hold, filt, states, f_start)
+        k = tr.stiffness
+        a = (k * (gg + f / k - y) - dmp.alpha_z * tau_ * v) / (tau_ * tau_)
         if out is not None:
             y, v, a, f = y[out], v[out], a[out], f[out]
         pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y, v, a, f
@@ -173,19 +199,34 @@ def rollout_online(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau: float
     run = dmp.start(start=st, goal=gl, tau=tau, t0=t0, time=t_begin, velocity=v0,
                     goal_filter=goal_filter, amplitude=amp, coupling=coupling,
                     forcing_window=window)
-    if ts[0] > t_begin:
-        run.step(float(ts[0]) - t_begin)
+    # the nodes of the batch rollout (the grid, refined where it is coarse): the same
+    # discretisation, the coupling term held over each node's step
+    h_max = MAX_STEP * tau if dmp.kind == "discrete" else MAX_STEP_RHYTHMIC * 2.0 * math.pi * tau
+    k0 = int(np.searchsorted(ts, t0, side="left"))  # ts[:k0]: resting, before t0
+    nodes, out = ts, np.arange(ts.shape[0])
+    if k0 < ts.shape[0]:
+        tail, out_t = integration_nodes(ts[k0:], t0, h_max)  # starts at t0
+        at = np.arange(tail.shape[0]) if out_t is None else np.arange(tail.shape[0])[out_t]
+        nodes = np.concatenate((ts[:k0], tail))
+        out = np.concatenate((np.arange(k0), k0 + at))
+    idx_out = out.tolist()
     m, n = ts.shape[0], dmp.n_dims
     pos, vel, acc = np.empty((m, n)), np.empty((m, n)), np.empty((m, n))
     goals, frc = np.empty((m, n)), np.empty((m, n))
-    dts = np.diff(ts)
-    for i in range(m):
+    dts = np.diff(nodes)
+    j = 0
+    for i in range(nodes.shape[0]):
         if i:
             run.step(float(dts[i - 1]))
-        pos[i], vel[i] = run.position, run.velocity
-        acc[i] = run.acceleration
-        goals[i] = run.goal
-        frc[i] = run.forcing
+            run._sync_clock(float(nodes[i]))
+        if i == idx_out[j]:
+            pos[j], vel[j] = run.position, run.velocity
+            acc[j] = run.acceleration
+            goals[j] = run.goal
+            frc[j] = run.forcing
+            j += 1
+            if j == m:
+                break
     return DMPRollout(ts, pos, vel, acc, phases=dmp.canonical.phase(ts, tau, t0),
                       goals=goals, forcing=frc)
 
@@ -236,3 +277,21 @@ def integration_nodes(grid: np.ndarray, t0: float, h_max: float
     pre = np.concatenate(([t0], float(grid[0]) - hs * np.arange(j - 1, 0, -1)))
     return np.concatenate((pre, body)), out + pre.shape[0]
 
+
+
+def with_breakpoints(grid: np.ndarray, out: np.ndarray | slice | None, breaks: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray | slice | None]:
+    """Integration nodes with the times ``breaks`` inside ``(grid[0], grid[-1])`` added.
+
+    ``out`` (the node index of each output time, or None / a slice as returned by
+    :func:`integration_nodes`) is remapped to the new nodes.
+    """
+    b = breaks[(breaks > grid[0]) & (breaks < grid[-1])]
+    if b.size == 0:
+        return grid, out
+    b = b[~np.isin(b, grid)]
+    if b.size == 0:
+        return grid, out
+    idx = np.arange(grid.shape[0]) if out is None else np.arange(grid.shape[0])[out]
+    new = np.union1d(grid, b)
+    return new, np.searchsorted(new, grid[idx])

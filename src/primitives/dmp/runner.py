@@ -9,15 +9,20 @@ import numpy as np
 import numpy.typing as npt
 
 from .._validation import as_vector, positive
+from ..errors import InvalidParameterError
 from ..trajectory import Trajectory
 from ._base import Coupling, GoalFilter
 from .forcing_term import EXPONENT_FLOOR
 from .goal import GoalSchedule
+from .rollout import MAX_STEP, MAX_STEP_RHYTHMIC
 
 if TYPE_CHECKING:
     from .dmp import DMP
 
 __all__ = ["DMPRunner"]
+
+#: Most substeps one :meth:`DMPRunner.step` takes (a longer step is refused).
+MAX_SUBSTEPS = 1_000_000
 
 
 class DMPRunner:
@@ -47,7 +52,7 @@ class DMPRunner:
                  "_filter", "_schedule", "_sched_i", "_coupling", "_q", "_p", "_psi",
                  "_num", "_wz", "_t_end", "_discrete", "_alpha_s", "_kz", "_az",
                  "position", "velocity", "_f_next", "_f_now", "_cvec", "_par", "_m_swap",
-                 "_blocks", "_views", "_vviews", "_amp", "_begun")
+                 "_blocks", "_views", "_vviews", "_amp", "_begun", "_time0", "_k", "_h_max", "_r")
 
     def __init__(self, dmp: DMP, start: np.ndarray, velocity: np.ndarray, schedule: GoalSchedule,
                  tau: float, t0: float, time: float, goal_filter: GoalFilter | None,
@@ -94,9 +99,12 @@ class DMPRunner:
         self._psi = np.empty(dmp.n_basis)
         self._num = np.empty(n + 1)
         self._t_end = t0 + tau if (self._discrete and window) else math.inf
+        self._h_max = MAX_STEP * tau if self._discrete else MAX_STEP_RHYTHMIC * 2 * math.pi * tau
+        self._r = 1
         self._alpha_s = dmp.alpha_s
         self._kz, self._az = dmp.transformation.stiffness, dmp.alpha_z
-        self._dt = -1.0
+        self._dt = math.nan  # no step size yet (every first step is validated)
+        self._time0, self._k = time, 0
         self._m = np.empty((0, 0))
         self.position = self._views[0]
         self.velocity = self._vviews[0]
@@ -150,6 +158,10 @@ class DMPRunner:
              goal: npt.ArrayLike | None = None) -> np.ndarray:
         """Advance the run by ``dt`` [s] and return the new position (a read-only view).
 
+        The clock counts steps: after ``k`` steps of one ``dt`` from ``time0`` it reads
+        ``time0 + k dt`` (no accumulated rounding), so a run stepped on a grid is the batch
+        rollout on that grid. A scheduled goal jump inside a step splits the step there.
+
         Parameters
         ----------
         dt : float, [s]
@@ -159,44 +171,46 @@ class DMPRunner:
             callable ``(t, y, dy)``; the runner's default coupling when omitted.
         goal : array_like, shape (n,), optional
             A new commanded goal ``g0`` from now on (filtered if the run has a goal filter).
+
+        Raises
+        ------
+        InvalidParameterError
+            ``dt`` not positive and finite, or so large that the step or the clock overflows.
         """
         if dt != self._dt and not (isinstance(dt, float)
                                    and abs(dt - self._dt) <= 1e-9 * self._dt):
             # a new step size; one equal up to rounding (np.diff of a uniform grid differs
-            # in the last bits) reuses the step matrix, as the clock still advances by dt
+            # in the last bits) reuses the step matrix and the clock's step
             dt = positive(dt, "dt")
-            self._m = self._matrix(dt)
-            self._m_swap = _swap_forcing_columns(self._m, self._nx)
-            self._dt = dt
+            # a step longer than the rollout's largest integration step is taken in equal
+            # substeps (the forcing term is linear over each): the same nodes as the rollout
+            self._checked_matrix(dt)  # refuses a step whose matrix overflows (1e300 s)
+            r = max(math.ceil(dt / self._h_max - 1e-3), 1)
+            if r > MAX_SUBSTEPS:
+                raise InvalidParameterError(
+                    f"dt = {dt!r} s is too long a step: {r} integration steps of at most "
+                    f"{self._h_max:.3g} s (take shorter steps)")
+            m = self._checked_matrix(dt / r)
+            self._m = m
+            self._m_swap = _swap_forcing_columns(m, self._nx)
+            self._dt, self._r = dt, r
+            self._time0, self._k = self.time, 0
+        t = self.time
+        t_next = self._time0 + (self._k + 1) * self._dt
+        if not math.isfinite(t_next):
+            raise InvalidParameterError(f"dt = {dt!r} s takes the clock past the largest float")
         nx = self._nx
         buf = self._buf
-        t = self.time
-        t_next = t + dt
+        sch = self._schedule
         if goal is not None:
             buf[nx] = as_vector(goal, "goal", self._n)
-            self._schedule = None  # type: ignore[assignment]
-        elif self._schedule is not None and self._sched_i < self._schedule.times.shape[0] \
-                and self._schedule.times[self._sched_i] <= t:
-            self._sched_i = int(np.searchsorted(self._schedule.times, t, side="right"))
-            buf[nx] = self._schedule.goals[self._sched_i]
-        if t_next <= self.t0:  # resting at the start until the movement begins
-            if self._filter:
-                self._advance_goal_filter(self._m)
-            self.time = t_next
-            return self.position
-        # the two forcing rows alternate between "now" and "next" (no copy per step)
-        par = self._par
-        m = self._m_swap if par else self._m
-        if not self._begun:  # the movement begins at max(t, t0), inside or at the start
-            if t < self.t0:  # of this step (still at rest: par == 0)
-                if self._filter:
-                    self._advance_goal_filter(self._matrix(self.t0 - t))
-                m = self._matrix(t_next - self.t0)
-            self._set_scale(buf[2] if self._filter else buf[nx])
-            self._forcing_at(max(t, self.t0), self._f_now)
-            self._begun = True
+            self._schedule = sch = None  # type: ignore[assignment]
+        elif sch is not None and self._sched_i < sch.times.shape[0] \
+                and sch.times[self._sched_i] <= t:
+            self._sched_i = int(np.searchsorted(sch.times, t, side="right"))
+            buf[nx] = sch.goals[self._sched_i]
         c = self._coupling if coupling is None else coupling
-        if c is not None:
+        if c is not None and t_next > self.t0:
             val = c(t, self.position, self.velocity) if callable(c) else c
             if type(val) is np.ndarray and val.shape == self._cvec.shape:
                 # cheap check (a sum of a few floats); as_vector names the problem
@@ -207,6 +221,76 @@ class DMPRunner:
             self._cvec[:] = val
         else:
             self._cvec.fill(0.0)
+        jumps = sch is not None and self._sched_i < sch.times.shape[0] \
+            and sch.times[self._sched_i] < t_next
+        if self._r == 1 and not jumps and not t < self._t_end < t_next:
+            self._advance(t, t_next, self._m)
+        else:  # substeps, and breakpoints inside the step: goal jumps, end of the window
+            h = (t_next - t) / self._r
+            ends = [t + i * h for i in range(1, self._r)] + [t_next]
+            if t < self._t_end < t_next:
+                ends.append(self._t_end)
+            n_jumps = 0
+            if jumps:
+                assert sch is not None
+                n_jumps = int(np.searchsorted(sch.times, t_next, side="left")) - self._sched_i
+                ends += sch.times[self._sched_i:self._sched_i + n_jumps].tolist()
+            a = t
+            for b in sorted(set(ends)):
+                exact = abs((b - a) - h) <= 1e-9 * h
+                self._advance(a, b, self._m if exact else None)
+                while n_jumps and sch is not None and sch.times[self._sched_i] <= b:
+                    self._sched_i += 1  # the goal jumps here: switch, go on
+                    buf[nx] = sch.goals[self._sched_i]
+                    n_jumps -= 1
+                a = b
+        self._k += 1
+        self.time = t_next
+        return self.position
+
+    def _sync_clock(self, t: float) -> None:
+        """Set the clock to the grid time ``t`` it reached up to rounding (internal).
+
+        For :func:`~primitives.dmp.rollout.rollout_online`, which steps on a given grid.
+        """
+        self.time = self._time0 = t
+        self._k = 0
+
+    def _checked_matrix(self, dt: float) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            m = self._matrix(dt)
+        if not np.all(np.isfinite(m)):
+            raise InvalidParameterError(
+                f"dt = {dt!r} s is too long a step: its step matrix overflows (take shorter "
+                "steps)")
+        return m
+
+    def _advance(self, t: float, t_next: float, m_step: np.ndarray | None) -> None:
+        """Integrate from ``t`` to ``t_next`` (``m_step``: the step matrix if known)."""
+        nx = self._nx
+        if m_step is None:
+            m_step = self._checked_matrix(t_next - t)
+            m_swap = _swap_forcing_columns(m_step, nx)
+        else:
+            m_swap = self._m_swap
+        if t_next <= self.t0:  # resting at the start until the movement begins
+            if self._filter:
+                self._advance_goal_filter(m_step)
+            return
+        # the two forcing rows alternate between "now" and "next" (no copy per step)
+        par = self._par
+        m = m_swap if par else m_step
+        if not self._begun:  # the movement begins at max(t, t0), inside or at the start
+            if t < self.t0:  # of this step (still at rest: par == 0)
+                if self._filter:
+                    self._advance_goal_filter(self._checked_matrix(self.t0 - t))
+                m = self._checked_matrix(t_next - self.t0)
+            buf = self._buf
+            self._set_scale(buf[2] if self._filter else buf[nx])
+            self._forcing_at(max(t, self.t0), self._f_now)
+            self._begun = True
+        if t >= self._t_end:  # the window has closed: the forcing term is 0 from here on
+            self._f_now.fill(0.0)  # (the value at t_end was its left limit)
         self._forcing_at(t_next, self._f_next)
         src, dst = self._blocks[par]
         np.dot(m, src, out=dst)
@@ -215,8 +299,6 @@ class DMPRunner:
         self._par = par
         self.position = self._views[par]
         self.velocity = self._vviews[par]
-        self.time = t_next
-        return self.position
 
     @property
     def goal(self) -> np.ndarray:

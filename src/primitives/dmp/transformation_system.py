@@ -2,21 +2,23 @@
 
 Given the forcing term ``f(t)`` (and any coupling term ``C(t)``) the system is linear and time
 invariant, so it is discretised exactly (matrix exponential) with a first-order hold on the
-input, and the recurrence runs in compiled code (``scipy.signal.lfilter``) over every
-dimension at once.
+forcing term, and the recurrence is solved in closed form over every dimension at once
+(:mod:`~primitives.dmp.recurrence`).
 """
 
 from __future__ import annotations
 
+import cmath
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from .._validation import positive
 from .goal import FirstOrderGoal, SecondOrderGoal
+from .recurrence import linear_recurrence
 
 __all__ = ["TransformationSystem"]
 
@@ -69,79 +71,94 @@ class TransformationSystem:
         return tau * tau * ddy + self.alpha_z * tau * dy + self.stiffness * (y - goal)
 
     # --- exact discretisation -------------------------------------------------------------
-    def propagate(self, times: np.ndarray, u: np.ndarray, y0: np.ndarray, v0: np.ndarray,
-                  tau: float) -> tuple[np.ndarray, np.ndarray]:
-        """Integrate exactly for an input linear between the samples (first-order hold).
+    def propagate(self, times: np.ndarray, forcing: np.ndarray, y0: np.ndarray, v0: np.ndarray,
+                  tau: float, goal: np.ndarray, hold: str = "linear",
+                  goal_filter: FirstOrderGoal | SecondOrderGoal | None = None,
+                  filter_states: np.ndarray | None = None,
+                  forcing_start: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Integrate exactly between the samples for a given input (internal, for rollouts).
+
+        The forcing (plus coupling) term is linear between samples (first-order hold). The
+        goal is linear between samples (``hold="linear"``, any goal trajectory), or held from
+        each sample to the next (``hold="step"``: a goal schedule, exact when its jumps are
+        samples), or, with ``goal_filter``, the held input ``g0`` of a goal filter whose states
+        at the samples are ``filter_states`` (shape (m, n_states, n); exact as well).
 
         Parameters
         ----------
         times : ndarray, shape (m,), [s]
             Strictly increasing; ``times[0]`` is the time of the initial state.
-        u : ndarray, shape (m, n)
-            The equilibrium input ``g + (f + C) / (alpha_z beta_z)`` at ``times``.
+        forcing : ndarray, shape (m, n)
+            ``f + C`` at ``times``.
         y0, v0 : ndarray, shape (n,)
             Initial position and velocity.
         tau : float, [s]
             Time constant.
+        goal : ndarray, shape (m, n)
+            The goal (or the filter's input) at ``times``.
+        forcing_start : ndarray, shape (m, n), optional
+            The forcing term where a step starts, if it jumps at a sample (``forcing`` is
+            then the value where a step ends, e.g. the left limit at the end of a window).
 
         Returns
         -------
         y, v : ndarray, shape (m, n)
             Position and velocity at ``times``.
         """
-        m, n = u.shape
-        y = np.empty((m, n))
-        v = np.empty((m, n))
-        y[0], v[0] = y0, v0
+        m, n = forcing.shape
+        x = np.empty((m, 2, n))
+        x[0, 0], x[0, 1] = y0, v0
         if m == 1:
-            return y, v
+            return x[:, 0], x[:, 1]
         dts = np.diff(times)
-        # a first interval of another length (e.g. from t0 to the grid) is one exact step
-        k = 1 if m > 2 and not _close(dts[0], dts[1]) else 0
-        if k:
-            self._uniform_run(float(dts[0]), 0, 1, u, y, v, tau)
-        rest = dts[k:]
-        dt = float(rest.mean())
         eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
-        if np.max(np.abs(rest - dt)) <= 1e-9 * dt + eps:
-            self._uniform_run(dt, k, m - 1, u, y, v, tau)
-            return y, v
-        # non-uniform grid: runs of equal steps, one filter pass each
-        dl = dts.tolist()
-        a, ref = k, dl[k]
-        for j in range(k + 1, m):
-            if j == m - 1 or abs(dl[j] - ref) > 1e-9 * ref + eps:
-                self._uniform_run(ref if j - a == 1 else float(dts[a:j].mean()), a, j, u, y, v,
-                                  tau)
-                if j < m - 1:
-                    a, ref = j, dl[j]
-        return y, v
+        # runs of equal steps (up to rounding), one closed-form recurrence each
+        change = np.abs(np.diff(dts)) > 1e-9 * dts[1:] + eps
+        starts = np.concatenate(([0], np.flatnonzero(change) + 1))
+        ends = np.append(starts[1:], dts.shape[0])
+        for a, b in zip(starts.tolist(), ends.tolist()):
+            dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
+            fs = forcing if forcing_start is None else forcing_start
+            phi, w = self._inputs(tau, dt, fs[a:b], forcing[a + 1:b + 1], goal[a:b + 1], hold,
+                                  goal_filter,
+                                  None if filter_states is None else filter_states[a:b])
+            x[a:b + 1] = linear_recurrence(phi, x[a], w, self._poles(tau, dt))
+        return x[:, 0], x[:, 1]
 
-    def _uniform_run(self, dt: float, k: int, end: int, u: np.ndarray, y: np.ndarray,
-                     v: np.ndarray, tau: float) -> None:
-        """Steps ``k .. end - 1``, all of length ``dt``, from the state at ``k``, in place."""
+    def _inputs(self, tau: float, dt: float, fa: np.ndarray, fb: np.ndarray, g: np.ndarray,
+                hold: str, goal_filter: FirstOrderGoal | SecondOrderGoal | None,
+                gs: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """The step matrix and the input ``w[k]`` (K, 2, n) of K steps, forcing ``fa`` -> ``fb``.
+
+        ``g`` holds the goal at the K + 1 samples (only the first K when it is held).
+        """
+        if goal_filter is not None:
+            mm = _online(self.alpha_z, self.beta_z, float(tau), dt, goal_filter)
+            nx = 2 + goal_filter.n_states
+            phi = mm[:2, :2]
+            w = (mm[:2, nx + 1, None] * fa[:, None, :] + mm[:2, nx + 2, None] * fb[:, None, :]
+                 + mm[:2, nx, None] * g[:-1, None, :])
+            assert gs is not None
+            w += np.einsum("cs,ksn->kcn", mm[:2, 2:nx], gs)
+            return phi, w
         phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
-        x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[k]) + np.outer(b1, u[k + 1])
-        y[k + 1], v[k + 1] = x1
-        if end - k < 2:
-            return
-        # Cayley-Hamilton: each state component obeys the same 2nd-order recurrence
-        # x[j+2] + a1 x[j+1] + a2 x[j] = b2 u[j+2] + b1 u[j+1] + b0 u[j]
-        a1 = -float(np.trace(phi))
-        a2 = float(np.linalg.det(phi))
-        den = np.array([1.0, a1, a2])
-        p = phi + a1 * np.eye(2)
-        beta2, beta1, beta0 = b1, b0 + p @ b1, p @ b0
-        ut = np.ascontiguousarray(u[k:end + 1].T)  # (n, end + 1 - k)
-        n = ut.shape[0]
-        for c, out in ((0, y), (1, v)):
-            num = np.array([beta2[c], beta1[c], beta0[c]])
-            xm1, xm2 = out[k + 1], out[k]
-            zi = np.empty((n, 2))
-            zi[:, 0] = num[1] * ut[:, 1] + num[2] * ut[:, 0] - a1 * xm1 - a2 * xm2
-            zi[:, 1] = num[2] * ut[:, 1] - a2 * xm1
-            res, _ = scipy.signal.lfilter(num, den, ut[:, 2:], axis=-1, zi=zi)
-            out[k + 2:end + 1] = res.T
+        ua, ub = fa / self.stiffness, fb / self.stiffness
+        if hold == "linear":
+            ua, ub = ua + g[:-1], ub + g[1:]
+            return phi, b0[:, None] * ua[:, None, :] + b1[:, None] * ub[:, None, :]
+        w = b0[:, None] * ua[:, None, :] + b1[:, None] * ub[:, None, :]
+        w += (b0 + b1)[:, None] * g[:-1, None, :]
+        return phi, w
+
+    def _poles(self, tau: float, dt: float) -> tuple[complex, complex]:
+        """The eigenvalues ``exp(lambda dt)`` of the step matrix, in closed form."""
+        a, b = self.alpha_z, self.beta_z
+        disc = a * a - 4.0 * a * b
+        if disc >= 0.0:
+            r = math.sqrt(disc)
+            return (math.exp((-a + r) / (2.0 * tau) * dt), math.exp((-a - r) / (2.0 * tau) * dt))
+        p = cmath.exp(complex(-a, math.sqrt(-disc)) / (2.0 * tau) * dt)
+        return p, p.conjugate()
 
     def online_matrix(self, tau: float, dt: float,
                       goal_filter: FirstOrderGoal | SecondOrderGoal | None) -> np.ndarray:
@@ -154,10 +171,6 @@ class TransformationSystem:
 
     def __repr__(self) -> str:
         return f"TransformationSystem(alpha_z={self.alpha_z:g}, beta_z={self.beta_z:g})"
-
-
-def _close(a: float, b: float) -> bool:
-    return abs(a - b) <= 1e-9 * max(abs(a), abs(b))
 
 
 @functools.lru_cache(maxsize=64)
