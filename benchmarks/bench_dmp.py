@@ -1,19 +1,26 @@
 """Same-run speed comparison of primitives.dmp against movement_primitives and pydmps.
 
-Run on demand (not a test):  OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dmp.py
+Run on demand (not a test):  OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dmp.py [--quick]
+(``--quick``: fewer repeats, for CI, which checks that it runs, not its timings).
 
 The peers are optional and are not project dependencies: a missing one is skipped with a
 message (``pip install movement_primitives pytransform3d pydmps`` to include them).
 Rows: the paper's 2-DOF case (N=50, P=100; rollout of 3000 steps at 1 ms), a 7-DOF case
-(N=100, P=1000 over 10 s; rollout of 10 s at 1 ms), 1000 demonstrations fitted in one call,
+(N=100, P=1000 over 10 s; rollouts of 3000 steps and of 10 s at 1 ms), 1000 demonstrations
+fitted in one call,
 and one online step of a 7-DOF DMP. Times are medians; ratios are peer / ours.
 """
 
 from __future__ import annotations
 
+import os
+import platform
 import statistics
+import sys
 import time
 import warnings
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before NumPy loads BLAS
 
 import numpy as np
 
@@ -33,7 +40,12 @@ except Exception as exc:  # noqa: BLE001
 warnings.filterwarnings("ignore")
 
 
+QUICK = "--quick" in sys.argv
+
+
 def median_time(fn, repeat=7, number=1):
+    if QUICK:
+        repeat, number = min(repeat, 2), 1
     out = []
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -102,6 +114,21 @@ def rows():
     results.append(row)
 
     f7 = ours7.fit(t7, y7)
+    times3 = np.arange(0, 3, 1e-3)
+    row = {"name": "rollout 7-DOF (N=100), 3000 steps (per step)",
+           "ours": median_time(lambda: f7.rollout(times3, tau=3.0), number=10) / 3000}
+    if MPDMP is not None:
+        mp3 = MPDMP(n_dims=7, execution_time=3.0, dt=0.001, n_weights_per_dim=100)
+        mp3.imitate(t7 * 0.3, y7)
+        mp3.configure(start_y=y7[0], goal_y=y7[-1])
+        row["mp"] = median_time(lambda: mp3.open_loop(step_function="euler-cython"),
+                                repeat=5) / 3000
+    if DMPs_discrete is not None:
+        pd3 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.001)
+        pd3.imitate_path(y7.T)
+        row["pydmps"] = median_time(lambda: pd3.rollout(timesteps=3000), repeat=5) / 3000
+    results.append(row)
+
     times7 = np.arange(0, 10, 1e-3)
     row = {"name": "rollout 7-DOF, 10 s at 1 ms (per step)",
            "ours": median_time(lambda: f7.rollout(times7), number=5) / 10000}
@@ -181,6 +208,13 @@ def fmt(x):
 
 
 def main():
+    import numpy
+    import scipy
+
+    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+          f"Python {platform.python_version()}, NumPy {numpy.__version__}, SciPy "
+          f"{scipy.__version__}, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}"
+          f"{' (quick)' if QUICK else ''}")
     res = rows()
     head = f"| {'case':42s} | {'primitives':>11s} | {'movement_primitives':>19s} | " \
            f"{'pydmps':>10s} | {'mp / ours':>9s} | {'pydmps / ours':>13s} |"

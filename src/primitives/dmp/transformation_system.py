@@ -2,7 +2,7 @@
 
 Given the forcing term ``f(t)`` (and any coupling term ``C(t)``) the system is linear and time
 invariant, so it is discretised exactly (matrix exponential) with a first-order hold on the
-forcing term, and the recurrence is solved in closed form over every dimension at once
+forcing term, and the recurrence runs over every dimension at once
 (:mod:`~primitives.dmp.recurrence`).
 """
 
@@ -106,10 +106,15 @@ class TransformationSystem:
             Position and velocity at ``times``.
         """
         m, n = forcing.shape
-        x = np.empty((m, 2, n))
-        x[0, 0], x[0, 1] = y0, v0
+        x = np.empty((2, n, m))  # time last: every operation streams long rows
+        x[0, :, 0], x[1, :, 0] = y0, v0
         if m == 1:
-            return x[:, 0], x[:, 1]
+            return x[0].T, x[1].T
+        fe = np.ascontiguousarray(forcing.T)
+        fs = fe if forcing_start is None else np.ascontiguousarray(forcing_start.T)
+        gt = np.ascontiguousarray(goal.T)
+        gst = None if filter_states is None else np.ascontiguousarray(
+            np.moveaxis(filter_states, 0, -1))  # (n_states, n, m)
         dts = np.diff(times)
         eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
         # runs of equal steps (up to rounding), one closed-form recurrence each
@@ -118,36 +123,39 @@ class TransformationSystem:
         ends = np.append(starts[1:], dts.shape[0])
         for a, b in zip(starts.tolist(), ends.tolist()):
             dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
-            fs = forcing if forcing_start is None else forcing_start
-            phi, w = self._inputs(tau, dt, fs[a:b], forcing[a + 1:b + 1], goal[a:b + 1], hold,
-                                  goal_filter,
-                                  None if filter_states is None else filter_states[a:b])
-            x[a:b + 1] = linear_recurrence(phi, x[a], w, self._poles(tau, dt))
-        return x[:, 0], x[:, 1]
+            phi, w = self._inputs(tau, dt, fs[:, a:b], fe[:, a + 1:b + 1], gt[:, a:b + 1], hold,
+                                  goal_filter, None if gst is None else gst[:, :, a:b])
+            x[:, :, a:b + 1] = linear_recurrence(phi, x[:, :, a], w, self._poles(tau, dt))
+        return x[0].T, x[1].T
 
     def _inputs(self, tau: float, dt: float, fa: np.ndarray, fb: np.ndarray, g: np.ndarray,
                 hold: str, goal_filter: FirstOrderGoal | SecondOrderGoal | None,
                 gs: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """The step matrix and the input ``w[k]`` (K, 2, n) of K steps, forcing ``fa`` -> ``fb``.
+        """The step matrix and the input ``w`` (2, n, K) of K steps, forcing ``fa`` -> ``fb``.
 
-        ``g`` holds the goal at the K + 1 samples (only the first K when it is held).
+        Time is the last axis: ``fa``, ``fb`` (n, K), the goal ``g`` (n, K + 1) at the
+        samples (only the first K count when it is held), filter states ``gs`` (s, n, K).
         """
+        w = np.empty((2,) + fa.shape)
         if goal_filter is not None:
             mm = _online(self.alpha_z, self.beta_z, float(tau), dt, goal_filter)
             nx = 2 + goal_filter.n_states
-            phi = mm[:2, :2]
-            w = (mm[:2, nx + 1, None] * fa[:, None, :] + mm[:2, nx + 2, None] * fb[:, None, :]
-                 + mm[:2, nx, None] * g[:-1, None, :])
             assert gs is not None
-            w += np.einsum("cs,ksn->kcn", mm[:2, 2:nx], gs)
-            return phi, w
+            for c in range(2):
+                w[c] = mm[c, nx + 1] * fa + mm[c, nx + 2] * fb + mm[c, nx] * g[:, :-1]
+                for j in range(nx - 2):
+                    w[c] += mm[c, 2 + j] * gs[j]
+            return mm[:2, :2], w
         phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
-        ua, ub = fa / self.stiffness, fb / self.stiffness
+        k = self.stiffness
         if hold == "linear":
-            ua, ub = ua + g[:-1], ub + g[1:]
-            return phi, b0[:, None] * ua[:, None, :] + b1[:, None] * ub[:, None, :]
-        w = b0[:, None] * ua[:, None, :] + b1[:, None] * ub[:, None, :]
-        w += (b0 + b1)[:, None] * g[:-1, None, :]
+            ua, ub = fa / k + g[:, :-1], fb / k + g[:, 1:]
+            for c in range(2):
+                w[c] = b0[c] * ua + b1[c] * ub
+            return phi, w
+        ua, ub = fa / k, fb / k
+        for c in range(2):
+            w[c] = b0[c] * ua + b1[c] * ub + (b0[c] + b1[c]) * g[:, :-1]
         return phi, w
 
     def _poles(self, tau: float, dt: float) -> tuple[complex, complex]:
