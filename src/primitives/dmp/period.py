@@ -96,7 +96,7 @@ def estimate_period(t: np.ndarray, y: np.ndarray) -> float:
     one = span if closes else span + dt  # the record as one period
     guess = 1.0 / float(freqs[k])
     if guess * 1.5 > span:  # fewer than 1.5 cycles in view: one period
-        if guess * 1.1 < span:
+        if guess * 1.1 < span and not closes:  # a closed record is one period as given
             warnings.warn(f"the demonstration spans {span / guess:.2f} periods by its spectrum; "
                           f"taken as one period of {one:.6g} s (pass period= to be sure)",
                           PeriodWarning, stacklevel=4)
