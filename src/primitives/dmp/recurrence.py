@@ -1,4 +1,7 @@
-"""The exact recurrence of a rollout, ``x[k+1] = Phi x[k] + w[k]``, over every dimension at once.
+"""The exact recurrence ``x[k+1] = Phi x[k] + w[k]`` of a rollout with a goal filter.
+
+(Rollouts without a filter run the same recurrence on their input directly, in
+:meth:`TransformationSystem.propagate`.)
 
 A DMP's transformation system has two states per dimension, so every state component obeys the
 same scalar second-order recurrence (Cayley-Hamilton),

@@ -284,14 +284,14 @@ def with_breakpoints(grid: np.ndarray, out: np.ndarray | slice | None, breaks: n
     """Integration nodes with the times ``breaks`` inside ``(grid[0], grid[-1])`` added.
 
     ``out`` (the node index of each output time, or None / a slice as returned by
-    :func:`integration_nodes`) is remapped to the new nodes.
+    :func:`integration_nodes`) is remapped to the new nodes. A few breaks: no sort.
     """
-    b = breaks[(breaks > grid[0]) & (breaks < grid[-1])]
-    if b.size == 0:
+    pos = np.searchsorted(grid, breaks)
+    keep = (breaks > grid[0]) & (breaks < grid[-1])
+    keep[keep] = grid[pos[keep]] != breaks[keep]
+    if not np.any(keep):
         return grid, out
-    b = b[~np.isin(b, grid)]
-    if b.size == 0:
-        return grid, out
+    b, at = breaks[keep], pos[keep]
     idx = np.arange(grid.shape[0]) if out is None else np.arange(grid.shape[0])[out]
-    new = np.union1d(grid, b)
-    return new, np.searchsorted(new, grid[idx])
+    shift = np.searchsorted(at, idx, side="right")  # breaks inserted before each node
+    return np.insert(grid, at, b), idx + shift

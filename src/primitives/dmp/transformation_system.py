@@ -106,6 +106,75 @@ class TransformationSystem:
             Position and velocity at ``times``.
         """
         m, n = forcing.shape
+        if goal_filter is not None:
+            return self._propagate_filtered(times, forcing, y0, v0, tau, goal, goal_filter,
+                                            filter_states, forcing_start)
+        y, v = np.empty((m, n)), np.empty((m, n))
+        y[0], v[0] = y0, v0
+        if m == 1:
+            return y, v
+        dts = np.diff(times)
+        eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
+        # runs of equal steps (up to rounding), split where an input jumps (a held goal, the
+        # forcing term at the window's end): the input is then linear over each run
+        cut = np.abs(np.diff(dts)) > 1e-9 * dts[1:] + eps  # cut[j]: a run starts at node j+1
+        if hold == "step":
+            cut |= np.any(goal[1:-1] != goal[:-2], axis=1)
+        if forcing_start is not None:
+            cut |= np.any(forcing_start[1:-1] != forcing[1:-1], axis=1)
+        starts = np.concatenate(([0], np.flatnonzero(cut) + 1))
+        ends = np.append(starts[1:], dts.shape[0])
+        k = self.stiffness
+        u = forcing / k
+        if hold == "linear":
+            u += goal
+        for a, b in zip(starts.tolist(), ends.tolist()):
+            dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
+            ur = u[a:b + 1]
+            if hold == "step" or forcing_start is not None:
+                ur = ur.copy()
+                if forcing_start is not None:  # the run starts from the right limit
+                    ur[0] = forcing_start[a] / k + (goal[a] if hold == "linear" else 0.0)
+                if hold == "step":
+                    ur += goal[a]  # held over the run (it jumps only where a run starts)
+            self._uniform_run(dt, ur, y, v, a, b, tau)
+        return y, v
+
+    def _uniform_run(self, dt: float, u: np.ndarray, y: np.ndarray, v: np.ndarray, k: int,
+                     end: int, tau: float) -> None:
+        """Steps ``k .. end - 1``, all of length ``dt``, input ``u`` (end + 1 - k, n), in place."""
+        phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
+        x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[0]) + np.outer(b1, u[1])
+        y[k + 1], v[k + 1] = x1
+        if end - k < 2:
+            return
+        # Cayley-Hamilton: each state component obeys the same 2nd-order recurrence
+        # x[j+2] + a1 x[j+1] + a2 x[j] = b2 u[j+2] + b1 u[j+1] + b0 u[j], run by lfilter
+        from scipy.signal import lfilter  # ~0.6 s cold: on the first rollout, not at import
+
+        p1, p2 = self._poles(tau, dt)  # closed-form poles: accurate coefficients
+        a1, a2 = -float((p1 + p2).real), float((p1 * p2).real)
+        den = np.array([1.0, a1, a2])
+        p = phi + a1 * np.eye(2)
+        beta2, beta1, beta0 = b1, b0 + p @ b1, p @ b0
+        ut = np.ascontiguousarray(u.T)  # (n, end + 1 - k)
+        n = ut.shape[0]
+        for c, out in ((0, y), (1, v)):
+            num = np.array([beta2[c], beta1[c], beta0[c]])
+            xm1, xm2 = out[k + 1], out[k]
+            zi = np.empty((n, 2))
+            zi[:, 0] = num[1] * ut[:, 1] + num[2] * ut[:, 0] - a1 * xm1 - a2 * xm2
+            zi[:, 1] = num[2] * ut[:, 1] - a2 * xm1
+            res, _ = lfilter(num, den, ut[:, 2:], axis=-1, zi=zi)
+            out[k + 2:end + 1] = res.T
+
+    def _propagate_filtered(self, times: np.ndarray, forcing: np.ndarray, y0: np.ndarray,
+                            v0: np.ndarray, tau: float, goal: np.ndarray,
+                            goal_filter: FirstOrderGoal | SecondOrderGoal,
+                            filter_states: np.ndarray | None,
+                            forcing_start: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`propagate` with a goal filter: the filter's states enter as inputs."""
+        m, n = forcing.shape
         x = np.empty((2, n, m))  # time last: every operation streams long rows
         x[0, :, 0], x[1, :, 0] = y0, v0
         if m == 1:
@@ -117,14 +186,13 @@ class TransformationSystem:
             np.moveaxis(filter_states, 0, -1))  # (n_states, n, m)
         dts = np.diff(times)
         eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
-        # runs of equal steps (up to rounding), one closed-form recurrence each
         change = np.abs(np.diff(dts)) > 1e-9 * dts[1:] + eps
         starts = np.concatenate(([0], np.flatnonzero(change) + 1))
         ends = np.append(starts[1:], dts.shape[0])
         for a, b in zip(starts.tolist(), ends.tolist()):
             dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
-            phi, w = self._inputs(tau, dt, fs[:, a:b], fe[:, a + 1:b + 1], gt[:, a:b + 1], hold,
-                                  goal_filter, None if gst is None else gst[:, :, a:b])
+            phi, w = self._inputs(tau, dt, fs[:, a:b], fe[:, a + 1:b + 1], gt[:, a:b + 1],
+                                  "step", goal_filter, None if gst is None else gst[:, :, a:b])
             x[:, :, a:b + 1] = linear_recurrence(phi, x[:, :, a], w, self._poles(tau, dt))
         return x[0].T, x[1].T
 
