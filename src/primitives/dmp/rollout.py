@@ -109,8 +109,8 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
             else MAX_STEP_RHYTHMIC * 2.0 * math.pi * tau_
         grid, out = integration_nodes(ts[k0:], t0, h_max)
         hold, schedule = "linear", None
-        if isinstance(goal_traj, GoalSchedule):
-            hold, schedule = "step", goal_traj
+        if isinstance(goal_traj, GoalSchedule) and goal_traj.times.shape[0]:
+            hold, schedule = "step", goal_traj  # (a constant goal is linear too: no jumps)
         elif isinstance(goal_traj, FilteredGoal):
             hold, schedule = "step", goal_traj.schedule
         if schedule is not None:  # goal jumps are nodes: the held goal is then exact
