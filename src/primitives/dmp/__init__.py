@@ -13,6 +13,7 @@ from .final_velocity import FinalVelocityDMP
 from .fit_report import FitReport
 from .forcing_term import ForcingTerm, default_centers, default_widths
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal
+from .period import PeriodWarning
 from .persistence import FORMAT_VERSION, QUATERNION_FORMAT_VERSION
 from .pose import PoseDMP, PoseRollout
 from .quaternion import QuaternionDMP
@@ -39,6 +40,7 @@ __all__ = [
     "DMPRollout",
     "DMPRunner",
     "FORMAT_VERSION",
+    "PeriodWarning",
     "QuaternionDMP",
     "QuaternionRollout",
     "PoseDMP",

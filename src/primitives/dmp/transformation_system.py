@@ -2,21 +2,23 @@
 
 Given the forcing term ``f(t)`` (and any coupling term ``C(t)``) the system is linear and time
 invariant, so it is discretised exactly (matrix exponential) with a first-order hold on the
-input, and the recurrence runs in compiled code (``scipy.signal.lfilter``) over every
-dimension at once.
+forcing term, and the recurrence runs over every dimension at once
+(:mod:`~primitives.dmp.recurrence`).
 """
 
 from __future__ import annotations
 
+import cmath
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from .._validation import positive
 from .goal import FirstOrderGoal, SecondOrderGoal
+from .recurrence import linear_recurrence
 
 __all__ = ["TransformationSystem"]
 
@@ -69,70 +71,93 @@ class TransformationSystem:
         return tau * tau * ddy + self.alpha_z * tau * dy + self.stiffness * (y - goal)
 
     # --- exact discretisation -------------------------------------------------------------
-    def propagate(self, times: np.ndarray, u: np.ndarray, y0: np.ndarray, v0: np.ndarray,
-                  tau: float) -> tuple[np.ndarray, np.ndarray]:
-        """Integrate exactly for an input linear between the samples (first-order hold).
+    def propagate(self, times: np.ndarray, forcing: np.ndarray, y0: np.ndarray, v0: np.ndarray,
+                  tau: float, goal: np.ndarray, hold: str = "linear",
+                  goal_filter: FirstOrderGoal | SecondOrderGoal | None = None,
+                  filter_states: np.ndarray | None = None,
+                  forcing_start: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Integrate exactly between the samples for a given input (internal, for rollouts).
+
+        The forcing (plus coupling) term is linear between samples (first-order hold). The
+        goal is linear between samples (``hold="linear"``, any goal trajectory), or held from
+        each sample to the next (``hold="step"``: a goal schedule, exact when its jumps are
+        samples), or, with ``goal_filter``, the held input ``g0`` of a goal filter whose states
+        at the samples are ``filter_states`` (shape (m, n_states, n); exact as well).
 
         Parameters
         ----------
         times : ndarray, shape (m,), [s]
             Strictly increasing; ``times[0]`` is the time of the initial state.
-        u : ndarray, shape (m, n)
-            The equilibrium input ``g + (f + C) / (alpha_z beta_z)`` at ``times``.
+        forcing : ndarray, shape (m, n)
+            ``f + C`` at ``times``.
         y0, v0 : ndarray, shape (n,)
             Initial position and velocity.
         tau : float, [s]
             Time constant.
+        goal : ndarray, shape (m, n)
+            The goal (or the filter's input) at ``times``.
+        forcing_start : ndarray, shape (m, n), optional
+            The forcing term where a step starts, if it jumps at a sample (``forcing`` is
+            then the value where a step ends, e.g. the left limit at the end of a window).
 
         Returns
         -------
         y, v : ndarray, shape (m, n)
             Position and velocity at ``times``.
         """
-        m, n = u.shape
-        y = np.empty((m, n))
-        v = np.empty((m, n))
+        m, n = forcing.shape
+        if goal_filter is not None:
+            return self._propagate_filtered(times, forcing, y0, v0, tau, goal, goal_filter,
+                                            filter_states, forcing_start)
+        y, v = np.empty((m, n)), np.empty((m, n))
         y[0], v[0] = y0, v0
         if m == 1:
             return y, v
         dts = np.diff(times)
-        # a first interval of another length (e.g. from t0 to the grid) is one exact step
-        k = 1 if m > 2 and not _close(dts[0], dts[1]) else 0
-        if k:
-            self._uniform_run(float(dts[0]), 0, 1, u, y, v, tau)
-        rest = dts[k:]
-        dt = float(rest.mean())
         eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
-        if np.max(np.abs(rest - dt)) <= 1e-9 * dt + eps:
-            self._uniform_run(dt, k, m - 1, u, y, v, tau)
-            return y, v
-        # non-uniform grid: runs of equal steps, one filter pass each
-        dl = dts.tolist()
-        a, ref = k, dl[k]
-        for j in range(k + 1, m):
-            if j == m - 1 or abs(dl[j] - ref) > 1e-9 * ref + eps:
-                self._uniform_run(ref if j - a == 1 else float(dts[a:j].mean()), a, j, u, y, v,
-                                  tau)
-                if j < m - 1:
-                    a, ref = j, dl[j]
+        # runs of equal steps (up to rounding), split where an input jumps (a held goal, the
+        # forcing term at the window's end): the input is then linear over each run
+        cut = np.abs(np.diff(dts)) > 1e-9 * dts[1:] + eps  # cut[j]: a run starts at node j+1
+        if hold == "step":
+            cut |= np.any(goal[1:-1] != goal[:-2], axis=1)
+        if forcing_start is not None:
+            cut |= np.any(forcing_start[1:-1] != forcing[1:-1], axis=1)
+        starts = np.concatenate(([0], np.flatnonzero(cut) + 1))
+        ends = np.append(starts[1:], dts.shape[0])
+        k = self.stiffness
+        u = forcing / k
+        if hold == "linear":
+            u += goal
+        for a, b in zip(starts.tolist(), ends.tolist()):
+            dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
+            ur = u[a:b + 1]
+            if hold == "step" or forcing_start is not None:
+                ur = ur.copy()
+                if forcing_start is not None:  # the run starts from the right limit
+                    ur[0] = forcing_start[a] / k + (goal[a] if hold == "linear" else 0.0)
+                if hold == "step":
+                    ur += goal[a]  # held over the run (it jumps only where a run starts)
+            self._uniform_run(dt, ur, y, v, a, b, tau)
         return y, v
 
-    def _uniform_run(self, dt: float, k: int, end: int, u: np.ndarray, y: np.ndarray,
-                     v: np.ndarray, tau: float) -> None:
-        """Steps ``k .. end - 1``, all of length ``dt``, from the state at ``k``, in place."""
+    def _uniform_run(self, dt: float, u: np.ndarray, y: np.ndarray, v: np.ndarray, k: int,
+                     end: int, tau: float) -> None:
+        """Steps ``k .. end - 1``, all of length ``dt``, input ``u`` (end + 1 - k, n), in place."""
         phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
-        x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[k]) + np.outer(b1, u[k + 1])
+        x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[0]) + np.outer(b1, u[1])
         y[k + 1], v[k + 1] = x1
         if end - k < 2:
             return
         # Cayley-Hamilton: each state component obeys the same 2nd-order recurrence
-        # x[j+2] + a1 x[j+1] + a2 x[j] = b2 u[j+2] + b1 u[j+1] + b0 u[j]
-        a1 = -float(np.trace(phi))
-        a2 = float(np.linalg.det(phi))
+        # x[j+2] + a1 x[j+1] + a2 x[j] = b2 u[j+2] + b1 u[j+1] + b0 u[j], run by lfilter
+        from scipy.signal import lfilter  # ~0.6 s cold: on the first rollout, not at import
+
+        p1, p2 = self._poles(tau, dt)  # closed-form poles: accurate coefficients
+        a1, a2 = -float((p1 + p2).real), float((p1 * p2).real)
         den = np.array([1.0, a1, a2])
         p = phi + a1 * np.eye(2)
         beta2, beta1, beta0 = b1, b0 + p @ b1, p @ b0
-        ut = np.ascontiguousarray(u[k:end + 1].T)  # (n, end + 1 - k)
+        ut = np.ascontiguousarray(u.T)  # (n, end + 1 - k)
         n = ut.shape[0]
         for c, out in ((0, y), (1, v)):
             num = np.array([beta2[c], beta1[c], beta0[c]])
@@ -140,8 +165,76 @@ class TransformationSystem:
             zi = np.empty((n, 2))
             zi[:, 0] = num[1] * ut[:, 1] + num[2] * ut[:, 0] - a1 * xm1 - a2 * xm2
             zi[:, 1] = num[2] * ut[:, 1] - a2 * xm1
-            res, _ = scipy.signal.lfilter(num, den, ut[:, 2:], axis=-1, zi=zi)
+            res, _ = lfilter(num, den, ut[:, 2:], axis=-1, zi=zi)
             out[k + 2:end + 1] = res.T
+
+    def _propagate_filtered(self, times: np.ndarray, forcing: np.ndarray, y0: np.ndarray,
+                            v0: np.ndarray, tau: float, goal: np.ndarray,
+                            goal_filter: FirstOrderGoal | SecondOrderGoal,
+                            filter_states: np.ndarray | None,
+                            forcing_start: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`propagate` with a goal filter: the filter's states enter as inputs."""
+        m, n = forcing.shape
+        x = np.empty((2, n, m))  # time last: every operation streams long rows
+        x[0, :, 0], x[1, :, 0] = y0, v0
+        if m == 1:
+            return x[0].T, x[1].T
+        fe = np.ascontiguousarray(forcing.T)
+        fs = fe if forcing_start is None else np.ascontiguousarray(forcing_start.T)
+        gt = np.ascontiguousarray(goal.T)
+        gst = None if filter_states is None else np.ascontiguousarray(
+            np.moveaxis(filter_states, 0, -1))  # (n_states, n, m)
+        dts = np.diff(times)
+        eps = 1e-13 * max(abs(float(times[0])), abs(float(times[-1])))
+        change = np.abs(np.diff(dts)) > 1e-9 * dts[1:] + eps
+        starts = np.concatenate(([0], np.flatnonzero(change) + 1))
+        ends = np.append(starts[1:], dts.shape[0])
+        for a, b in zip(starts.tolist(), ends.tolist()):
+            dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
+            phi, w = self._inputs(tau, dt, fs[:, a:b], fe[:, a + 1:b + 1], gt[:, a:b + 1],
+                                  "step", goal_filter, None if gst is None else gst[:, :, a:b])
+            x[:, :, a:b + 1] = linear_recurrence(phi, x[:, :, a], w, self._poles(tau, dt))
+        return x[0].T, x[1].T
+
+    def _inputs(self, tau: float, dt: float, fa: np.ndarray, fb: np.ndarray, g: np.ndarray,
+                hold: str, goal_filter: FirstOrderGoal | SecondOrderGoal | None,
+                gs: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """The step matrix and the input ``w`` (2, n, K) of K steps, forcing ``fa`` -> ``fb``.
+
+        Time is the last axis: ``fa``, ``fb`` (n, K), the goal ``g`` (n, K + 1) at the
+        samples (only the first K count when it is held), filter states ``gs`` (s, n, K).
+        """
+        w = np.empty((2,) + fa.shape)
+        if goal_filter is not None:
+            mm = _online(self.alpha_z, self.beta_z, float(tau), dt, goal_filter)
+            nx = 2 + goal_filter.n_states
+            assert gs is not None
+            for c in range(2):
+                w[c] = mm[c, nx + 1] * fa + mm[c, nx + 2] * fb + mm[c, nx] * g[:, :-1]
+                for j in range(nx - 2):
+                    w[c] += mm[c, 2 + j] * gs[j]
+            return mm[:2, :2], w
+        phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
+        k = self.stiffness
+        if hold == "linear":
+            ua, ub = fa / k + g[:, :-1], fb / k + g[:, 1:]
+            for c in range(2):
+                w[c] = b0[c] * ua + b1[c] * ub
+            return phi, w
+        ua, ub = fa / k, fb / k
+        for c in range(2):
+            w[c] = b0[c] * ua + b1[c] * ub + (b0[c] + b1[c]) * g[:, :-1]
+        return phi, w
+
+    def _poles(self, tau: float, dt: float) -> tuple[complex, complex]:
+        """The eigenvalues ``exp(lambda dt)`` of the step matrix, in closed form."""
+        a, b = self.alpha_z, self.beta_z
+        disc = a * a - 4.0 * a * b
+        if disc >= 0.0:
+            r = math.sqrt(disc)
+            return (math.exp((-a + r) / (2.0 * tau) * dt), math.exp((-a - r) / (2.0 * tau) * dt))
+        p = cmath.exp(complex(-a, math.sqrt(-disc)) / (2.0 * tau) * dt)
+        return p, p.conjugate()
 
     def online_matrix(self, tau: float, dt: float,
                       goal_filter: FirstOrderGoal | SecondOrderGoal | None) -> np.ndarray:
@@ -154,10 +247,6 @@ class TransformationSystem:
 
     def __repr__(self) -> str:
         return f"TransformationSystem(alpha_z={self.alpha_z:g}, beta_z={self.beta_z:g})"
-
-
-def _close(a: float, b: float) -> bool:
-    return abs(a - b) <= 1e-9 * max(abs(a), abs(b))
 
 
 @functools.lru_cache(maxsize=64)
