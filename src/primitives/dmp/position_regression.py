@@ -138,7 +138,9 @@ def position_operator(forcing_term: ForcingTerm, transformation: TransformationS
     u[:, n_basis + 1] = 1.0
     y0 = np.zeros(n_basis + 2)
     y0[n_basis] = 1.0
-    resp_all, _ = transformation.propagate(grid, u, y0, np.zeros(n_basis + 2), tau)
+    # propagate's equilibrium input is forcing / k + goal: u is given whole, as the forcing
+    resp_all, _ = transformation.propagate(grid, k * u, y0, np.zeros(n_basis + 2), tau,
+                                           np.zeros_like(u))
     if pick is not None:
         at = resp_all[pick]
     else:
