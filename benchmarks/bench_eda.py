@@ -104,7 +104,11 @@ def bench(name: str, steps: int, control_model: str) -> dict[str, float]:
         mujoco.mj_resetData(m, data)
         data.qpos[:] = q
         mujoco.mj_forward(m, data)
-    robot, update = sim.robot, sim._update_robot  # the simulation's own per-tick update
+    robot = sim.robot
+    # the control model's public per-tick update (Simulation.run's loop feeds its record rows
+    # to the same model; this measures the protocol's update, a little dearer)
+    def update() -> None:
+        robot.update(d.qpos.copy(), d.qvel.copy())
     dt = m.opt.timestep
     times = np.arange(steps) * dt
     bound = action.bind(robot, times)
