@@ -5,14 +5,20 @@ ones inside functions (a lazy import is still an arrow), except those under
 ``if TYPE_CHECKING:`` (names for annotations, never executed). The floors, from the bottom:
 
 0. base utilities: ``errors``, ``_validation``, ``_io``, ``_algebra``, ``_factories``,
-   ``_deprecation``, ``_version``
+   ``_deprecation``, ``_version``, ``_startup`` (cold-start settings, read by the package's
+   ``__init__``)
 1. ``robots``
 2. ``trajectory``, ``actions``, ``orientation``, ``rotations``
 3. the families ``dmp``, ``eda``, ``promp`` (and ``demonstrations``)
 4. ``control``
-5. ``simulation`` (and ``native``)
+5. ``simulation``, ``native`` and ``plotting``. ``native`` is another engine of the same loop:
+   ``Simulation.run(engine="native")`` calls its core (``native._program``, ``native._runner``,
+   which import ``simulation.record`` and nothing above), and its public ``run``/``run_batch``
+   fall back to ``Simulation``: one floor, and the modules form no circle. ``plotting`` draws
+   records and arms (``Record.plot`` uses it); it knows nothing of the paper, whose figures
+   (``paper.figures``) are built from it.
 6. ``learn``
-7. ``paper``, ``plotting``
+7. ``paper``
 8. ``cli``, ``__main__`` and the package's ``__init__`` (the composition root)
 
 An arrow may point to its own floor or lower. A new top-level module needs a line in
@@ -30,14 +36,14 @@ SRC = Path(__file__).resolve().parent.parent / "src"
 
 FLOORS = {
     "errors": 0, "_validation": 0, "_io": 0, "_algebra": 0, "_factories": 0, "_version": 0,
-    "_deprecation": 0,
+    "_deprecation": 0, "_startup": 0,
     "robots": 1,
     "trajectory": 2, "actions": 2, "orientation": 2, "rotations": 2,
     "dmp": 3, "eda": 3, "promp": 3, "demonstrations": 3,
     "control": 4,
-    "simulation": 5, "native": 5,
+    "simulation": 5, "native": 5, "plotting": 5,
     "learn": 6,
-    "paper": 7, "plotting": 7,
+    "paper": 7,
     "cli": 8, "__main__": 8, "": 8,
 }
 FAMILIES = ("dmp", "eda", "promp")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from primitives import paper
-from primitives.plotting import COLORS, example_figure, render_videos, save_figure
+from primitives.plotting import COLORS, render_videos, save_figure
 
 
 def _artists(ax) -> list:
@@ -41,7 +41,7 @@ def _check_readable(fig) -> None:
 @pytest.mark.parametrize("name", list(paper.EXAMPLES))
 def test_every_example_figure_is_readable(get, name: str) -> None:
     ex = paper.example(name)
-    fig = example_figure(ex, [get(name, v) for v in ex.variants])
+    fig = paper.example_figure(ex, [get(name, v) for v in ex.variants])
     _check_readable(fig)
     # time axes that are compared share their range: the longest run's
     end = max(get(name, v).record.t[-1] for v in ex.variants)
@@ -55,7 +55,7 @@ def test_every_example_figure_is_readable(get, name: str) -> None:
 
 def test_a_partial_set_of_runs_leaves_no_empty_slot(get) -> None:
     ex = paper.example("unexpected-contact")
-    fig = example_figure(ex, [get(ex.name, "dmp")])
+    fig = paper.example_figure(ex, [get(ex.name, "dmp")])
     _check_readable(fig)
     titles = [ax.get_title() for ax in fig.axes]
     assert not any("EDA" in t or "lambda" in t for t in titles)
@@ -66,7 +66,7 @@ def test_contact_figure_draws_the_box_and_the_moment_of_contact(get) -> None:
     from matplotlib.patches import Rectangle
 
     ex = paper.example("unexpected-contact")
-    fig = example_figure(ex, [get(ex.name, v) for v in ex.variants])
+    fig = paper.example_figure(ex, [get(ex.name, v) for v in ex.variants])
     scenes = [ax for ax in fig.axes if "contact" in ax.get_title()]
     assert len(scenes) == 2
     for ax in scenes:
@@ -92,7 +92,7 @@ def test_obstacle_figure_draws_the_obstacle_and_overlays_the_paths(get) -> None:
     from primitives.paper.obstacle_avoidance import OBSTACLE
 
     ex = paper.example("obstacle-avoidance")
-    fig = example_figure(ex, [get(ex.name, v) for v in ex.variants])
+    fig = paper.example_figure(ex, [get(ex.name, v) for v in ex.variants])
     paths = fig.axes[0]
     [circle] = [p for p in paths.patches if isinstance(p, Circle)]
     assert circle.center == pytest.approx(tuple(OBSTACLE[:2]))
@@ -106,7 +106,7 @@ def test_obstacle_figure_draws_the_obstacle_and_overlays_the_paths(get) -> None:
 
 def test_singularity_markers_where_the_paper_puts_them(get) -> None:
     ex = paper.example("task-discrete")
-    fig = example_figure(ex, [get(ex.name, v) for v in ex.variants])
+    fig = paper.example_figure(ex, [get(ex.name, v) for v in ex.variants])
     [ax] = [a for a in fig.axes if "sigma" in a.get_ylabel()]
     [marks] = [line for line in ax.lines if "passes the singularity" in line.get_label()]
     # the paper: "near t = 1.0 and t = 2.4"
@@ -117,7 +117,7 @@ def test_goal_changes_are_marked(get) -> None:
     for name, variants in (("sequencing", ("dmp", "eda")),
                            ("redundancy", ("dmp-sequence", "eda-sequence"))):
         ex = paper.example(name)
-        fig = example_figure(ex, [get(name, v) for v in ex.variants])
+        fig = paper.example_figure(ex, [get(name, v) for v in ex.variants])
         labels = {line.get_label() for ax in fig.axes for line in ax.lines}
         assert {r"$\mathbf{g}_{old}$", r"$\mathbf{g}_{new}$"} <= labels
         t_g = sorted(lab for lab in labels if lab.startswith("$t_g$"))
@@ -126,7 +126,7 @@ def test_goal_changes_are_marked(get) -> None:
 
 def test_pose_figure_shows_the_3d_path_and_the_orientation(get) -> None:
     ex = paper.example("pose")
-    fig = example_figure(ex, [get(ex.name, v) for v in ex.variants])
+    fig = paper.example_figure(ex, [get(ex.name, v) for v in ex.variants])
     [three_d] = [ax for ax in fig.axes if ax.name == "3d"]
     z = np.concatenate([line.get_data_3d()[2] for line in three_d.lines])
     assert np.ptp(z) > 1e-3                      # the Panda's z motion is drawn
@@ -139,7 +139,7 @@ def test_pose_figure_shows_the_3d_path_and_the_orientation(get) -> None:
 
 def test_discrete_rhythmic_shows_the_nested_goal(get) -> None:
     ex = paper.example("discrete-rhythmic")
-    fig = example_figure(ex, [get(ex.name, v) for v in ex.variants])
+    fig = paper.example_figure(ex, [get(ex.name, v) for v in ex.variants])
     labels = [line.get_label() for ax in fig.axes for line in ax.lines]
     assert sum("step goal" in lab for lab in labels) == 4  # q1, q2, x, y
     assert sum("filtered goal" in lab for lab in labels) == 4
@@ -148,7 +148,7 @@ def test_discrete_rhythmic_shows_the_nested_goal(get) -> None:
 def test_example_figure_in_the_papers_colours(get, tmp_path: Path) -> None:
     ex = paper.example("unexpected-contact")
     runs = [get(ex.name, v) for v in ("dmp", "eda-modulated")]
-    fig = example_figure(ex, runs)
+    fig = paper.example_figure(ex, runs)
     colours = {ax.title.get_color() for ax in fig.axes if ax.get_title().startswith("(")}
     assert {COLORS["dmp"], COLORS["eda"]} <= colours
     path = save_figure(fig, tmp_path / "figure.png")

@@ -30,7 +30,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 variants = ["dmp-joint", "eda-joint", "dmp-task", "eda-task"]
 runs = {v: paper.run("discrete-rhythmic", v) for v in variants}
@@ -54,7 +54,7 @@ assert np.allclose(q0.position(t), runs["eda-joint"].reference)
 # %%
 # The paper's figure
 # ------------------
-example_figure(paper.example("discrete-rhythmic"), list(runs.values()))
+paper.example_figure(paper.example("discrete-rhythmic"), list(runs.values()))
 
 # %%
 # What the figure is about: how the centre moves

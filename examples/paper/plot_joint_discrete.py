@@ -28,7 +28,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 dmp_run = paper.run("joint-discrete", "dmp")
 eda_run = paper.run("joint-discrete", "eda")
@@ -71,7 +71,7 @@ print(dmp)
 # ------------------
 # The arm drawn at six instants for each approach, then each joint against the minimum-jerk
 # plan (dotted). The DMP's curves lie on the plan; the EDA's trail it and overshoot.
-example_figure(paper.example("joint-discrete"), [dmp_run, eda_run])
+paper.example_figure(paper.example("joint-discrete"), [dmp_run, eda_run])
 
 # %%
 # What the figure is about: the tracking error

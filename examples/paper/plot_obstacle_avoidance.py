@@ -27,7 +27,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 runs = {v: paper.run("obstacle-avoidance", v) for v in ("dmp", "eda")}
 
@@ -74,7 +74,7 @@ print(coupling)
 # %%
 # The paper's figure
 # ------------------
-example_figure(paper.example("obstacle-avoidance"), list(runs.values()))
+paper.example_figure(paper.example("obstacle-avoidance"), list(runs.values()))
 
 # %%
 # What the figure is about: two ways around the obstacle

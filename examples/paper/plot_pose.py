@@ -31,7 +31,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 eda_run = paper.run("pose", "eda")
 dmp_run = paper.run("pose", "dmp")
@@ -78,7 +78,7 @@ print(pose_dmp)
 # -------------------
 # The hand's position against the desired (DMP) and virtual (EDA) trajectories, and its path
 # seen from above.
-example_figure(paper.example("pose"), [dmp_run, eda_run])
+paper.example_figure(paper.example("pose"), [dmp_run, eda_run])
 
 # %%
 # What the figure is about: position and orientation errors

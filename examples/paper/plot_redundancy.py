@@ -31,7 +31,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 variants = ["dmp", "eda", "dmp-sequence", "eda-sequence"]
 runs = {v: paper.run("redundancy", v) for v in variants}
@@ -62,7 +62,7 @@ print(Z)
 # coordinates over time on one time axis, with ``g_old``, ``g_new`` and ``t_g`` marked. The
 # arm's posture along the way differs between the two approaches: each resolves the redundancy
 # its own way.
-example_figure(paper.example("redundancy"), list(runs.values()))
+paper.example_figure(paper.example("redundancy"), list(runs.values()))
 
 # %%
 # What the figure is about: reaching the goals, and what the joint damper does

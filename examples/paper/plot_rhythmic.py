@@ -28,7 +28,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 variants = ["dmp-joint", "eda-joint", "dmp-task", "eda-task"]
 runs = {v: paper.run("rhythmic", v) for v in variants}
@@ -58,7 +58,7 @@ print(dmp)
 # %%
 # The paper's figure
 # ------------------
-example_figure(paper.example("rhythmic"), list(runs.values()))
+paper.example_figure(paper.example("rhythmic"), list(runs.values()))
 
 # %%
 # What the figure is about: who follows the rhythm, and how

@@ -30,7 +30,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 runs = {v: paper.run("sequencing", v) for v in ("dmp", "eda")}
 
@@ -61,7 +61,7 @@ assert np.allclose(p0.position(runs["eda"].record.t), runs["eda"].reference)
 # %%
 # The paper's figure
 # ------------------
-example_figure(paper.example("sequencing"), list(runs.values()))
+paper.example_figure(paper.example("sequencing"), list(runs.values()))
 
 # %%
 # What the figure is about: the goal g(t) against the virtual trajectory

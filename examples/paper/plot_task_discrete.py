@@ -29,7 +29,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 variants = ["dmp", "eda", "dmp-singular", "eda-singular", "dmp-damped"]
 runs = {v: paper.run("task-discrete", v) for v in variants}
@@ -85,7 +85,7 @@ assert len(stretch_record) == len(runs["dmp-singular"].record)
 # EDA behind it and overshooting. Toward the stretch the exact DMP stops at 0.994 s (the red
 # cross), the damped one (dashed) gets close, and the EDA swings through the stretched
 # configuration into the other elbow posture and back (the grey circles).
-example_figure(paper.example("task-discrete"), list(runs.values()))
+paper.example_figure(paper.example("task-discrete"), list(runs.values()))
 
 # %%
 # What the figure is about: passing through the singularity

@@ -29,7 +29,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 variants = ["dmp", "dmp-pd", "eda", "eda-modulated"]
 runs = {v: paper.run("unexpected-contact", v) for v in variants}
@@ -63,7 +63,7 @@ print(Z)
 # Without feedback the DMP bounces off the box and drifts away; with joint PD it is held near
 # its plan and recovers toward the goal once the box has gone. Both EDAs wait at the box and
 # then reach the goal. The bottom row shows the modulated EDA's ``lambda`` and ``L_c``.
-example_figure(paper.example("unexpected-contact"), list(runs.values()))
+paper.example_figure(paper.example("unexpected-contact"), list(runs.values()))
 
 # %%
 # What the figure is about (1): the hand meets the box

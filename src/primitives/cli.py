@@ -225,9 +225,10 @@ def _reproduce(args: argparse.Namespace) -> int:
             if args.no_figures or not runs:  # an earlier figure would show other data
                 (folder / "figure.png").unlink(missing_ok=True)
             if not args.no_figures and runs:
-                from .plotting import example_figure, save_figure
+                from .plotting import save_figure
 
-                save_figure(example_figure(paper.example(name), runs), folder / "figure.png")
+                save_figure(paper.example_figure(paper.example(name), runs),
+                            folder / "figure.png")
                 if args.video:
                     from .plotting import render_videos
 

@@ -1,4 +1,9 @@
-"""Figures in the paper's layout (matplotlib, Agg-safe): DMP in blue, EDA in orange."""
+"""Drawing runs (matplotlib, Agg-safe): DMP in blue, EDA in orange.
+
+This module draws records and arms; it knows nothing of the paper's examples (their figures,
+built from these pieces, are :func:`primitives.paper.example_figure`), so that
+:meth:`primitives.Record.plot` can use it from below the paper's floor.
+"""
 
 from __future__ import annotations
 
@@ -16,10 +21,10 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .paper import Example, PaperRun
+    from .paper import PaperRun
     from .simulation import Record
 
-__all__ = ["COLORS", "example_figure", "plot_record", "save_figure", "stick_figure", "legend",
+__all__ = ["COLORS", "plot_record", "save_figure", "stick_figure", "legend",
            "render_videos", "select_offscreen_gl"]
 
 #: The paper's colours: DMP blue, EDA orange.
@@ -91,30 +96,6 @@ def legend(ax: Axes, **kw: Any) -> None:
         kw.update(loc="upper center", bbox_to_anchor=(0.5, -0.24), ncol=2, frameon=False)
     kw.setdefault("loc", "best")
     ax.legend(list(seen.values()), list(seen), **kw)
-
-
-def example_figure(example: Example, runs: Sequence[PaperRun]) -> Figure:
-    """The figure of one of the paper's examples, in the layout of the paper's figure.
-
-    Each example has its own panels (paths with the robot drawn, time traces on shared time
-    axes, signals on their own axes); with only some of its variants given, the panels that
-    need the others are left out rather than left empty. An example without a figure of its
-    own gets a column per run (traces and path).
-
-    Parameters
-    ----------
-    example : primitives.paper.Example
-        The example (for the title and the choice of panels).
-    runs : sequence of PaperRun
-        Some or all of its runs.
-    """
-    from .paper.figures import FIGURES, generic_figure
-
-    plt = _pyplot()
-    build = FIGURES.get(example.name, generic_figure)
-    fig = build(plt, {r.variant: r for r in runs})
-    fig.suptitle(example.title)
-    return fig
 
 
 def _planar(run: PaperRun | Record) -> bool:

@@ -205,7 +205,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
 def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ: np.ndarray,
              TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, status: np.ndarray,
              saturation: list[bool]) -> list[Record]:
-    from .. import Record
+    from ..simulation.record import Record
 
     dt = float(arm.mj_model.opt.timestep)
     times = np.arange(steps) * dt

@@ -14,9 +14,41 @@ where that departs from the paper's captions.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 from ._registry import EXAMPLES, Example, PaperRun, example, register, run, summarize
 
-__all__ = ["EXAMPLES", "Example", "PaperRun", "example", "run", "summarize", "register"]
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+__all__ = ["EXAMPLES", "Example", "PaperRun", "example", "example_figure", "run", "summarize",
+           "register"]
+
+
+def example_figure(example: Example, runs: Sequence[PaperRun]) -> Figure:
+    """The figure of one of the paper's examples, in the layout of the paper's figure.
+
+    Each example has its own panels (paths with the robot drawn, time traces on shared time
+    axes, signals on their own axes); with only some of its variants given, the panels that
+    need the others are left out rather than left empty. An example without a figure of its
+    own gets a column per run (traces and path). The builders (:mod:`primitives.paper.figures`)
+    are imported on the first call.
+
+    Parameters
+    ----------
+    example : Example
+        The example (for the title and the choice of panels).
+    runs : sequence of PaperRun
+        Some or all of its runs.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .figures import example_figure as build
+
+    return build(example, runs)
 
 register(
     "joint-discrete",

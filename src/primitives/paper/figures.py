@@ -13,7 +13,7 @@ import math
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
-from ..plotting import COLORS
+from ..plotting import COLORS, _pyplot
 from . import _panels as P
 from . import _pose_panels as PP
 from ._registry import PaperRun
@@ -22,7 +22,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["FIGURES", "generic_figure", "layout"]
+    from ._registry import Example
+
+__all__ = ["FIGURES", "example_figure", "generic_figure", "layout"]
 
 Runs = dict[str, PaperRun]
 MJ = "minimum-jerk plan"
@@ -239,3 +241,25 @@ FIGURES: dict[str, Callable[[Any, Runs], Figure]] = {
     "redundancy": _redundancy,
     "pose": _pose,
 }
+
+
+def example_figure(example: Example, runs: Sequence[PaperRun]) -> Figure:
+    """The figure of one of the paper's examples, in the layout of the paper's figure.
+
+    Each example has its own panels (paths with the robot drawn, time traces on shared time
+    axes, signals on their own axes); with only some of its variants given, the panels that
+    need the others are left out rather than left empty. An example without a figure of its
+    own gets a column per run (traces and path).
+
+    Parameters
+    ----------
+    example : primitives.paper.Example
+        The example (for the title and the choice of panels).
+    runs : sequence of PaperRun
+        Some or all of its runs.
+    """
+    plt = _pyplot()
+    build = FIGURES.get(example.name, generic_figure)
+    fig = build(plt, {r.variant: r for r in runs})
+    fig.suptitle(example.title)
+    return fig
