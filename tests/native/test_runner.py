@@ -135,6 +135,9 @@ def test_divergence_stops_at_the_same_step_as_the_python_path(planar2):
         pm.Simulation(planar2, control_model="mujoco", max_velocity=50.0).run(stiff, 0.5)
     assert nat.value.time == pytest.approx(ref.value.time)
     _assert_same(nat.value.record, ref.value.record)
+    # the last good state is the record's last row, in both paths
+    np.testing.assert_array_equal(nat.value.q, ref.value.record.q[-1])
+    np.testing.assert_array_equal(ref.value.q, ref.value.record.q[-1])
     assert "diverged" in nat.value.record.stopped
     _assert_clean()
 
@@ -164,13 +167,15 @@ def test_a_diverging_episode_leaves_the_others_of_its_batch_alone(planar2):
 
 def test_a_non_finite_torque_is_a_controller_error(planar2):
     p = planar2.forward_kinematics([0.3, 1.2])
-    huge = Repeller(p + [0.0, 1e-4, 0.0], k=1e300, n=6, epsilon=0.0)  # |F| overflows
+    # |F| ~ 1e100 N: finite, but above MuJoCo's bound on a control (1e10), which it would zero
+    huge = Repeller(p + [0.0, 1e-4, 0.0], k=1e150, n=6, epsilon=0.0)
     with pytest.raises(ControllerError) as nat:
         native.run(planar2, huge, 0.1, q=[0.3, 1.2])
     with pytest.raises(ControllerError) as ref:
         pm.Simulation(planar2, control_model="mujoco").run(huge, 0.1, q=[0.3, 1.2])
     assert nat.value.time == ref.value.time == 0.0
     assert len(nat.value.record) == len(ref.value.record) == 0
+    assert "1e+10" in str(nat.value) and "1e+10" in str(ref.value)
     _assert_clean()
 
 

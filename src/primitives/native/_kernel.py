@@ -171,7 +171,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
         run[R_NU]
     ctrl = f64(ctx[C_CTRL], nu)
     status = carray(as_pointer(run[R_STATUS]), (nbatch, 2), dtype=np.int64)
-    # a BADQACC warning since the last call: the step after the last row went wrong. The
+    # a BADQACC warning since the last call: the step from the last row went wrong. The
     # counter is zeroed here, as MuJoCo's automatic reset would zero it before counting.
     warn = carray(as_pointer(ctx[C_WARN]), 1, dtype=np.int32)
     if warn[0] != 0:
@@ -180,7 +180,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
         if last >= 0:
             el = last // nstep
             if status[el, 1] == OK:
-                status[el, 0] = last - el * nstep + 1
+                status[el, 0] = last - el * nstep  # that row's step failed: not kept
                 status[el, 1] = BAD_ACCELERATION
     r = np.int64(ctrl[0])
     if not (0 <= r < nbatch * nstep):
@@ -307,10 +307,11 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
                 elif tau[i] < -lim[i]:
                     tau[i] = -lim[i]
                     fp[6] = 1.0
-    t2 = 0.0
-    for i in range(nv):
-        t2 += tau[i] * tau[i]
-    if not (t2 - t2 == 0.0):  # NaN or inf (overflow of the square too)
+    bad = False
+    for i in range(nv):  # MuJoCo zeroes every control above 1e10 or not finite (BADCTRL)
+        if not abs(tau[i]) <= 1e10:
+            bad = True
+    if bad:
         status[e, 0] = k
         status[e, 1] = BAD_TORQUE
         park(ctx, run, k, e * nstep, nv, nu)

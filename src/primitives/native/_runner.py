@@ -193,7 +193,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
         if int(d.warning.number[K.BADQACC]) != 0 and c[K.C_LASTROW] >= 0:
             e, k = divmod(int(c[K.C_LASTROW]), steps)
             if status[e, 1] == K.OK:
-                status[e] = k + 1, K.BAD_ACCELERATION
+                status[e] = k, K.BAD_ACCELERATION
     v = state[:, -1, 1 + m.nq: 1 + m.nq + n]
     for e in range(nb):
         if status[e, 1] == K.OK and not float(v[e] @ v[e]) < min(max_velocity, 1e150) ** 2:
@@ -240,15 +240,16 @@ def _ro(a: np.ndarray) -> np.ndarray:
 
 
 def _error(code: int, rows: int, dt: float, Q: np.ndarray, DQ: np.ndarray) -> Exception:
+    # as the Python loop: the time of the step that went wrong (row ``rows``), the record and
+    # the state up to the last good row before it
+    t = rows * dt
+    q, dq = (Q[-1], DQ[-1]) if rows else (None, None)
     if code == K.BAD_TORQUE:
-        t = rows * dt
         return ControllerError(
-            f"the controller returned non-finite torques at t = {t:.4f} s", time=t,
-            q=Q[-1] if rows else None, dq=DQ[-1] if rows else None)
-    t = max(rows - 1, 0) * dt
+            f"the controller returned a torque not finite or above 1e+10 N m at t = {t:.4f} s, "
+            f"which MuJoCo refuses (and would replace by zero)", time=t, q=q, dq=dq)
     why = ("MuJoCo warnings: ['mjWARN_BADQACC']" if code == K.BAD_ACCELERATION
            else "joint speed above max_velocity or not finite")
     return SimulationDiverged(
-        f"the simulation diverged at t = {t + dt:.4f} s ({why}); last good state "
-        f"q = {Q[-1] if rows else None}, dq = {DQ[-1] if rows else None}",
-        time=t, q=Q[-1] if rows else None, dq=DQ[-1] if rows else None)
+        f"the simulation diverged at t = {t:.4f} s ({why}); last good state q = {q}, dq = {dq}",
+        time=t, q=q, dq=dq)

@@ -180,7 +180,7 @@ class _Loop:
                         bar.update(_BLOCK)
             self._check_speeds(steps - 1, vmax, dt)
             if not np.abs(qvel).max() <= vmax:  # the state after the last step
-                raise _Stop(self._diverged(steps * dt, qvel), self.done)
+                raise _Stop(self._diverged(steps * dt, qvel, self.done), self.done)
         except _Stop as first:
             stop = first
             try:  # a speed above the limit before the stop ends the record earlier
@@ -239,8 +239,8 @@ class _Loop:
             bad = ~(np.abs(block) <= vmax).all(axis=1)
             if bad.any():
                 kb = lo + int(np.argmax(bad)) + 1  # the tick whose start state was too fast
-                raise _Stop(self._diverged(kb * dt, block[int(np.argmax(bad))]),
-                            min(self.done, (kb - 1) // self.every + 1))
+                keep = min(self.done, (kb - 1) // self.every + 1)
+                raise _Stop(self._diverged(kb * dt, block[int(np.argmax(bad))], keep), keep)
             return
         end = self.done if up_to is None else up_to
         if end <= self.checked:
@@ -255,12 +255,13 @@ class _Loop:
             i = int(np.argmax(bad))
             j = self.checked + i
             self.checked = j
-            raise _Stop(self._diverged(j * dt, block[i]), j)
+            raise _Stop(self._diverged(j * dt, block[i], j), j)
         self.checked = end
 
-    def _diverged(self, t: float, dq: np.ndarray) -> SimulationDiverged:
-        q_last = self.buf[max(self.done - 1, 0), :self.n]
-        dq_last = self.buf[max(self.done - 1, 0), self.n:2 * self.n]
+    def _diverged(self, t: float, dq: np.ndarray, keep: int) -> SimulationDiverged:
+        # the last good state is the last row the record keeps (not the last row written)
+        q_last = self.buf[max(keep - 1, 0), :self.n].copy()
+        dq_last = self.buf[max(keep - 1, 0), self.n:2 * self.n].copy()
         return SimulationDiverged(
             f"the simulation diverged at t = {t:.4f} s (max |dq| = {np.abs(dq).max():.3g} "
             f"rad/s > max_velocity = {self.sim.max_velocity:g}); last good state "
