@@ -51,7 +51,9 @@ def test_a_plain_function_falls_back(planar2):
 
 
 def test_without_numba_the_python_path_runs(planar2, monkeypatch):
-    monkeypatch.setattr(native, "available", lambda: False)
+    from primitives.native import _engine
+
+    monkeypatch.setattr(_engine, "available", lambda: False)
     with pytest.warns(NativeFallbackWarning, match="numba is not installed"):
         rec = native.run(planar2, JointDamping(1.0), 0.3, dq=[1.0, 0.0])
     np.testing.assert_array_equal(rec.q, pm.Simulation(planar2, control_model="mujoco").run(

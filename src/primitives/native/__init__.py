@@ -22,7 +22,6 @@ compiled on the first native run (about a second), never at import.
 
 from __future__ import annotations
 
-import functools
 import warnings
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
@@ -31,6 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._validation import as_vector, positive
+from ._engine import NativeFallbackWarning, _native, available
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..actions import Action
@@ -38,22 +38,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..simulation import Record
 
 __all__ = ["run", "run_batch", "available", "unsupported_reason", "NativeFallbackWarning"]
-
-
-class NativeFallbackWarning(UserWarning):
-    """A run asked for the native path went through the Python path; the message says why."""
-
-
-def available() -> bool:
-    """True when numba is installed (the native path can compile)."""
-    return _numba_found()
-
-
-@functools.cache
-def _numba_found() -> bool:
-    import importlib.util
-
-    return importlib.util.find_spec("numba") is not None
 
 
 def unsupported_reason(arm: RobotArm, action: Action) -> str | None:
@@ -153,27 +137,6 @@ def run_batch(arm: RobotArm, actions: Sequence[Action], duration: float,
         return records
     warnings.warn(f"running on the Python path: {reason}", NativeFallbackWarning, stacklevel=2)
     return [_python(arm, a, duration, q0[e], dq0[e], frames, vmax) for e, a in enumerate(acts)]
-
-
-def _native(arm: RobotArm, acts: list[Action], steps: int, q0: np.ndarray, dq0: np.ndarray,
-            frames: tuple[str, ...], threads: int, vmax: float
-            ) -> tuple[list[Record] | None, str]:
-    """The records of a native run, or None and the reason it cannot run natively."""
-    if not available():
-        return None, "numba is not installed (pip install primitives[native])"
-    m = arm.mj_model
-    if m.nq != m.nv:
-        return None, "the native path supports hinge and slide joints only"
-    from ._program import Unsupported, translate
-    from ._runner import CallbackBusy, execute
-
-    times = np.arange(steps) * float(m.opt.timestep)
-    limits = np.asarray(arm.model.torque_limits, dtype=float)
-    try:
-        programs = [translate(a, m, times, limits) for a in acts]
-        return execute(arm, programs, steps, q0, dq0, frames, threads, vmax), ""
-    except (Unsupported, CallbackBusy) as exc:
-        return None, str(exc)
 
 
 def run(arm: RobotArm, action: Action, duration: float, q: npt.ArrayLike | None = None,

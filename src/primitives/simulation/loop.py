@@ -181,7 +181,8 @@ class Simulation:
     # --- the run --------------------------------------------------------------------------------
     def run(self, controller: Action | Callable[[Robot, float], np.ndarray], duration: float,
             q: npt.ArrayLike | None = None, dq: npt.ArrayLike | None = None, *,
-            frames: Iterable[str] = ("ee",), record_every: int = 1) -> Record:
+            frames: Iterable[str] = ("ee",), record_every: int = 1,
+            engine: str = "python") -> Record:
         """Simulate for ``duration`` seconds from ``(q, dq)`` and return the record.
 
         Parameters
@@ -199,6 +200,15 @@ class Simulation:
         record_every : int
             Keep every ``record_every``-th step in the record (1: all); the run itself still
             steps, checks and controls at every physics step.
+        engine : {"python", "native"}
+            ``"native"`` runs the control tick compiled inside MuJoCo's step
+            (:func:`primitives.native.run`; needs numba, the ``native`` extra): for sums of
+            joint and task impedances, damping, repellers and gravity compensation, in a torque
+            limit or not. It computes from MuJoCo's own kinematics, so its record equals this
+            run's with ``control_model="mujoco"`` to rounding (``meta["engine"]`` is
+            ``"native"``). A run it cannot take (another controller, scripted events or pushes,
+            ``record_every > 1``, numba missing) runs here instead, with a
+            :class:`~primitives.native.NativeFallbackWarning` that says why.
 
         Raises
         ------
@@ -227,8 +237,15 @@ class Simulation:
         q0 = self.arm.home if q is None else as_vector(q, "q", n)
         dq0 = np.zeros(n) if dq is None else as_vector(dq, "dq", n)
         checks.check_initial_state(q0, dq0, self.max_velocity)
+        if engine not in ("python", "native"):
+            raise InvalidParameterError(f"engine must be 'python' or 'native'; got {engine!r}")
         action = as_action(controller)
         frame_ids = [self._frame_id(f) for f in ((frames,) if isinstance(frames, str) else frames)]
+        if engine == "native":
+            record = self._run_native(action, steps, q0, dq0, tuple(f for f, _ in frame_ids),
+                                      every)
+            if record is not None:
+                return record
         rows = (steps - 1) // every + 1
         width = 2 * n + 12 * len(frame_ids)
         checks.check_memory(steps, rows, width + 2 * n, duration)
@@ -247,6 +264,26 @@ class Simulation:
             raise checks.memory_error(duration, steps) from None
         loop = _Loop(self, bound, frame_ids, times, buf, tau_rows, req_rows, every)
         return loop.run()
+
+    def _run_native(self, action: Action, steps: int, q0: np.ndarray, dq0: np.ndarray,
+                    frames: tuple[str, ...], every: int) -> Record | None:
+        """The native engine's record, or None after warning why this run cannot take it."""
+        import warnings
+
+        from ..native._engine import NativeFallbackWarning, _native
+
+        if self._events or self._pushes:
+            reason = "scripted events and pushes run on the Python path only"
+        elif every != 1:
+            reason = "the native engine records every step (record_every=1)"
+        else:
+            records, reason = _native(self.arm, [action], steps, q0[None], dq0[None], frames,
+                                      1, self.max_velocity)
+            if records is not None:
+                return records[0]
+        warnings.warn(f"running on the Python path: {reason}", NativeFallbackWarning,
+                      stacklevel=3)
+        return None
 
     # --- helpers --------------------------------------------------------------------------------
     def _frame_id(self, name: str) -> tuple[str, tuple[str, int]]:
