@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import primitives as pm
-from primitives import control, dmp, eda, paper
+from primitives import _validation, control, dmp, eda, native, paper
 from primitives.errors import (
     FileFormatError,
     InvalidParameterError,
@@ -65,6 +65,16 @@ ROWS: list[tuple[str, Callable[[], object], type[Exception], str]] = [
      "action"),
     ("move_body", lambda: ARM.simulation().move_body("box", [0, 0, 0]), UnknownNameError,
      "body 'box'"),
+    ("push frame not a str", lambda: ARM.simulation().push(3, [0, 0, 1], 0.0, 1.0),
+     InvalidParameterError, "frame must be a frame name .*got 3"),
+    ("robots.load unhashable", lambda: pm.robots.load(["x"]), UnknownNameError,
+     r"unknown robot \['x'\]"),
+    ("run duration overflow", lambda: ARM.simulation().run(Z, duration=1e308),
+     InvalidParameterError, "duration = 1e\\+308 s is .* more than any run can hold"),
+    ("native.run duration overflow", lambda: native.run(ARM, Z, 1e308),
+     InvalidParameterError, "duration = 1e\\+308 s"),
+    ("real of a boolean", lambda: _validation.real(True, "k"), InvalidParameterError,
+     "k must be a real number; got the boolean True"),
     # trajectories and the action algebra
     ("SampledTrajectory times", lambda: pm.SampledTrajectory([0, 1, 1], np.zeros((3, 1))),
      InvalidParameterError, "times must be strictly increasing"),

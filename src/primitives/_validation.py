@@ -188,7 +188,12 @@ def as_gain(x: npt.ArrayLike, name: str, n: int, *, definite: bool = False) -> n
 def real(x: object, name: str, *, finite: bool = True) -> float:
     """Return ``x`` as a float: a real number (not bool, complex or text), finite by default."""
     if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real | np.ndarray):
-        what = "a complex number" if isinstance(x, numbers.Complex) else _describe(x)
+        if isinstance(x, bool | np.bool_):
+            what = f"the boolean {x!r}"
+        elif isinstance(x, numbers.Complex):
+            what = "a complex number"
+        else:
+            what = _describe(x)
         raise InvalidParameterError(f"{name} must be a real number; got {what}")
     if isinstance(x, np.ndarray):
         if x.shape != ():
@@ -267,3 +272,15 @@ def as_times(t: npt.ArrayLike, name: str = "t", *, min_len: int = 1,
                 f"follows {name}[{i}] = {a[i]!r}"
             )
     return a
+
+
+def as_name(x: object, argument: str, kind: str) -> str:
+    """Return ``x`` if it is a name (a ``str``); anything else is refused, naming ``argument``.
+
+    Checked before any lookup: MuJoCo's ``mj_name2id`` crashes on None and raises a bare
+    ``TypeError`` on other non-strings; a list cannot key a dict.
+    """
+    if not isinstance(x, str):
+        raise InvalidParameterError(
+            f"{argument} must be a {kind} name (a str); got {_describe(x)}")
+    return x

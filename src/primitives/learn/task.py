@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_vector, nonnegative, positive, readonly
+from .._validation import as_name, as_vector, nonnegative, positive, readonly
 from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, PrimitivesError
 from ..robots.protocol import Robot
@@ -125,6 +125,7 @@ def _with_payload(arm: RobotArm, site: str, mass: float) -> RobotArm:
     import mujoco
 
     m = copy.copy(arm.mj_model)
+    as_name(site, "payload frame", "site")  # mj_name2id crashes on None
     sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site)
     if sid < 0:
         raise InvalidParameterError(f"payload frame {site!r} is not a MuJoCo site")

@@ -60,7 +60,9 @@ def _steps(arm: RobotArm, duration: float) -> int:
     from ..errors import InvalidParameterError
 
     dt = float(arm.mj_model.opt.timestep)
-    steps = int(round(positive(duration, "duration") / dt))
+    from ..simulation.checks import step_count
+
+    steps = step_count(positive(duration, "duration"), dt)
     if steps < 2:
         raise InvalidParameterError(
             f"duration must be at least two physics steps ({2 * dt:g} s); got {duration!r}")

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from .._validation import as_name
 from ..actions import Action, Superposition
 from ..eda import (
     GravityCompensation,
@@ -49,6 +50,7 @@ class Program:
 
 def frame_id(model: mujoco.MjModel, name: str) -> tuple[int, int]:
     """``(SITE or BODY, id)`` of a frame name, sites first (as the MuJoCo backend does)."""
+    as_name(name, "frames", "frame")  # mj_name2id crashes on None
     sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
     if sid >= 0:
         return K.SITE, sid

@@ -287,7 +287,7 @@ def load(name: str) -> RobotArm:
     UnknownNameError
         For a name that is not available; the message lists the names.
     """
-    if name not in _LOADERS:
+    if not isinstance(name, str) or name not in _LOADERS:  # a list is no key (TypeError)
         raise UnknownNameError("robot", name, _LOADERS)
     arm = _load_cached(name)
     # Each caller gets its own Pinocchio state, sharing the (immutable) compiled models.

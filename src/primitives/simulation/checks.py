@@ -36,6 +36,16 @@ def check_initial_state(q: np.ndarray, dq: np.ndarray, max_velocity: float) -> N
                 f"{name}[{i}] = {x[i]:g} is out of range: {why}")
 
 
+def step_count(duration: float, dt: float) -> int:
+    """The number of physics steps of ``duration`` [s]; a count no array could hold is refused."""
+    steps = duration / dt
+    if not steps < 2.0**62:  # also inf: int() would raise a bare OverflowError
+        raise InvalidParameterError(
+            f"duration = {duration:g} s is {steps:g} physics steps of {dt:g} s, more than any "
+            "run can hold; run a shorter duration")
+    return int(round(steps))
+
+
 def available_memory() -> int:
     """Bytes of memory available to a new allocation (Linux MemAvailable, else physical)."""
     try:

@@ -32,7 +32,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_vector, positive, readonly
+from .._validation import as_name, as_vector, positive, readonly
 from ..actions import Action, as_action
 from ..errors import InvalidParameterError, UnknownNameError
 from . import checks
@@ -155,7 +155,7 @@ class Simulation:
         torque : array_like, shape (3,)
             An additional moment [N m], world axes.
         """
-        kind, i = self._frame_id(frame)[1]
+        kind, i = self._frame_id(frame, "frame")[1]
         m, d = self.mj_model, self.mj_data
         body = int(m.site_bodyid[i]) if kind == "site" else i
         if body == 0:
@@ -172,6 +172,7 @@ class Simulation:
     def move_body(self, name: str, dx: npt.ArrayLike) -> None:
         """Move a mocap body (such as example 3's ``"box"``) by ``dx`` [m], shape (3,)."""
         m = self.mj_model
+        as_name(name, "name", "body")
         bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
         mocaps = [m.body(i).name for i in range(m.nbody) if m.body_mocapid[i] >= 0]
         if bid < 0 or m.body_mocapid[bid] < 0:
@@ -229,7 +230,7 @@ class Simulation:
         n = m.nv
         dt = float(m.opt.timestep)
         duration = positive(duration, "duration")
-        steps = int(round(duration / dt))
+        steps = checks.step_count(duration, dt)
         if steps < 2:
             raise InvalidParameterError(
                 f"duration must be at least two physics steps ({2 * dt:g} s); got {duration!r}")
@@ -240,7 +241,8 @@ class Simulation:
         if engine not in ("python", "native"):
             raise InvalidParameterError(f"engine must be 'python' or 'native'; got {engine!r}")
         action = as_action(controller)
-        frame_ids = [self._frame_id(f) for f in ((frames,) if isinstance(frames, str) else frames)]
+        frame_ids = [self._frame_id(f, "frames")
+                     for f in ((frames,) if isinstance(frames, str) else frames)]
         if engine == "native":
             record = self._run_native(action, steps, q0, dq0, tuple(f for f, _ in frame_ids),
                                       every)
@@ -286,8 +288,9 @@ class Simulation:
         return None
 
     # --- helpers --------------------------------------------------------------------------------
-    def _frame_id(self, name: str) -> tuple[str, tuple[str, int]]:
+    def _frame_id(self, name: str, argument: str) -> tuple[str, tuple[str, int]]:
         m = self.mj_model
+        as_name(name, argument, "frame")  # mj_name2id crashes on None
         sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, name)
         if sid >= 0:
             return name, ("site", sid)
