@@ -1,6 +1,10 @@
-"""The two snippets of the "Learning by trial" page run as written (the second on a real Ray).
+"""The two snippets of the "Learning by trial" page are the usage page's snippets 8 and 9.
 
-The page is the single source: the snippets are read from ``docs/concepts/learning.rst``.
+``docs/usage_learning.rst`` is their single executed source (``tests/test_usage_learning.py``
+runs them, the Ray one on a real local Ray in a subprocess); the concept page shows the same
+code. Running them twice would double the suite's longest learning runs, so here they are only
+checked to be the same, character for character: an edit to one page fails until the other
+follows.
 """
 
 from __future__ import annotations
@@ -8,42 +12,18 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import pytest
-
-PAGE = Path(__file__).resolve().parents[2] / "docs" / "concepts" / "learning.rst"
-
-
-def _snippets() -> list[str]:
-    pattern = r"\.\. code-block:: python\n\n((?:(?:   .*)?\n)+)"
-    return [re.sub(r"^   ", "", b, flags=re.M) for b in re.findall(pattern, PAGE.read_text())]
+DOCS = Path(__file__).resolve().parents[2] / "docs"
+PATTERN = r"\.\. code-block:: python\n\n((?:(?:   .*)?\n)+)"
 
 
-@pytest.fixture(scope="module")
-def local_ray():
-    try:
-        import ray
-    except ImportError:  # no silent skip: the suite needs the Ray extra
-        pytest.fail("the Ray tests need Ray: pip install -e '.[dev]' (or '.[ray]')")
-    ray.init(num_cpus=2, include_dashboard=False)
-    yield ray
-    ray.shutdown()
+def _snippets(page: str) -> list[str]:
+    text = (DOCS / page).read_text()
+    return [re.sub(r"^   ", "", b, flags=re.M) for b in re.findall(PATTERN, text)]
 
 
-def _run(code: str, name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.chdir(tmp_path)
-    exec(compile(code, f"{PAGE.name}[{name}]", "exec"), {"__name__": name})  # noqa: S102
-
-
-def test_the_page_has_both_snippets() -> None:
-    assert len(_snippets()) == 2
-
-
-def test_variable_impedance_via_point_snippet(tmp_path: Path,
-                                              monkeypatch: pytest.MonkeyPatch) -> None:
-    _run(_snippets()[0], "learning_snippet_1", tmp_path, monkeypatch)
-    assert (tmp_path / "via-point.learn.npz").exists()
-
-
-def test_ray_and_cma_snippet(local_ray, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    _run(_snippets()[1], "learning_snippet_2", tmp_path, monkeypatch)
-    assert local_ray.is_initialized()
+def test_the_concept_page_shows_the_usage_pages_learning_snippets_verbatim() -> None:
+    concept = _snippets("concepts/learning.rst")
+    usage = _snippets("usage_learning.rst")  # snippets 7, 8, 9, 10
+    assert len(concept) == 2 and len(usage) == 4
+    assert "pm.learn.optimize" in concept[0] and 'executor="ray"' in concept[1]
+    assert concept == usage[1:3]
