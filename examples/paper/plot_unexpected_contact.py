@@ -49,7 +49,8 @@ goal = p_i + [0.0, 1.2, 0.0]
 sim = arm.simulation()
 sim.at(1.0, 2.0, lambda s: s.move_body("box", dx=[-0.0005, 0.0, 0.0]))
 p0 = pm.eda.Submovement(start=p_i, goal=goal, duration=1.0, t0=0.3)
-Z = pm.eda.EnergyLimited(pm.eda.TaskImpedance(60, 20, virtual=p0, frame="ee"), max_energy=2.5)
+Z = pm.eda.EnergyLimited(pm.eda.TaskImpedance(60, 20, virtual=p0, frame="ee"), max_energy=2.5,
+                         modulate_damping=True)  # the paper's formula: lambda scales K and B
 record = sim.run(Z, duration=3.0, q=q_init)
 assert np.allclose(record.q, runs["eda-modulated"].record.q)
 print(Z)

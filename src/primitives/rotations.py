@@ -1,7 +1,7 @@
 """Rotation maths in one place: quaternions, rotation matrices, rotation vectors, SO(3) log/exp.
 
 Conventions (as MuJoCo and mink): quaternions are ``(w, x, y, z)``, scalar first;
-:mod:`scipy.spatial.transform` uses ``(x, y, z, w)`` and is only used inside. A rotation
+``scipy.spatial.transform`` uses ``(x, y, z, w)`` and is only used inside. A rotation
 matrix ``R`` maps a frame's axes to world axes; a quaternion ``q`` is the same rotation as
 ``R(q)``; angular velocities are in world axes, ``dq/dt = 1/2 omega * q`` (quaternion product),
 ``dR/dt = [omega]_x R``. A rotation vector ``r = theta * axis`` has ``theta`` in [0, pi] when it
@@ -11,7 +11,7 @@ The public functions follow pytransform3d's ``<to>_from_<from>`` names. The priv
 (``_qmul``, ``_log2``, ``_exp_half``, ...) are vectorised over leading axes and used by the
 quaternion DMP's fit and rollout.
 
-**Why some kernels are written out.** :class:`scipy.spatial.transform.Rotation` is used where
+**Why some kernels are written out.** ``scipy.spatial.transform.Rotation`` is used where
 it is as fast for our shapes (batches of matrices to quaternions in a fit); one 3x3 per control
 tick is not such a shape. Measured (Python 3.11, 1 BLAS thread, one rotation): logarithm
 hand-written 4.1 us, ``Rotation.from_matrix(R).as_rotvec()`` 44 us, Pinocchio ``log3``

@@ -3,7 +3,7 @@ r"""A point repeller: the paper's potential barrier around an obstacle, finite e
 .. math:: F = -k\, \frac{o - p}{(\lVert o - p \rVert^2 + \epsilon^2)^{n/2}}
 
 The force is evaluated in log space where it could overflow (a large exponent ``n`` near the
-obstacle, or ``epsilon = 0``), and its magnitude is capped at :data:`MAX_FORCE`, so it is a
+obstacle, or ``epsilon = 0``), and its magnitude is capped at ``MAX_FORCE`` (1e100 N), so it is a
 finite number for every finite input.
 """
 
@@ -65,7 +65,7 @@ class Repeller(TaskSpaceAction):
     reached at distance ``epsilon / sqrt(n-1)`` (for ``n > 1``). At distance ``d`` the relative
     change from the paper's force is about ``n epsilon^2 / (2 d^2)``: 8e-5 at ``d = 0.2 m`` with
     the default. Whatever the parameters, the magnitude is also capped at
-    :data:`~primitives.eda.repeller.MAX_FORCE` (1e100 N), so the force is finite everywhere,
+    ``primitives.eda.repeller.MAX_FORCE`` (1e100 N), so the force is finite everywhere,
     also with ``epsilon = 0`` or a large ``n`` right next to the obstacle.
 
     Parameters

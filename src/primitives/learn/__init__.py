@@ -14,7 +14,7 @@ from .policy import ImpedancePolicy
 from .result import Failure, LearningResult
 from .sweep import SweepResult, sweep
 from .task import Disturbance, Episode, Task
-from .updaters import CMAES, PI2, PIBB, reward_weights
+from .updaters import CMAES, PI2, PIBB, Updater, reward_weights
 
 __all__ = [
     "Schedule",
@@ -32,6 +32,7 @@ __all__ = [
     "SequentialExecutor",
     "ProcessExecutor",
     "RayExecutor",
+    "Updater",
     "PIBB",
     "PI2",
     "CMAES",

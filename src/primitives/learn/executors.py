@@ -113,7 +113,7 @@ class SequentialExecutor(Executor):
 
 
 class ProcessExecutor(Executor):
-    """Local worker processes through :class:`concurrent.futures.ProcessPoolExecutor`.
+    """Local worker processes through ``concurrent.futures.ProcessPoolExecutor``.
 
     Parameters
     ----------

@@ -62,7 +62,8 @@ def optimize(task: Task, method: str = "pibb", *, updates: int = 40, samples: in
     task : Task
         Robot, policy, cost, duration, disturbances.
     method : {"pibb", "pi2", "cma"}
-        The updater (see :mod:`primitives.learn.updaters`).
+        The updater (see :class:`~primitives.learn.PIBB`, :class:`~primitives.learn.PI2`,
+        :class:`~primitives.learn.CMAES` and their base :class:`~primitives.learn.Updater`).
     updates : int
         Number of updates ``U``.
     samples : int

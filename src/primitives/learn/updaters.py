@@ -58,7 +58,7 @@ def reward_weights(costs: np.ndarray, h: float) -> np.ndarray:
 
 
 class Updater(abc.ABC):
-    """A search distribution: :meth:`ask` for samples, :meth:`tell` their costs."""
+    """A search distribution: ``ask()`` for samples, ``tell(samples, costs)`` their costs."""
 
     OPTIONS: Mapping[str, Any] = {}
 

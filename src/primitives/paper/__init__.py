@@ -32,7 +32,7 @@ def example_figure(example: Example, runs: Sequence[PaperRun]) -> Figure:
     Each example has its own panels (paths with the robot drawn, time traces on shared time
     axes, signals on their own axes); with only some of its variants given, the panels that
     need the others are left out rather than left empty. An example without a figure of its
-    own gets a column per run (traces and path). The builders (:mod:`primitives.paper.figures`)
+    own gets a column per run (traces and path). The builders (``primitives.paper.figures``)
     are imported on the first call.
 
     Parameters

@@ -75,7 +75,7 @@ class RobotArm:
         """Position (3,) [m] and rotation (3, 3) (frame to world) of ``frame`` at ``q``.
 
         The pose counterpart of :meth:`forward_kinematics`; neither changes the state of
-        :attr:`model`.
+        ``model``.
         """
         return self.model.frame_pose(q, frame)
 
@@ -89,7 +89,7 @@ class RobotArm:
         """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`).
 
         The simulation floor sits above the robots floor, so the factory is looked up, not
-        imported: the package registers it (see :mod:`primitives._factories`).
+        imported: the package registers it (see ``primitives._factories``).
         """
         sim: Simulation = simulation_factory()(self, **kwargs)
         return sim
