@@ -21,7 +21,7 @@ import numpy as np
 
 from ._algebra import Superposable, flatten, sum_repr, sum_terms
 from ._validation import as_real_array
-from .errors import InvalidParameterError
+from .errors import ControllerError, FileFormatError, InvalidParameterError, UnknownNameError
 from .robots.protocol import Robot
 
 __all__ = [
@@ -232,13 +232,19 @@ class FunctionAction(Action):
         """Call the function (the simulation checks the shape and finiteness of the output).
 
         Any real array-like is accepted; a complex, text or ragged result is refused with
-        :class:`~primitives.errors.InvalidParameterError` rather than cast (a complex torque
-        would lose its imaginary part).
+        :class:`~primitives.errors.ControllerError` rather than cast (a complex torque would
+        lose its imaginary part). An error of ours raised inside the function (say, a bad
+        argument to a primitive it builds) is a :class:`~primitives.errors.ControllerError`
+        too, with the original as its ``__cause__``: a simulation then stops with the record.
         """
-        out = self.function(robot, t)
-        if type(out) is np.ndarray and out.dtype == np.float64:
-            return out
-        return as_real_array(out, f"the torque returned by {self!r}", finite=False)
+        try:
+            out = self.function(robot, t)
+            if type(out) is np.ndarray and out.dtype == np.float64:
+                return out
+            return as_real_array(out, f"the torque returned by {self!r}", finite=False)
+        except (InvalidParameterError, UnknownNameError, FileFormatError) as exc:
+            raise ControllerError(f"the controller {self!r} failed at t = {float(t):.4f} s: "
+                                  f"{type(exc).__name__}: {exc}", time=t) from exc
 
     def __repr__(self) -> str:
         return f"FunctionAction({getattr(self.function, '__name__', repr(self.function))})"

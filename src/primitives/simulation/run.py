@@ -9,7 +9,7 @@ import numpy as np
 
 from .._validation import readonly
 from ..actions import BoundAction
-from ..errors import ControllerError, PrimitivesError, SimulationDiverged, SingularityError
+from ..errors import ControllerError, PrimitivesError, SimulationDiverged
 from . import checks
 from .events import apply_pushes, event_flags, push_flags, push_signals
 from .record import Record
@@ -19,9 +19,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 _BLOCK = 256  # joint speeds are checked on the buffer every this many steps
 _F64 = np.dtype(np.float64)
-#: Errors of the run itself, raised as they are; any other error of ours from the controller
-#: becomes a ControllerError (with the record), its cause kept.
-_RUN_ERRORS = (ControllerError, SimulationDiverged, SingularityError)
 
 
 class _Stop(Exception):
@@ -140,12 +137,6 @@ class _Loop:
                         tau = checks.coerce_torque(tau, n, t)
                 except PrimitivesError as exc:
                     self._reset_in_step1(warn, clean, t, tau)
-                    if not isinstance(exc, _RUN_ERRORS):  # a bad value the controller made
-                        err = ControllerError(
-                            f"the controller raised at t = {t:.4f} s: {type(exc).__name__}: "
-                            f"{exc}", time=t, q=qpos, dq=qvel)
-                        err.__cause__ = exc
-                        raise _Stop(err, self.done) from None
                     if isinstance(exc, ControllerError) and exc.q is None:
                         exc.q, exc.dq = np.array(qpos), np.array(qvel)
                     raise _Stop(exc, self.done,
