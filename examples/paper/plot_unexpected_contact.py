@@ -29,7 +29,7 @@ import numpy as np
 
 import primitives as pm
 from primitives import paper
-from primitives.plotting import COLORS, example_figure
+from primitives.plotting import COLORS
 
 variants = ["dmp", "dmp-pd", "eda", "eda-modulated"]
 runs = {v: paper.run("unexpected-contact", v) for v in variants}
@@ -49,7 +49,8 @@ goal = p_i + [0.0, 1.2, 0.0]
 sim = arm.simulation()
 sim.at(1.0, 2.0, lambda s: s.move_body("box", dx=[-0.0005, 0.0, 0.0]))
 p0 = pm.eda.Submovement(start=p_i, goal=goal, duration=1.0, t0=0.3)
-Z = pm.eda.EnergyLimited(pm.eda.TaskImpedance(60, 20, virtual=p0, frame="ee"), max_energy=2.5)
+Z = pm.eda.EnergyLimited(pm.eda.TaskImpedance(60, 20, virtual=p0, frame="ee"), max_energy=2.5,
+                         modulate_damping=True)  # the paper's formula: lambda scales K and B
 record = sim.run(Z, duration=3.0, q=q_init)
 assert np.allclose(record.q, runs["eda-modulated"].record.q)
 print(Z)
@@ -63,7 +64,7 @@ print(Z)
 # Without feedback the DMP bounces off the box and drifts away; with joint PD it is held near
 # its plan and recovers toward the goal once the box has gone. Both EDAs wait at the box and
 # then reach the goal. The bottom row shows the modulated EDA's ``lambda`` and ``L_c``.
-example_figure(paper.example("unexpected-contact"), list(runs.values()))
+paper.example_figure(paper.example("unexpected-contact"), list(runs.values()))
 
 # %%
 # What the figure is about (1): the hand meets the box

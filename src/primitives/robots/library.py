@@ -75,7 +75,7 @@ class RobotArm:
         """Position (3,) [m] and rotation (3, 3) (frame to world) of ``frame`` at ``q``.
 
         The pose counterpart of :meth:`forward_kinematics`; neither changes the state of
-        :attr:`model`.
+        ``model``.
         """
         return self.model.frame_pose(q, frame)
 
@@ -89,7 +89,7 @@ class RobotArm:
         """A fresh MuJoCo simulation of this robot (see :class:`primitives.Simulation`).
 
         The simulation floor sits above the robots floor, so the factory is looked up, not
-        imported: the package registers it (see :mod:`primitives._factories`).
+        imported: the package registers it (see ``primitives._factories``).
         """
         sim: Simulation = simulation_factory()(self, **kwargs)
         return sim
@@ -287,7 +287,7 @@ def load(name: str) -> RobotArm:
     UnknownNameError
         For a name that is not available; the message lists the names.
     """
-    if name not in _LOADERS:
+    if not isinstance(name, str) or name not in _LOADERS:  # a list is no key (TypeError)
         raise UnknownNameError("robot", name, _LOADERS)
     arm = _load_cached(name)
     # Each caller gets its own Pinocchio state, sharing the (immutable) compiled models.
