@@ -211,13 +211,13 @@ class DMP(DMPBase):
 
     @property
     def start_position(self) -> np.ndarray:
-        """Deprecated name of :attr:`demo_start`."""
+        """Deprecated name of ``demo_start`` (the demonstration's start)."""
         renamed("DMP.start_position", "demo_start")
         return self.demo_start
 
     @property
     def goal_position(self) -> np.ndarray:
-        """Deprecated name of :attr:`demo_goal`."""
+        """Deprecated name of ``demo_goal`` (the demonstration's goal)."""
         renamed("DMP.goal_position", "demo_goal")
         return self.demo_goal
 

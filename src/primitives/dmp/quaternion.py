@@ -265,13 +265,13 @@ class QuaternionDMP(DMPBase):
 
     @property
     def start_orientation(self) -> np.ndarray:
-        """Deprecated name of :attr:`demo_start`."""
+        """Deprecated name of ``demo_start`` (the demonstration's start)."""
         renamed("QuaternionDMP.start_orientation", "demo_start")
         return self.demo_start
 
     @property
     def goal_orientation(self) -> np.ndarray:
-        """Deprecated name of :attr:`demo_goal`."""
+        """Deprecated name of ``demo_goal`` (the demonstration's goal)."""
         renamed("QuaternionDMP.goal_orientation", "demo_goal")
         return self.demo_goal
 
