@@ -91,3 +91,12 @@ def test_quaternion_dmp_demo_start_and_goal():
     np.testing.assert_array_equal(old.demo_goal, new.demo_goal)
     with pytest.warns(DeprecationWarning, match="QuaternionDMP.start_orientation"):
         np.testing.assert_array_equal(new.start_orientation, q0)
+
+
+def test_plotting_example_figure_is_the_paper_one_with_a_deprecation_warning() -> None:
+    import primitives.paper
+    import primitives.plotting
+
+    with pytest.warns(DeprecationWarning, match="primitives.paper.example_figure"):
+        old = primitives.plotting.example_figure
+    assert old is primitives.paper.example_figure

@@ -308,3 +308,18 @@ def render_videos(runs: Sequence[PaperRun], folder: Path, fps: int = 30) -> Iter
 
         atomic_write(path, write_gif)
         yield f"video: {path}"
+
+
+def __getattr__(name: str) -> Any:
+    # Deprecated alias, kept for one release: example_figure moved to primitives.paper, which
+    # draws on this module. The paper is found by name, at the call, so that this floor keeps no
+    # import of the floor above it; the alias goes with the next release.
+    if name == "example_figure":
+        import importlib
+        import warnings
+
+        warnings.warn("primitives.plotting.example_figure is deprecated and will be removed in "
+                      "the next release; use primitives.paper.example_figure",
+                      DeprecationWarning, stacklevel=2)
+        return importlib.import_module("primitives.paper").example_figure
+    raise AttributeError(f"module 'primitives.plotting' has no attribute {name!r}")
