@@ -15,8 +15,10 @@ from .forcing_term import ForcingTerm, default_centers, default_widths
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal
 from .persistence import FORMAT_VERSION, QUATERNION_FORMAT_VERSION
 from .pose import PoseDMP, PoseRollout
+from .pose_runner import PoseRunner
 from .quaternion import QuaternionDMP
 from .quaternion_rollout import QuaternionRollout
+from .quaternion_runner import QuaternionRunner
 from .rollout import DMPRollout
 from .runner import DMPRunner
 from .transformation_system import TransformationSystem
@@ -43,6 +45,8 @@ __all__ = [
     "QuaternionRollout",
     "PoseDMP",
     "PoseRollout",
+    "PoseRunner",
+    "QuaternionRunner",
     "quaternion_from_rotation",
     "rotation_from_quaternion",
     "QUATERNION_FORMAT_VERSION",

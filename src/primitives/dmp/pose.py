@@ -11,6 +11,7 @@ from .._validation import positive
 from ..errors import InvalidParameterError
 from .canonical_system import CanonicalSystem
 from .dmp import DMP
+from .pose_runner import PoseRunner, start_pose
 from .quaternion import QuaternionDMP, Scaling
 from .quaternion_rollout import QuaternionRollout
 from .regression import Method
@@ -159,3 +160,21 @@ class PoseDMP:
 
     def __repr__(self) -> str:
         return f"PoseDMP({self.position!r}, {self.orientation!r})"
+
+    def start(self, *, start_position: npt.ArrayLike | None = None,
+              goal_position: npt.ArrayLike | None = None,
+              start_orientation: npt.ArrayLike | None = None,
+              goal_orientation: npt.ArrayLike | None = None, tau: float | None = None,
+              t0: float = 0.0, forcing_window: bool = True, time: float = 0.0,
+              velocity: npt.ArrayLike | None = None,
+              angular_velocity: npt.ArrayLike | None = None) -> PoseRunner:
+        """Begin an online run: a mutable :class:`PoseRunner` stepping both parts on one clock.
+
+        Arguments as :meth:`rollout` (without the grid) and
+        :func:`~primitives.dmp.pose_runner.start_pose`.
+        """
+        return start_pose(self, start_position=start_position, goal_position=goal_position,
+                          start_orientation=start_orientation,
+                          goal_orientation=goal_orientation, tau=tau, t0=t0,
+                          forcing_window=forcing_window, time=time, velocity=velocity,
+                          angular_velocity=angular_velocity)

@@ -54,6 +54,7 @@ from .quaternion_integration import (
     substeps,
 )
 from .quaternion_rollout import QuaternionRollout
+from .quaternion_runner import QuaternionRunner, start_quaternion
 from .regression import Method, cached_operator
 from .transformation_system import TransformationSystem
 
@@ -432,3 +433,13 @@ class QuaternionDMP(DMPBase):
         return (f"QuaternionDMP.discrete(n_basis={self.n_basis}, alpha_z={self.alpha_z:g}, "
                 f"beta_z={self.beta_z:g}, alpha_s={self.alpha_s:g}, tau={self.tau:g})")
 
+    def start(self, *, start: npt.ArrayLike | None = None, goal: npt.ArrayLike | None = None,
+              tau: float | None = None, t0: float = 0.0, time: float = 0.0,
+              velocity: npt.ArrayLike | None = None,
+              forcing_window: bool = True) -> QuaternionRunner:
+        """Begin an online run: a mutable :class:`QuaternionRunner` that you step.
+
+        Arguments as :func:`~primitives.dmp.quaternion_runner.start_quaternion`.
+        """
+        return start_quaternion(self, start=start, goal=goal, tau=tau, t0=t0, time=time,
+                                velocity=velocity, forcing_window=forcing_window)
