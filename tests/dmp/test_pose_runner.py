@@ -60,7 +60,9 @@ def test_stepping_on_the_grid_equals_the_pose_rollout(fitted):
 
 
 def _coupled_pose_ode(dmp, times, goal_p, tau, cp, co, window):
-    """Independent truth: solve_ivp of the pose DMP with constant coupling terms.
+    """Independent truth: solve_ivp of the pose DMP with coupling terms.
+
+    ``cp``, ``co``: constant (3,) or callables ``(y, dy, q, omega) -> (3,)`` (feedback).
 
     tau^2 y'' = K (g - y) - D tau y' + f_p + C_p;  tau eta' = K rotvec(g q^-1) - D eta + f_o
     + C_o;  q' = 1/2 (0, eta / tau) q  (world axes, scipy's rotations for the log map).
@@ -77,10 +79,12 @@ def _coupled_pose_ode(dmp, times, goal_p, tau, cp, co, window):
                                   forcing_window=window)[0]
         s = dmp.canonical.phase(np.array([t]), tau)
         fo = ori.forcing_term(s, ori.weights)[0] if t <= tau or not window else np.zeros(3)
-        ddy = (k * (goal_p - y) - az * tau * dy + fp + cp) / tau**2
-        e = (g_rot * Rotation.from_quat(q, scalar_first=True).inv()).as_rotvec()
-        deta = (k * e - az * eta + fo + co) / tau
         om = eta / tau
+        c_p = cp(y, dy, q, om) if callable(cp) else cp
+        c_o = co(y, dy, q, om) if callable(co) else co
+        ddy = (k * (goal_p - y) - az * tau * dy + fp + c_p) / tau**2
+        e = (g_rot * Rotation.from_quat(q, scalar_first=True).inv()).as_rotvec()
+        deta = (k * e - az * eta + fo + c_o) / tau
         w_, v_ = q[0], q[1:]
         dq = 0.5 * np.concatenate([[-om @ v_], w_ * om + np.cross(om, v_)])
         return np.concatenate([dy, ddy, dq, deta])
@@ -122,6 +126,46 @@ def test_constant_couplings_match_an_ode_solve_of_the_coupled_pose(fitted):
     p1, q1, _, _ = _step_on(run, times, coupling_orientation=co)
     assert np.abs(p1 - free.position.positions).max() < 1e-9
     assert np.abs(q1 - q).max() < 1e-9
+
+
+def test_feedback_couplings_held_per_step_converge_to_the_continuous_solution(fitted):
+    # couplings computed from the runner's state each step (a spring pulling the position
+    # towards a point, extra rotational damping), held over the step: first order in dt
+    tau = 1.3
+    pull = np.array([0.6, -0.2, 0.1])
+
+    def c_p(y, dy, q, om):
+        return 30.0 * (pull - y)
+
+    def c_o(y, dy, q, om):
+        return -3.0 * tau * om
+
+    kw = {"goal_position": GOAL_P, "tau": tau, "forcing_window": False}
+    errors = []
+    for n in (201, 401):
+        times = np.linspace(0.0, 1.5, n)
+        run = start_pose(fitted, **kw)
+        p, q = [run.position], [run.quaternion]
+        for dt in np.diff(times):
+            pi, qi = run.step(float(dt), coupling_position=c_p(run.position, run.velocity,
+                                                                run.quaternion,
+                                                                run.angular_velocity),
+                              coupling_orientation=c_o(None, None, None, run.angular_velocity))
+            p.append(pi)
+            q.append(qi)
+        p_ref, q_ref = _coupled_pose_ode(fitted, times, GOAL_P, tau, c_p, c_o, window=False)
+        q_arr = np.array(q)
+        q_ref *= np.sign(np.sum(q_ref * q_arr, axis=1))[:, None]
+        errors.append((np.abs(np.array(p) - p_ref).max(), np.abs(q_arr - q_ref).max()))
+    (ep1, eq1), (ep2, eq2) = errors
+    assert ep2 < 1.2e-3 and eq2 < 4e-4  # measured 7.8e-4, 2.3e-4 at dt = 3.75 ms
+    # halving dt halves the error (zero-order hold of the coupling; measured 2.00, 2.00)
+    assert 1.8 < ep1 / ep2 < 2.2
+    assert 1.8 < eq1 / eq2 < 2.2
+    # the feedback matters: the free pose is far from the coupled one
+    free = fitted.rollout(times, **kw)
+    assert np.abs(free.position.positions - np.array(p)).max() > 20 * ep2
+    assert np.abs(free.orientation.quaternion(times) - q_arr).max() > 20 * eq2
 
 
 def test_quaternion_dmp_start_is_the_quaternion_runner(fitted):
