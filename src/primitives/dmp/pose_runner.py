@@ -24,7 +24,9 @@ import numpy.typing as npt
 from .._validation import as_vector, positive, real
 from ..errors import InvalidParameterError
 from ..rotations import _orientation, rotation_from_quaternion
+from .dmp import DMP
 from .goal import GoalSchedule
+from .quaternion import QuaternionDMP
 from .quaternion_runner import QuaternionRunner, start_quaternion
 from .runner import DMPRunner
 
@@ -65,9 +67,8 @@ def start_pose(dmp: PoseDMP, *, start_position: npt.ArrayLike | None = None,
     angular_velocity : array_like, shape (3,), optional, [rad/s]
         World-axis angular velocity at the start (zero by default).
     """
-    from .pose import PoseDMP
-
-    if not isinstance(dmp, PoseDMP):
+    if not (isinstance(getattr(dmp, "position", None), DMP)
+            and isinstance(getattr(dmp, "orientation", None), QuaternionDMP)):
         raise InvalidParameterError(f"dmp must be a PoseDMP; got {dmp!r}")
     tau_ = dmp.tau if tau is None else positive(tau, "tau")
     t0_, time_ = real(t0, "t0"), real(time, "time")
