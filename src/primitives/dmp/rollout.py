@@ -111,7 +111,9 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
         hold, schedule = "linear", None
         if isinstance(goal_traj, GoalSchedule) and goal_traj.times.shape[0]:
             hold, schedule = "step", goal_traj  # (a constant goal is linear too: no jumps)
-        elif isinstance(goal_traj, FilteredGoal):
+        elif isinstance(goal_traj, FilteredGoal) and goal_traj.tau == tau_:
+            # exact: the filter's own states enter the step (a filter built for another tau
+            # is an ordinary goal trajectory, below)
             hold, schedule = "step", goal_traj.schedule
         if schedule is not None:  # goal jumps are nodes: the held goal is then exact
             grid, out = with_breakpoints(grid, out, schedule.times)
@@ -123,7 +125,10 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
         if math.isfinite(t_end) and np.any(grid == t_end):
             f_start = f.copy()  # the forcing term at t_end: its left limit ends a step,
             f_start[grid == t_end] = 0.0  # the step from t_end starts from zero
-        filt = goal_filter if isinstance(goal_traj, FilteredGoal) else None
+        # the filter of the goal itself, whether the caller passed goal_filter= or a
+        # FilteredGoal as the goal
+        filt = goal_traj.filter if schedule is not None and isinstance(goal_traj, FilteredGoal) \
+            else None
         if schedule is None:
             gg = goals[k0:] if out is None else goal_traj.position(grid)
             gin = gg
