@@ -246,7 +246,7 @@ class DMP(DMPBase):
         dy, ddy : array_like, shape (P, n), optional
             Velocities and accelerations. When both are omitted a discrete DMP is fitted from
             the positions alone, differentiating nothing (``method="positions"``, see
-            :mod:`~primitives.dmp.position_regression`); otherwise a missing one is
+            ``primitives.dmp.position_regression``); otherwise a missing one is
             differentiated numerically (second order) and the paper's ``f_target`` is fitted.
         method : {"auto", "positions", "lstsq", "lwr"}
             ``"auto"``: ``"positions"`` for a discrete DMP given positions only, else
@@ -257,7 +257,7 @@ class DMP(DMPBase):
         ridge : float, optional
             Relative ridge ``rho >= 0``: ``rho tr(X^T X) / N`` is added to the normal
             matrix. Default: ``1e-6`` for ``"positions"`` (chosen by measurement, see
-            :mod:`~primitives.dmp.position_regression`), none (exact least squares, as the
+            ``primitives.dmp.position_regression``), none (exact least squares, as the
             paper) for ``"lstsq"``; ignored by ``"lwr"``.
         scale_forcing : bool
             Discrete only: scale the forcing term with ``g - y0`` (the paper's choice, and

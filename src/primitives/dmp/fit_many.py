@@ -3,7 +3,7 @@
 Each demonstration ``k`` is time-normalised, ``u = (t - t_k0) / T_k`` in [0, 1], so one
 shape is learned whatever each recording's pace; optionally re-timed first onto a reference's
 timing profile by dynamic time warping (:mod:`~primitives.dmp.alignment`). The fit is the
-fit from positions (:mod:`~primitives.dmp.position_regression`) with all demonstrations in
+fit from positions (``primitives.dmp.position_regression``) with all demonstrations in
 one least-squares problem: with its own start ``y0_k`` and goal ``g_k``, demonstration ``k``
 is modelled as ``y_free,k(u) + (g_k - y0_k) Y(u) w`` with one shared ``w``, so the weights
 minimise the summed squared reproduction error, each demonstration's measured relative to its

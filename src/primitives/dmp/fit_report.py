@@ -71,7 +71,7 @@ class FitReport:
 
     @property
     def ok(self) -> bool:
-        """Neither ill-conditioned nor a large residual (no :class:`FitWarning`)."""
+        """Neither ill-conditioned nor a large residual (no ``FitWarning``)."""
         return not self.problems()
 
     def problems(self) -> list[str]:
@@ -93,7 +93,7 @@ class FitReport:
         return out
 
     def warn(self, stacklevel: int = 4) -> None:
-        """Issue a :class:`FitWarning` listing the problems, if any."""
+        """Issue a ``FitWarning`` listing the problems, if any."""
         p = self.problems()
         if p:
             warnings.warn("DMP fit: " + "; ".join(p), FitWarning, stacklevel=stacklevel)

@@ -171,7 +171,7 @@ class PoseDMP:
         """Begin an online run: a mutable :class:`PoseRunner` stepping both parts on one clock.
 
         Arguments as :meth:`rollout` (without the grid) and
-        :func:`~primitives.dmp.pose_runner.start_pose`.
+        ``primitives.dmp.pose_runner.start_pose``.
         """
         return start_pose(self, start_position=start_position, goal_position=goal_position,
                           start_orientation=start_orientation,

@@ -1,6 +1,6 @@
 """The online run of a pose DMP: position and orientation stepped together on one clock.
 
-:func:`start_pose` begins a :class:`PoseRunner`, the pose counterpart of
+``start_pose`` begins a :class:`PoseRunner`, the pose counterpart of
 :class:`~primitives.dmp.DMPRunner` and :class:`~primitives.dmp.QuaternionRunner`. Each
 :meth:`~PoseRunner.step` advances the position runner (exact for the linear part) and the
 quaternion runner (classical Runge-Kutta substeps) over the same ``dt``, so both parts keep
@@ -93,7 +93,7 @@ def start_pose(dmp: PoseDMP, *, start_position: npt.ArrayLike | None = None,
 
 
 class PoseRunner:
-    """A running pose DMP (mutable; one per run). Build with :func:`start_pose`.
+    """A running pose DMP (mutable; one per run). Build with ``start_pose``.
 
     Attributes
     ----------

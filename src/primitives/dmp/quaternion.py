@@ -439,7 +439,7 @@ class QuaternionDMP(DMPBase):
               forcing_window: bool = True) -> QuaternionRunner:
         """Begin an online run: a mutable :class:`QuaternionRunner` that you step.
 
-        Arguments as :func:`~primitives.dmp.quaternion_runner.start_quaternion`.
+        Arguments as ``primitives.dmp.quaternion_runner.start_quaternion``.
         """
         return start_quaternion(self, start=start, goal=goal, tau=tau, t0=t0, time=time,
                                 velocity=velocity, forcing_window=forcing_window)

@@ -1,6 +1,6 @@
 """The online run of a quaternion DMP: step by step, with a coupling term per step.
 
-:func:`start_quaternion` begins a :class:`QuaternionRunner`, the orientation counterpart of
+``start_quaternion`` begins a :class:`QuaternionRunner`, the orientation counterpart of
 :class:`~primitives.dmp.DMPRunner`: each :meth:`~QuaternionRunner.step` integrates the
 quaternion DMP over ``dt`` with the same classical Runge-Kutta substeps (at most
 ``tau / 400``, split at ``t0`` and at the end of the forcing window) as
@@ -53,7 +53,7 @@ def start_quaternion(dmp: QuaternionDMP, *, start: npt.ArrayLike | None = None,
 
 
 class QuaternionRunner:
-    """A running quaternion DMP (mutable; one per run). Build with :func:`start_quaternion`.
+    """A running quaternion DMP (mutable; one per run). Build with ``start_quaternion``.
 
     Attributes
     ----------

@@ -144,7 +144,7 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
 
 def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float,
                    scale_forcing: bool = True) -> tuple[DMP, ...]:
-    """The fit from positions alone: see :mod:`~primitives.dmp.position_regression`."""
+    """The fit from positions alone: see ``primitives.dmp.position_regression``."""
     b, p, n = ya.shape
     ts0 = ts - ts[0]
     tau = float(ts0[-1])
