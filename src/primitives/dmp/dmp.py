@@ -16,11 +16,12 @@ from typing import Any, ClassVar
 import numpy as np
 import numpy.typing as npt
 
-from .._deprecation import renamed, renamed_keyword
+from .._deprecation import renamed_keyword
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
 from ._base import Coupling, DMPBase, GoalFilter, _count
+from ._renamed import OldDemoNames
 from .canonical_system import CanonicalSystem
 from .fit_report import FitReport
 from .forcing_term import ForcingTerm
@@ -35,7 +36,7 @@ __all__ = ["DMP", "DMPRollout", "DMPRunner", "FORMAT_VERSION"]
 
 
 @dataclass(frozen=True, eq=False, init=False)
-class DMP(DMPBase):
+class DMP(DMPBase, OldDemoNames):
     r"""A Dynamic Movement Primitive: one canonical system driving ``n`` transformation systems.
 
     .. math::
@@ -209,18 +210,6 @@ class DMP(DMPBase):
         """Number of dimensions ``n``."""
         return int(self.weights.shape[0])
 
-    @property
-    def start_position(self) -> np.ndarray:
-        """Deprecated name of ``demo_start`` (the demonstration's start)."""
-        renamed("DMP.start_position", "demo_start")
-        return self.demo_start
-
-    @property
-    def goal_position(self) -> np.ndarray:
-        """Deprecated name of ``demo_goal`` (the demonstration's goal)."""
-        renamed("DMP.goal_position", "demo_goal")
-        return self.demo_goal
-
     # --- learning -------------------------------------------------------------------------
     @property
     def fit_report(self) -> FitReport | None:
@@ -316,11 +305,9 @@ class DMP(DMPBase):
                  ) -> DMP:
         """One discrete DMP from several demonstrations of different durations and time stamps.
 
-        Each demonstration is time-normalised (optionally aligned to a reference's timing by
-        dynamic time warping first) and all are fitted together from their positions; see
-        :mod:`~primitives.dmp.fit_many`. ``tau`` is the mean duration, the start and goal the
-        mean start and goal; ``fit_report.per_demonstration`` holds each demonstration's RMS
-        reproduction error.
+        Each is time-normalised (optionally aligned first by dynamic time warping) and all are
+        fitted together from their positions. ``tau``, start and goal are the means;
+        ``fit_report.per_demonstration`` holds each demonstration's RMS reproduction error.
 
         Parameters
         ----------
@@ -486,10 +473,8 @@ class DMP(DMPBase):
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the DMP to a plain, versioned ``.npz`` file, atomically.
 
-        The file holds only numeric and string arrays (no pickles): weights, centres,
-        widths, gains, tau, start, goal, amplitude and the degenerate-dimension mask. It is
-        written to a temporary file in the same folder and moved over ``path`` with
-        ``os.replace``, so an interrupted save leaves any previous file intact.
+        Only numeric and string arrays (no pickles); written to a temporary file beside
+        ``path`` and moved over it, so an interrupted save leaves any previous file intact.
 
         Returns
         -------

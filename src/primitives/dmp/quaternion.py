@@ -29,7 +29,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 import numpy.typing as npt
 
-from .._deprecation import renamed, renamed_keyword
+from .._deprecation import renamed_keyword
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError
 from ..rotations import (
@@ -43,6 +43,7 @@ from ..rotations import (
     _quaternions,
 )
 from ._base import DMPBase, _count
+from ._renamed import OldQuaternionDemoNames
 from .canonical_system import CanonicalSystem
 from .forcing_term import ForcingTerm
 from .persistence import QUATERNION_FORMAT_VERSION, load_quaternion_dmp, save_quaternion_dmp
@@ -67,7 +68,7 @@ DEGENERATE_ANGLE = 1e-10
 
 
 @dataclass(frozen=True, eq=False, init=False)
-class QuaternionDMP(DMPBase):
+class QuaternionDMP(DMPBase, OldQuaternionDemoNames):
     r"""A discrete unit-quaternion DMP: an orientation attractor shaped by a learned forcing term.
 
     .. math::
@@ -263,18 +264,6 @@ class QuaternionDMP(DMPBase):
                              self.forcing_term, s, s)
         weights = np.ascontiguousarray((op @ f).T)
         return self._copy_with(weights=weights, tau=tau, demo_start=q0, demo_goal=g)
-
-    @property
-    def start_orientation(self) -> np.ndarray:
-        """Deprecated name of ``demo_start`` (the demonstration's start)."""
-        renamed("QuaternionDMP.start_orientation", "demo_start")
-        return self.demo_start
-
-    @property
-    def goal_orientation(self) -> np.ndarray:
-        """Deprecated name of ``demo_goal`` (the demonstration's goal)."""
-        renamed("QuaternionDMP.goal_orientation", "demo_goal")
-        return self.demo_goal
 
     # --- generation -----------------------------------------------------------------------
     def _scale_matrix(self, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
