@@ -25,7 +25,7 @@ from ._renamed import OldDemoNames
 from .canonical_system import CanonicalSystem
 from .fit_report import FitReport
 from .forcing_term import ForcingTerm
-from .goal import FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
+from .goal import GoalSchedule, online_goal
 from .persistence import FORMAT_VERSION, load_dmp, save_dmp
 from .regression import FitMethod, fit_dmp
 from .rollout import DMPRollout, forcing_on, rollout_dmp, rollout_online
@@ -456,12 +456,7 @@ class DMP(DMPBase, OldDemoNames):
         st, gl, tau_, amp = self._resolve(start, goal, tau, amplitude)
         v0 = np.zeros(self.n_dims) if velocity is None else as_vector(
             velocity, "velocity", self.n_dims)
-        if goal_filter is not None and not isinstance(goal_filter, FirstOrderGoal
-                                                      | SecondOrderGoal):
-            raise InvalidParameterError(
-                f"goal_filter must be a FirstOrderGoal or SecondOrderGoal; got {goal_filter!r}"
-            )
-        sch = as_schedule(gl, self.n_dims)
+        sch, goal_filter = online_goal(gl, goal_filter, tau_, self.n_dims)
         t0 = float(t0)
         time = float(time)
         if not (np.isfinite(t0) and np.isfinite(time)):

@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._validation import as_matrix, as_times, positive, readonly
-from ..errors import ShapeError
+from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
 
 __all__ = ["GoalSchedule", "FirstOrderGoal", "SecondOrderGoal", "FilteredGoal"]
@@ -243,7 +243,33 @@ def as_schedule(goal: object, n: int, name: str = "goal") -> GoalSchedule:
     if isinstance(goal, GoalSchedule):
         sch = goal
     else:
-        sch = GoalSchedule.constant(np.atleast_1d(np.asarray(goal, dtype=float)))
+        try:
+            value = np.atleast_1d(np.asarray(goal, dtype=float))
+        except (TypeError, ValueError):
+            raise InvalidParameterError(
+                f"{name} must be a GoalSchedule, a FilteredGoal or {n} numbers; got {goal!r}"
+            ) from None
+        sch = GoalSchedule.constant(value)
     if sch.n_dims != n:
         raise ShapeError(f"{name} must have {n} dimensions; got {sch.n_dims}")
     return sch
+
+
+def online_goal(goal: object, goal_filter: object, tau: float, n: int
+                ) -> tuple[GoalSchedule, FirstOrderGoal | SecondOrderGoal | None]:
+    """The schedule and filter an online run takes from ``goal`` and ``goal_filter``.
+
+    A :class:`FilteredGoal` brings its own schedule and filter (it must have been built for the
+    run's ``tau``, and no other ``goal_filter`` may be given).
+    """
+    if goal_filter is not None and not isinstance(goal_filter, FirstOrderGoal | SecondOrderGoal):
+        raise InvalidParameterError(
+            f"goal_filter must be a FirstOrderGoal or SecondOrderGoal; got {goal_filter!r}")
+    if isinstance(goal, FilteredGoal):
+        if goal_filter is not None or goal.tau != tau:
+            raise InvalidParameterError(
+                f"goal: a FilteredGoal (built for tau = {goal.tau:g} s) runs online without "
+                f"goal_filter= and with that tau; got goal_filter={goal_filter!r}, "
+                f"tau = {tau:g} s")
+        return as_schedule(goal.schedule, n), goal.filter
+    return as_schedule(goal, n), goal_filter
