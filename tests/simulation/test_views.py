@@ -66,3 +66,31 @@ def test_a_quantity_read_once_is_not_computed_for_the_rest_of_the_run() -> None:
     sim.run(reader, 0.6)
     assert max(sizes[:2]) == len(arm.frames)     # all pre-filled after the reading tick
     assert max(sizes[300:]) == 0                 # and dropped after the next relearning
+
+
+def test_a_second_run_binds_its_controller_at_its_own_start_state() -> None:
+    # bind() may read the robot: it must see the new run's initial state, not the last one's
+    arm = pm.robots.load("planar2")
+    sim = arm.simulation()
+    seen = []
+
+    class Probe(pm.Action):
+        def torque(self, robot, t):  # type: ignore[no-untyped-def]
+            return np.zeros(2)
+
+        def bind(self, robot, times):  # type: ignore[no-untyped-def]
+            seen.append((np.array(robot.q), np.array(robot.frame_position("ee"))))
+            return super().bind(robot, times)
+
+    sim.run(Probe(), 0.05, q=[0.3, 0.2], dq=[1.0, 0.0])
+    sim.run(Probe(), 0.05, q=[-0.4, 0.9])
+    np.testing.assert_array_equal(seen[1][0], [-0.4, 0.9])
+    np.testing.assert_allclose(seen[1][1], arm.forward_kinematics([-0.4, 0.9]), atol=1e-12)
+
+
+def test_an_event_that_raises_stops_the_run_with_the_record() -> None:
+    sim = pm.robots.load("planar2").simulation()
+    sim.at(0.02, lambda s: 1 / 0)
+    with pytest.raises(pm.errors.ControllerError, match=r"event.*t = 0\.0200") as info:
+        sim.run(lambda r, t: np.zeros(2), 0.1)
+    assert len(info.value.record) == 20

@@ -105,9 +105,7 @@ class _Loop:
                 t = k * dt  # == times[k], bit for bit
                 d.time = t
                 if eflags[k]:
-                    for t0, t1, ev in events:
-                        if t0 - 0.5 * dt <= t <= t1 + 0.5 * dt:
-                            ev(sim)
+                    self._events(events, t, dt)
                 step1(m, d)
                 if every == 1:
                     r = k
@@ -194,6 +192,18 @@ class _Loop:
             if bar is not None:
                 bar.close()
         return self._record(self.done, None)
+
+    def _events(self, events: list[Any], t: float, dt: float) -> None:
+        for t0, t1, ev in events:
+            if t0 - 0.5 * dt <= t <= t1 + 0.5 * dt:
+                try:
+                    ev(self.sim)
+                except Exception as exc:
+                    err = ControllerError(f"the scripted event {ev!r} raised at t = {t:.4f} s: "
+                                          f"{exc!r}", time=t, q=self.sim.mj_data.qpos,
+                                          dq=self.sim.mj_data.qvel)
+                    err.__cause__ = exc
+                    raise _Stop(err, self.done) from None
 
     def _reset_in_step1(self, warn: np.ndarray, clean: bytes, t: float, tau: Any) -> None:
         # a controller that failed on a state MuJoCo had just reset: the reset is the cause

@@ -24,6 +24,7 @@ from typing import Any
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from ..robots._frames import Values
 from ..robots.mujoco_model import MujocoModel
@@ -63,6 +64,13 @@ class SimulatedRobot(MujocoModel):
         self.bias_forces = functools.partial(get, "b")  # type: ignore[method-assign]
         self.gravity = functools.partial(get, "G")  # type: ignore[method-assign]
         self.coriolis_matrix = functools.partial(get, "C")  # type: ignore[method-assign]
+
+    def update(self, q: npt.ArrayLike, dq: npt.ArrayLike) -> None:
+        """Set the state (as :meth:`MujocoModel.update`), forgetting everything pre-filled."""
+        super().update(q, dq)
+        self.q, self.dq = self._state.q, self._state.dq
+        self.forget()
+        self._pin_stale = True
 
     # --- per tick -----------------------------------------------------------------------------
     def tick(self, k: int, q: np.ndarray, dq: np.ndarray) -> None:
