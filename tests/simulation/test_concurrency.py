@@ -7,6 +7,7 @@ import pickle
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
+import pytest
 
 import primitives as pm
 
@@ -23,8 +24,9 @@ def _controller(gain: tuple[float, float]) -> pm.Action:
             + pm.eda.JointDamping(0.1 * b))
 
 
-def _episode(arm: pm.robots.RobotArm, gain: tuple[float, float]) -> np.ndarray:
-    run = arm.simulation().run(_controller(gain), 0.8, q=Q_INIT)
+def _episode(arm: pm.robots.RobotArm, gain: tuple[float, float],
+             control_model: str = "auto") -> np.ndarray:
+    run = arm.simulation(control_model=control_model).run(_controller(gain), 0.8, q=Q_INIT)
     return np.hstack([run.q, run.dq, run.tau, run.p])
 
 
@@ -39,11 +41,13 @@ def test_a_loaded_arm_pickles_small_and_runs_as_the_original() -> None:
     np.testing.assert_array_equal(model.frame_position("ee"), arm.forward_kinematics(Q_INIT))
 
 
-def test_threads_on_one_arm_give_the_sequential_results_bit_for_bit() -> None:
+@pytest.mark.parametrize("control_model", ["auto", "pinocchio", "mujoco"])
+def test_threads_on_one_arm_give_the_sequential_results_bit_for_bit(control_model: str) -> None:
     arm = pm.robots.load("planar2")
-    sequential = [_episode(arm, g) for g in GAINS]
+    sequential = [_episode(arm, g, control_model) for g in GAINS]
     with ThreadPoolExecutor(len(GAINS)) as pool:
-        threaded = list(pool.map(_episode, [arm] * len(GAINS), GAINS))
+        threaded = list(pool.map(_episode, [arm] * len(GAINS), GAINS,
+                                 [control_model] * len(GAINS)))
     for a, b in zip(sequential, threaded):
         assert np.array_equal(a, b)
     # and the runs differ from each other: the comparison could fail
