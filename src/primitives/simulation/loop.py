@@ -5,7 +5,8 @@ One control tick::
     scripted events for this step's time
     mj_step1                      MuJoCo brings positions and velocities up to date
     record q, dq, frames          one block copy into the run's buffer
-    robot sees the state          the recorded row itself (read-only), caches cleared
+    robot sees the state          the recorded row itself (read-only); what the controller
+                                  read last tick is computed ahead (see views.py)
     pushes                        external forces on frames, for this step
     tau = controller.torque(k, t) the state read is the state at the start of the step
     ctrl = tau; mj_step2          integrate one step
