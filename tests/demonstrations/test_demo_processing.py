@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from primitives.demonstrations import Demonstration, resample, speed, stack, trim_rest
 from primitives.errors import InvalidParameterError
@@ -70,3 +72,21 @@ def test_stack_on_a_common_phase_grid(rng):
     assert Y.shape == (3, 21, 1)
     for k in range(3):
         assert np.abs(Y[k, :, 0] - _min_jerk(s)).max() < 1e-3
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 10_000), m=st.integers(8, 400), noise=st.floats(0.0, 0.05),
+       rest=st.floats(0.0, 1.0), scale=st.sampled_from([1e-3, 1.0, 1e3]))
+def test_trim_and_resample_stay_finite_and_inside(seed, m, noise, rest, scale):
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0, 1 + 2 * rest, m))
+    t = np.unique(t)
+    if t.size < 8:
+        return
+    y = scale * np.column_stack([_min_jerk(t - rest), np.sin(3 * t)])
+    y = y + scale * noise * rng.standard_normal(y.shape)
+    d = trim_rest((t, y))
+    assert t[0] <= d.times[0] < d.times[-1] <= t[-1]
+    assert np.all(np.isfinite(d.positions)) and d.n_samples >= 2
+    r = resample(d, n_samples=50, method="cubic")
+    assert np.all(np.isfinite(r.positions)) and r.n_samples == 50
