@@ -85,10 +85,14 @@ def test_samples_follow_the_conditioned_distribution():
     assert np.array_equal(p.sample(3, t, seed=5), p.sample(3, t, seed=5))
 
 
-def test_two_tight_conflicting_values_at_one_time_warn():
-    p = _promp(5)
+@settings(max_examples=30, deadline=None)
+@given(t=st.floats(0.0, 1.7), gap=st.floats(0.01, 10.0), std=st.floats(1e-12, 1e-8),
+       seed=st.integers(0, 5))
+def test_two_tight_conflicting_values_at_one_time_warn(t, gap, std, seed):
+    p = _promp(seed)
     with pytest.warns(ConditioningWarning, match="poorly conditioned"):
-        p.condition([0.5, 0.5], position=[[0, 0], [1, 1]], std=1e-9)
+        new = p.condition([t, t], position=[[0, 0], [gap, gap]], std=std)
+    assert np.all(np.isfinite(new.mean(t)))
 
 
 def test_bad_conditioning_arguments():
