@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from several_demos_support import via_point_demos
 
 import primitives as pm
 from primitives.dmp import DMP
@@ -11,19 +12,8 @@ from primitives.dmp.alignment import dtw_path
 from primitives.errors import InvalidParameterError, ShapeError
 
 
-def test_usage_snippet_7_dmp_half_runs_as_written():
-    rng = np.random.default_rng(0)
-    demos, vias = [], []
-    for _k in range(8):
-        T = 1.0 + 0.1 * rng.standard_normal()
-        t = np.sort(rng.uniform(0, T, 300))
-        t[0], t[-1] = 0.0, T
-        via = np.array([0.5, 0.8 + 0.1 * rng.standard_normal()])
-        vias.append(via)
-        y = (pm.eda.Submovement(start=[0, 0], goal=via, duration=T / 2).position(t)
-             + pm.eda.Submovement(start=[0, 0], goal=[1, 0] - via, duration=T / 2,
-                                  t0=T / 2).position(t))
-        demos.append((t, y + 1e-3 * rng.standard_normal(y.shape)))
+def test_one_dmp_from_the_docs_eight_demonstrations_meets_their_mean_via_point():
+    demos, vias = via_point_demos()
 
     dmp = pm.dmp.DMP.discrete(n_dims=2).fit_many(demos)
     ref = dmp.rollout(np.linspace(0, 1, 501), start=[0, 0], goal=[1, 0], tau=1.0)
@@ -98,30 +88,3 @@ def test_fit_many_rejects_bad_demonstrations_by_index():
     with pytest.raises(InvalidParameterError, match="rhythmic"):
         DMP.rhythmic(1).fit_many([(t, t)])
 
-
-def test_usage_snippet_7_runs_as_written_with_the_promp_half():
-    rng = np.random.default_rng(0)
-    demos, vias = [], []                                # eight recordings of one via-point reach
-    for _k in range(8):
-        T = 1.0 + 0.1 * rng.standard_normal()           # each at its own pace [s]
-        t = np.sort(rng.uniform(0, T, 300))             # irregular time stamps
-        t[0], t[-1] = 0.0, T
-        via = np.array([0.5, 0.8 + 0.1 * rng.standard_normal()])
-        vias.append(via)
-        y = (pm.eda.Submovement(start=[0, 0], goal=via, duration=T / 2).position(t)
-             + pm.eda.Submovement(start=[0, 0], goal=[1, 0] - via, duration=T / 2,
-                                  t0=T / 2).position(t))
-        demos.append((t, y + 1e-3 * rng.standard_normal(y.shape)))       # 1 mm of noise
-
-    dmp = pm.dmp.DMP.discrete(n_dims=2).fit_many(demos)                # one DMP from all eight
-    ref = dmp.rollout(np.linspace(0, 1, 501), start=[0, 0], goal=[1, 0], tau=1.0)
-    assert np.isfinite(ref.position(ref.times)).all()
-    assert np.allclose(ref.position(0.5), np.mean(vias, axis=0), atol=0.01)   # the mean via
-
-    promp = pm.promp.ProMP(n_dims=2, n_basis=20).fit(demos)
-    assert promp.std(0.5)[1] > 0.05
-    assert promp.std(0.25)[0] < 0.01
-    new = promp.condition(t=0.5, position=[0.5, 1.0], std=1e-3)
-    assert np.allclose(new.mean(0.5), [0.5, 1.0], atol=2e-3)
-    paths = new.sample(10, times=np.linspace(0, 1, 101), seed=1)
-    assert paths.shape == (10, 101, 2)

@@ -1,23 +1,13 @@
 """The ProMP half of the documented several-demonstrations example, as written."""
 
 import numpy as np
+from several_demos_support import via_point_demos
 
 import primitives as pm
 
 
 def test_promp_half_of_the_several_demonstrations_example():
-    rng = np.random.default_rng(0)
-    demos, vias = [], []
-    for _k in range(8):
-        T = 1.0 + 0.1 * rng.standard_normal()
-        t = np.sort(rng.uniform(0, T, 300))
-        t[0], t[-1] = 0.0, T
-        via = np.array([0.5, 0.8 + 0.1 * rng.standard_normal()])
-        vias.append(via)
-        y = (pm.eda.Submovement(start=[0, 0], goal=via, duration=T / 2).position(t)
-             + pm.eda.Submovement(start=[0, 0], goal=[1, 0] - via, duration=T / 2,
-                                  t0=T / 2).position(t))
-        demos.append((t, y + 1e-3 * rng.standard_normal(y.shape)))
+    demos, vias = via_point_demos()
 
     promp = pm.promp.ProMP(n_dims=2, n_basis=20).fit(demos)
     assert promp.std(0.5)[1] > 0.05
