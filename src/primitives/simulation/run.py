@@ -76,7 +76,17 @@ class _Loop:
         state = robot._state  # type: ignore[attr-defined]
         adopt, set_copy = state.adopt, state.set_unchecked
         tick = view.tick if view is not None else None
-        torque = bound.torque
+        # a fused controller reads MuJoCo's data itself: the robot gets its state only when
+        # something may read it (an event, the end of the run), from `ticked`, the last tick
+        # whose state was taken (`last` holds it when the rows do not)
+        fused = None
+        if view is not None:
+            from .fused import fuse
+
+            fused = fuse(bound, view, m, d)
+        torque = bound.torque if fused is None else fused
+        last = np.empty(2 * n) if fused is not None and every != 1 else None
+        ticked = -1
         events = sorted(sim._events, key=lambda e: e[0])
         eflags = event_flags(events, self.times, dt) if events else bytearray(steps)
         pushes = list(sim._pushes)
@@ -105,13 +115,17 @@ class _Loop:
                 t = k * dt  # == times[k], bit for bit
                 d.time = t
                 if eflags[k]:
+                    if fused is not None and ticked >= 0:
+                        self._sync(view, ticked, qv, dqv, last)
                     self._events(events, t, dt)
                 step1(m, d)
                 if every == 1:
                     r = k
                     rec = True
                     concatenate(srcs, out=buf[k])
-                    if tick is not None:
+                    if fused is not None:
+                        ticked = k
+                    elif tick is not None:
                         tick(k, qv[k], dqv[k])
                     else:
                         adopt(qv[k], dqv[k])
@@ -120,7 +134,10 @@ class _Loop:
                     if rec:
                         r = k // every
                         concatenate(srcs, out=buf[r])
-                    if tick is not None:
+                    if last is not None:
+                        concatenate((qpos, qvel), out=last)
+                        ticked = k
+                    elif tick is not None:
                         q_copy, dq_copy = qpos.copy(), qvel.copy()
                         q_copy.flags.writeable = dq_copy.flags.writeable = False
                         tick(k, q_copy, dq_copy)
@@ -191,7 +208,20 @@ class _Loop:
         finally:
             if bar is not None:
                 bar.close()
+            if fused is not None and ticked >= 0:
+                self._sync(view, ticked, qv, dqv, last)
         return self._record(self.done, None)
+
+    def _sync(self, view: Any, k: int, qv: np.ndarray, dqv: np.ndarray,
+              last: np.ndarray | None) -> None:
+        # the robot's state of tick k, as the unfused loop would have left it
+        if last is None:
+            view.sync(qv[k], dqv[k])
+        else:
+            n = self.n
+            q, dq = last[:n].copy(), last[n:].copy()
+            q.flags.writeable = dq.flags.writeable = False
+            view.sync(q, dq)
 
     def _events(self, events: list[Any], t: float, dt: float) -> None:
         for t0, t1, ev in events:

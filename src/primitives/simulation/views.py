@@ -102,6 +102,34 @@ class SimulatedRobot(MujocoModel):
             values[key] = compute()
         self._pin_stale = True
 
+    def sync(self, q: np.ndarray, dq: np.ndarray) -> None:
+        """The state of a tick (read-only arrays), nothing pre-filled: what a fused run sets.
+
+        A run whose controller is fused (:mod:`.fused`) reads MuJoCo's data, not the robot, and
+        gives the robot its state only when something may look (an event, the end of the run).
+        """
+        s = self._state
+        s.q = self.q = q
+        s.dq = self.dq = dq
+        self.forget()
+        self._pin_stale = True
+
+    def gravity_reader(self) -> Callable[[], np.ndarray]:
+        """``G`` at the data's current ``qpos``, a new array per call, from the cheaper backend.
+
+        The numbers of :meth:`gravity` at the same state (the same backend and call).
+        """
+        qpos = self._d.qpos
+        if self._pin is not None:
+            import pinocchio as pin
+
+            model, data = self._pin._model, self._pin._data
+            gravity = pin.computeGeneralizedGravity
+            return lambda: gravity(model, data, qpos)
+        rne, zeros = self._rne, np.zeros(self._n)
+        zeros.flags.writeable = False
+        return lambda: rne(qpos, zeros, None)
+
     def forget(self) -> None:
         """Stop pre-filling: the next tick is computed lazily and teaches the tables afresh.
 
