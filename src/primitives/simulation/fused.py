@@ -11,7 +11,7 @@ builds one function ``torque(k, t)`` instead:
 - each frame's Jacobian is computed once per tick by ``mj_jacSite`` (``mj_jacBody``) into a
   buffer of the function's own, shared by every term on that frame;
 - positions, rotations, ``q`` and ``dq`` are read from MuJoCo's data (views that stay valid);
-- gravity comes from the robot's cheaper backend (:meth:`SimulatedRobot.gravity_reader`).
+- gravity comes from the robot's cheaper backend (:meth:`SimulatedRobot.gravity_call`).
 
 The arithmetic is the bound terms' own, operation for operation and in the same order as the
 bound sum's (forces on a frame added first, one ``J^T`` product per frame, then the joint-space
@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
-from ..actions import BoundAction, BoundTaskAction, _BoundSum
+from ..actions import BoundAction, _BoundSum
 from ..eda.impedance import (
     _BoundGravity,
     _BoundJointDamping,
@@ -152,25 +152,25 @@ _FORCES: dict[type, Callable[..., Tick]] = {
 
 
 # --- joint torques, (n,) each: the bound terms' torque() ---------------------------------------
+def _joint_impedance(b: _BoundJointImpedance, fr: _Frames) -> Tick:
+    f0, K, B, q, dq = b.f0, b.K, b.B, fr.d.qpos, fr.d.qvel
+    return lambda k, t: f0[k] - K.dot(q) - B.dot(dq)
+
+
+def _joint_damping(b: _BoundJointDamping, fr: _Frames) -> Tick:
+    minus_B, dq = b.minus_B, fr.d.qvel
+    return lambda k, t: minus_B.dot(dq)
+
+
+def _gravity(b: _BoundGravity, fr: _Frames) -> Tick:
+    gravity, args = fr.robot.gravity_call()
+    return lambda k, t: gravity(*args)
+
+
 def _torque(b: BoundAction, fr: _Frames) -> Tick:
     kind = type(b)
-    d = fr.d
-    if kind is _BoundJointImpedance:
-        f0, K, B, q, dq = b.f0, b.K, b.B, d.qpos, d.qvel
-
-        def joint(k: int, t: float) -> np.ndarray:
-            return f0[k] - K.dot(q) - B.dot(dq)
-        return joint
-    if kind is _BoundJointDamping:
-        minus_B, dq = b.minus_B, d.qvel
-        return lambda k, t: minus_B.dot(dq)
-    if kind is _BoundGravity:
-        gravity = fr.robot.gravity_reader()
-        return lambda k, t: gravity()
-    if kind is _BoundTorqueLimit:
-        return _limit(b, fr)
-    if kind is _BoundSum:
-        return _sum(b, fr)
+    if kind in _TORQUES:
+        return _TORQUES[kind](b, fr)
     if kind in _FORCES:  # a task-space term on its own: BoundTaskAction.torque
         force = _FORCES[kind](b, fr)
         J = fr.jacobian(b.frame)  # type: ignore[attr-defined]
@@ -226,6 +226,15 @@ def _sum(b: _BoundSum, fr: _Frames) -> Tick:
                 tau += x if w == 1.0 else w * x
         return np.zeros(n) if tau is None else tau
     return total
+
+
+_TORQUES: dict[type, Callable[..., Tick]] = {
+    _BoundJointImpedance: _joint_impedance,
+    _BoundJointDamping: _joint_damping,
+    _BoundGravity: _gravity,
+    _BoundTorqueLimit: _limit,
+    _BoundSum: _sum,
+}
 
 
 def fuse(bound: BoundAction, robot: SimulatedRobot, model: mujoco.MjModel,

@@ -114,21 +114,20 @@ class SimulatedRobot(MujocoModel):
         self.forget()
         self._pin_stale = True
 
-    def gravity_reader(self) -> Callable[[], np.ndarray]:
-        """``G`` at the data's current ``qpos``, a new array per call, from the cheaper backend.
+    def gravity_call(self) -> tuple[Callable[..., np.ndarray], tuple[Any, ...]]:
+        """``(function, arguments)``: ``function(*arguments)`` is ``G`` at the data's ``qpos``.
 
-        The numbers of :meth:`gravity` at the same state (the same backend and call).
+        A new array per call, from the cheaper backend: the numbers of :meth:`gravity` at the
+        same state (the same backend and call).
         """
-        qpos = self._d.qpos
         if self._pin is not None:
             import pinocchio as pin
 
-            model, data = self._pin._model, self._pin._data
-            gravity = pin.computeGeneralizedGravity
-            return lambda: gravity(model, data, qpos)
-        rne, zeros = self._rne, np.zeros(self._n)
+            return pin.computeGeneralizedGravity, (self._pin._model, self._pin._data,
+                                                   self._d.qpos)
+        zeros = np.zeros(self._n)
         zeros.flags.writeable = False
-        return lambda: rne(qpos, zeros, None)
+        return self._rne, (self._d.qpos, zeros, None)
 
     def forget(self) -> None:
         """Stop pre-filling: the next tick is computed lazily and teaches the tables afresh.
