@@ -73,7 +73,9 @@ def hand_written(arm: pm.robots.RobotArm, law: dict, steps: int) -> tuple[float,
     s = law["virtual"].sample(times)
     P0, V0 = s.positions, s.velocities
     K, B, D = law["K"], law["B"], law["damping"]
-    rep = law["repeller"]
+    rep, gravity = law["repeller"], law["gravity"]
+    if rep is not None:
+        o, gain, expo, eps = rep
     pmodel = arm.model.pinocchio_model
     pdata = pmodel.createData()
     T, Q, DQ = np.empty(steps), np.empty((steps, n)), np.empty((steps, n))
@@ -89,13 +91,12 @@ def hand_written(arm: pm.robots.RobotArm, law: dict, steps: int) -> tuple[float,
         dq = d.qvel
         F = K @ (P0[k] - p) + B @ (V0[k] - jacp @ dq)
         if rep is not None:
-            o, gain, expo, eps = rep
             x = p - o
             F += gain * (x @ x + eps * eps) ** (-0.5 * expo) * x
         tau = jacp.T @ F
         if D is not None:
             tau -= D @ dq
-        if law["gravity"]:
+        if gravity:
             tau += pin.computeGeneralizedGravity(pmodel, pdata, d.qpos)
         d.ctrl[:] = tau
         T[k], Q[k], DQ[k], TAU[k], P[k] = d.time, d.qpos, dq, tau, p

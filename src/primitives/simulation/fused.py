@@ -192,40 +192,86 @@ def _limit(b: _BoundTorqueLimit, fr: _Frames) -> Tick:
     return limited
 
 
-def _sum(b: _BoundSum, fr: _Frames) -> Tick:
-    # _BoundSum.torque, with the terms' calls bound ahead (see its comments for the arithmetic)
+class _Source:
+    """The straight-line source of one tick function and the objects its names stand for."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.names: dict[str, object] = {}
+
+    def name(self, value: object, prefix: str = "v") -> str:
+        key = f"{prefix}{len(self.names)}"
+        self.names[key] = value
+        return key
+
+    def function(self, doc: str) -> Tick:
+        code = "def tick(k, t):\n" + "".join(f"    {line}\n" for line in self.lines)
+        exec(compile(code, f"<fused: {doc}>", "exec"), self.names)  # noqa: S102
+        tick: Tick = self.names["tick"]  # type: ignore[assignment]
+        tick.__doc__ = code  # the generated source, for whoever debugs
+        return tick
+
+
+def _force_expr(b: BoundAction, fr: _Frames, src: _Source) -> str:
+    """An expression for the term's (6,) force, after the statements it adds to ``src``."""
+    if type(b) is _BoundTaskImpedance:  # _task_impedance's body, inline
+        x = np.zeros(9)
+        p, J, dq = (src.name(fr.position(b.frame), "p"), src.name(fr.jacobian(b.frame), "J"),
+                    src.name(fr.d.qvel, "dq"))
+        xp, xv, xn = src.name(x[:3], "x"), src.name(x[3:], "x"), src.name(x, "x")
+        src.lines += [f"{xp}[:] = {p}", f"{J}.dot({dq}, out={xv})"]
+        return f"{src.name(b.F0, 'F')}[k] - {src.name(b.G, 'G')}.dot({xn})"
+    if type(b) in _FORCES:
+        return f"{src.name(_FORCES[type(b)](b, fr), 'force')}(k, t)"
+    raise _Unfusable(type(b).__name__)
+
+
+def _torque_expr(b: BoundAction, fr: _Frames, src: _Source) -> str:
+    """An expression for the term's (n,) torque (a bound sum: a function of its own)."""
+    kind, d = type(b), fr.d
+    if kind is _BoundJointImpedance:
+        assert isinstance(b, _BoundJointImpedance)
+        q, dq = src.name(d.qpos, "q"), src.name(d.qvel, "dq")
+        return (f"{src.name(b.f0, 'f')}[k] - {src.name(b.K, 'K')}.dot({q}) "
+                f"- {src.name(b.B, 'B')}.dot({dq})")
+    if kind is _BoundJointDamping:
+        assert isinstance(b, _BoundJointDamping)
+        return f"{src.name(b.minus_B, 'B')}.dot({src.name(d.qvel, 'dq')})"
+    if kind is _BoundGravity:
+        gravity, args = fr.robot.gravity_call()
+        return f"{src.name(gravity, 'G')}({', '.join(src.name(a, 'a') for a in args)})"
+    return f"{src.name(_torque(b, fr), 'torque')}(k, t)"
+
+
+def _sum_lines(b: _BoundSum, fr: _Frames, src: _Source) -> None:
+    # _BoundSum.torque unrolled: the same operations on the same operands in the same order
+    # (see its comments for the arithmetic), without its loops, tests and calls
     if b._sources:
         raise _Unfusable("signals")
-    groups: list[tuple[np.ndarray, tuple[tuple[float, Tick], ...]]] = []
+    tau = False
     for frame, members in b.groups:
-        forces = []
-        for w, m in members:
-            if type(m) not in _FORCES:
-                raise _Unfusable(type(m).__name__)
-            forces.append((w, _FORCES[type(m)](m, fr)))
-        groups.append((fr.jacobian(frame), tuple(forces)))
-    joint = tuple((w, _torque(bj, fr)) for w, bj in b.joint)
-    n = fr.n
+        for i, (w, m) in enumerate(members):
+            x = _force_expr(m, fr, src)
+            if w != 1.0:
+                x = f"{src.name(w, 'w')} * ({x})"
+            src.lines.append(f"f = {x}" if i == 0 else f"f = f + ({x})")
+        J = src.name(fr.jacobian(frame), "J")
+        src.lines.append(f"tau = tau + f.dot({J})" if tau else f"tau = f.dot({J})")
+        tau = True
+    for w, bj in b.joint:
+        x = _torque_expr(bj, fr, src)
+        if not tau:
+            src.lines.append(f"tau = {src.name(w, 'w')} * ({x})")
+            tau = True
+        else:
+            src.lines.append(f"tau += {x}" if w == 1.0 else f"tau += {src.name(w, 'w')} * ({x})")
+    src.lines.append("return tau" if tau else f"return {src.name(np.zeros, 'zeros')}({fr.n})")
 
-    def total(k: int, t: float) -> np.ndarray:
-        tau = None
-        for J, forces in groups:
-            f = None
-            for w, force in forces:
-                x = force(k, t)
-                if w != 1.0:
-                    x = w * x
-                f = x if f is None else f + x
-            x = f.dot(J)  # type: ignore[union-attr]
-            tau = x if tau is None else tau + x
-        for w, torque in joint:
-            x = torque(k, t)
-            if tau is None:
-                tau = w * x
-            else:
-                tau += x if w == 1.0 else w * x
-        return np.zeros(n) if tau is None else tau
-    return total
+
+def _sum(b: _BoundSum, fr: _Frames) -> Tick:
+    src = _Source()
+    _sum_lines(b, fr, src)
+    return src.function("a bound sum")
 
 
 _TORQUES: dict[type, Callable[..., Tick]] = {
@@ -245,23 +291,16 @@ def fuse(bound: BoundAction, robot: SimulatedRobot, model: mujoco.MjModel,
     every Jacobian it needs once per call.
     """
     frames = _Frames(robot, model, data)
+    src = _Source()
     try:
-        torque = _torque(bound, frames)
+        if type(bound) is _BoundSum:
+            assert isinstance(bound, _BoundSum)
+            _sum_lines(bound, frames, src)
+        else:
+            src.lines.append(f"return {_torque_expr(bound, frames, src)}")
     except _Unfusable:
         return None
-    calls = frames.calls()
-    if not calls:
-        return torque
-    if len(calls) == 1:  # one frame (the usual case): its MuJoCo call inline
-        ((jac, (m, d, Jp, Jr, i)),) = calls
-
-        def tick1(k: int, t: float) -> np.ndarray:
-            jac(m, d, Jp, Jr, i)
-            return torque(k, t)
-        return tick1
-
-    def tick(k: int, t: float) -> np.ndarray:
-        for jac, args in calls:
-            jac(*args)
-        return torque(k, t)
-    return tick
+    calls = [f"{src.name(f, 'jac')}({', '.join(src.name(a, 'a') for a in args)})"
+             for f, args in frames.calls()]
+    src.lines[:0] = calls  # every Jacobian first, once
+    return src.function(type(bound).__name__)
