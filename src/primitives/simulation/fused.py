@@ -64,6 +64,7 @@ class _Frames:
         self.robot, self.m, self.d = robot, model, data
         self.n = model.nv
         self.jacobians: dict[str, tuple[np.ndarray, tuple[Callable[..., None], int]]] = {}
+        self.angular: set[str] = set()  # frames whose angular rows a term reads
 
     def _index(self, frame: str) -> int:
         i = self.robot._frames.get(frame)
@@ -83,15 +84,19 @@ class _Frames:
         """The frame's (6, n) buffer, filled once per tick (see :meth:`calls`)."""
         if frame not in self.jacobians:
             i = self._index(frame)
-            J = np.empty((6, self.n))
+            J = np.zeros((6, self.n))
             call = ((mujoco.mj_jacSite, i) if i >= 0 else (mujoco.mj_jacBody, -1 - i))
             self.jacobians[frame] = (J, call)
         return self.jacobians[frame][0]
 
     def calls(self) -> tuple[tuple[Callable[..., None], tuple[object, ...]], ...]:
-        """``(function, arguments)`` that fill the Jacobian buffers: one MuJoCo call each."""
-        return tuple((f, (self.m, self.d, J[:3], J[3:], i))
-                     for J, (f, i) in self.jacobians.values())
+        """``(function, arguments)`` that fill the Jacobian buffers: one MuJoCo call each.
+
+        The angular rows only where a term reads them; elsewhere they stay zero, and a force
+        whose moment is zero maps through them to zero either way (the same torque).
+        """
+        return tuple((f, (self.m, self.d, J[:3], J[3:] if frame in self.angular else None, i))
+                     for frame, (J, (f, i)) in self.jacobians.items())
 
 
 # --- task-space forces, (6,) each: the bound terms' force() ------------------------------------
@@ -133,6 +138,7 @@ def _repeller(b: _BoundRepeller, fr: _Frames) -> Tick:
 
 def _rotational(b: _BoundRotationalImpedance, fr: _Frames) -> Tick:
     R, J, dq = fr.rotation(b.frame), fr.jacobian(b.frame), fr.d.qvel
+    fr.angular.add(b.frame)
     Jr = J[3:]
     R0, Bw0, K, B = b.R0, b.Bw0, b.K, b.B
     out = np.zeros(6)
