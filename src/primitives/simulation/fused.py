@@ -100,19 +100,6 @@ class _Frames:
 
 
 # --- task-space forces, (6,) each: the bound terms' force() ------------------------------------
-def _task_impedance(b: _BoundTaskImpedance, fr: _Frames) -> Tick:
-    p, J, dq = fr.position(b.frame), fr.jacobian(b.frame), fr.d.qvel
-    F0, G = b.F0, b.G
-    x = np.zeros(9)
-    xp, xv = x[:3], x[3:]
-
-    def force(k: int, t: float) -> np.ndarray:
-        xp[:] = p
-        J.dot(dq, out=xv)
-        return F0[k] - G.dot(x)
-    return force
-
-
 def _repeller(b: _BoundRepeller, fr: _Frames) -> Tick:
     p = fr.position(b.frame)
     o, gain, half_n, eps2 = b.o, b.k, b.half_n, b.eps2
@@ -150,44 +137,19 @@ def _rotational(b: _BoundRotationalImpedance, fr: _Frames) -> Tick:
     return force
 
 
+#: terms whose force is a function of its own (a task impedance's is written inline)
 _FORCES: dict[type, Callable[..., Tick]] = {
-    _BoundTaskImpedance: _task_impedance,
     _BoundRepeller: _repeller,
     _BoundRotationalImpedance: _rotational,
 }
-
-
-# --- joint torques, (n,) each: the bound terms' torque() ---------------------------------------
-def _joint_impedance(b: _BoundJointImpedance, fr: _Frames) -> Tick:
-    f0, K, B, q, dq = b.f0, b.K, b.B, fr.d.qpos, fr.d.qvel
-    return lambda k, t: f0[k] - K.dot(q) - B.dot(dq)
-
-
-def _joint_damping(b: _BoundJointDamping, fr: _Frames) -> Tick:
-    minus_B, dq = b.minus_B, fr.d.qvel
-    return lambda k, t: minus_B.dot(dq)
-
-
-def _gravity(b: _BoundGravity, fr: _Frames) -> Tick:
-    gravity, args = fr.robot.gravity_call()
-    return lambda k, t: gravity(*args)
-
-
-def _torque(b: BoundAction, fr: _Frames) -> Tick:
-    kind = type(b)
-    if kind in _TORQUES:
-        return _TORQUES[kind](b, fr)
-    if kind in _FORCES:  # a task-space term on its own: BoundTaskAction.torque
-        force = _FORCES[kind](b, fr)
-        J = fr.jacobian(b.frame)  # type: ignore[attr-defined]
-        return lambda k, t: J.T @ force(k, t)
-    raise _Unfusable(kind.__name__)
+_TASK = (_BoundTaskImpedance, *_FORCES)
 
 
 def _limit(b: _BoundTorqueLimit, fr: _Frames) -> Tick:
-    inner, lo, hi = _torque(b.inner, fr), b.lo, b.hi
+    # _BoundTorqueLimit.torque
     if b.inner.signals:  # the wrapped action reports signals of its own: not a fused one
         raise _Unfusable("signals")
+    inner, lo, hi = _function(b.inner, fr), b.lo, b.hi
     signals, clip = b.signals, np.clip
 
     def limited(k: int, t: float) -> np.ndarray:
@@ -220,7 +182,8 @@ class _Source:
 
 def _force_expr(b: BoundAction, fr: _Frames, src: _Source) -> str:
     """An expression for the term's (6,) force, after the statements it adds to ``src``."""
-    if type(b) is _BoundTaskImpedance:  # _task_impedance's body, inline
+    if type(b) is _BoundTaskImpedance:  # _BoundTaskImpedance.force
+        assert isinstance(b, _BoundTaskImpedance)
         x = np.zeros(9)
         p, J, dq = (src.name(fr.position(b.frame), "p"), src.name(fr.jacobian(b.frame), "J"),
                     src.name(fr.d.qvel, "dq"))
@@ -233,20 +196,28 @@ def _force_expr(b: BoundAction, fr: _Frames, src: _Source) -> str:
 
 
 def _torque_expr(b: BoundAction, fr: _Frames, src: _Source) -> str:
-    """An expression for the term's (n,) torque (a bound sum: a function of its own)."""
+    """An expression for the term's (n,) torque, after the statements it adds to ``src``."""
     kind, d = type(b), fr.d
-    if kind is _BoundJointImpedance:
+    if kind is _BoundJointImpedance:  # _BoundJointImpedance.torque
         assert isinstance(b, _BoundJointImpedance)
         q, dq = src.name(d.qpos, "q"), src.name(d.qvel, "dq")
         return (f"{src.name(b.f0, 'f')}[k] - {src.name(b.K, 'K')}.dot({q}) "
                 f"- {src.name(b.B, 'B')}.dot({dq})")
-    if kind is _BoundJointDamping:
+    if kind is _BoundJointDamping:  # _BoundJointDamping.torque
         assert isinstance(b, _BoundJointDamping)
         return f"{src.name(b.minus_B, 'B')}.dot({src.name(d.qvel, 'dq')})"
-    if kind is _BoundGravity:
+    if kind is _BoundGravity:  # the robot's gravity(), from the same backend and call
         gravity, args = fr.robot.gravity_call()
         return f"{src.name(gravity, 'G')}({', '.join(src.name(a, 'a') for a in args)})"
-    return f"{src.name(_torque(b, fr), 'torque')}(k, t)"
+    if kind in _TASK:  # a task-space term on its own: BoundTaskAction.torque
+        J = src.name(fr.jacobian(b.frame), "J")  # type: ignore[attr-defined]
+        return f"{J}.T @ ({_force_expr(b, fr, src)})"
+    if kind is _BoundTorqueLimit:
+        assert isinstance(b, _BoundTorqueLimit)
+        return f"{src.name(_limit(b, fr), 'limit')}(k, t)"
+    if kind is _BoundSum:
+        return f"{src.name(_function(b, fr), 'total')}(k, t)"
+    raise _Unfusable(kind.__name__)
 
 
 def _sum_lines(b: _BoundSum, fr: _Frames, src: _Source) -> None:
@@ -274,19 +245,18 @@ def _sum_lines(b: _BoundSum, fr: _Frames, src: _Source) -> None:
     src.lines.append("return tau" if tau else f"return {src.name(np.zeros, 'zeros')}({fr.n})")
 
 
-def _sum(b: _BoundSum, fr: _Frames) -> Tick:
+def _function(b: BoundAction, fr: _Frames, jacobians: bool = False) -> Tick:
+    """One generated function for the bound action (first filling the Jacobians if asked)."""
     src = _Source()
-    _sum_lines(b, fr, src)
-    return src.function("a bound sum")
-
-
-_TORQUES: dict[type, Callable[..., Tick]] = {
-    _BoundJointImpedance: _joint_impedance,
-    _BoundJointDamping: _joint_damping,
-    _BoundGravity: _gravity,
-    _BoundTorqueLimit: _limit,
-    _BoundSum: _sum,
-}
+    if type(b) is _BoundSum:
+        assert isinstance(b, _BoundSum)
+        _sum_lines(b, fr, src)
+    else:
+        src.lines.append(f"return {_torque_expr(b, fr, src)}")
+    if jacobians:  # every frame's Jacobian first, once per tick
+        src.lines[:0] = [f"{src.name(f, 'jac')}({', '.join(src.name(a, 'a') for a in args)})"
+                         for f, args in fr.calls()]
+    return src.function(type(b).__name__)
 
 
 def fuse(bound: BoundAction, robot: SimulatedRobot, model: mujoco.MjModel,
@@ -296,17 +266,7 @@ def fuse(bound: BoundAction, robot: SimulatedRobot, model: mujoco.MjModel,
     The function reads the simulation's data after ``mj_step1`` (not the robot), and refreshes
     every Jacobian it needs once per call.
     """
-    frames = _Frames(robot, model, data)
-    src = _Source()
     try:
-        if type(bound) is _BoundSum:
-            assert isinstance(bound, _BoundSum)
-            _sum_lines(bound, frames, src)
-        else:
-            src.lines.append(f"return {_torque_expr(bound, frames, src)}")
+        return _function(bound, _Frames(robot, model, data), jacobians=True)
     except _Unfusable:
         return None
-    calls = [f"{src.name(f, 'jac')}({', '.join(src.name(a, 'a') for a in args)})"
-             for f, args in frames.calls()]
-    src.lines[:0] = calls  # every Jacobian first, once
-    return src.function(type(bound).__name__)
