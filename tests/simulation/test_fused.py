@@ -3,6 +3,7 @@ the bound terms called one by one (``bound.torque``, which reads the robot), bit
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -126,3 +127,27 @@ def test_what_cannot_be_fused_runs_as_before() -> None:
         assert not is_view or fused.fuse(bound, sim.robot, sim.mj_model, sim.mj_data) is None
         run = sim.run(Z, 0.05)
         assert np.isfinite(run.tau).all() and len(run.t) == 50
+
+
+@pytest.mark.parametrize("offset, n, epsilon", [
+    (0.0, 6.0, 0.0),      # at the obstacle with no regularisation: no direction, zero force
+    (1e-30, 40.0, 0.0),   # r2**-n/2 overflows: the force is capped at MAX_FORCE
+    (1e-5, 12.0, 1e-6),   # beyond the plain formula's safe range: the scale in log space
+    (0.3, 6.0, 1e-3)])
+def test_the_fused_repeller_takes_the_same_branches_as_the_bound_one(
+        offset: float, n: float, epsilon: float) -> None:
+    arm = pm.robots.load("planar2")
+    sim = arm.simulation()
+    m, d = sim.mj_model, sim.mj_data
+    d.qpos[:], d.qvel[:] = Q_PLANAR, [0.3, -0.2]
+    mujoco.mj_forward(m, d)
+    sim.robot.update(Q_PLANAR, [0.3, -0.2])
+    p = arm.forward_kinematics(Q_PLANAR)
+    Z = eda.Repeller(p + [offset, 0.0, 0.0], k=2.0, n=n, epsilon=epsilon) + 0.5 * eda.Repeller(
+        p - [0.0, offset, 0.0], k=1.0, n=n, epsilon=epsilon)
+    bound = Z.bind(sim.robot, np.array([0.0, 0.001]))
+    tick = fused.fuse(bound, sim.robot, m, d)
+    assert tick is not None
+    expected = bound.torque(0, 0.0)
+    np.testing.assert_array_equal(tick(0, 0.0), expected)
+    assert np.isfinite(expected).all()

@@ -100,29 +100,6 @@ class _Frames:
 
 
 # --- task-space forces, (6,) each: the bound terms' force() ------------------------------------
-def _repeller(b: _BoundRepeller, fr: _Frames) -> Tick:
-    p = fr.position(b.frame)
-    o, gain, half_n, eps2 = b.o, b.k, b.half_n, b.eps2
-    out = np.zeros(6)
-    inf = math.inf
-
-    def force(k: int, t: float) -> np.ndarray:
-        px, py, pz = p.tolist()
-        ox, oy, oz = o[k]
-        dx, dy, dz = px - ox, py - oy, pz - oz
-        d2 = dx * dx + dy * dy + dz * dz
-        r2 = d2 + eps2
-        try:
-            s = gain * r2**-half_n if d2 > 0.0 else 0.0
-        except (OverflowError, ZeroDivisionError):
-            s = inf
-        if s > _S_SAFE:
-            s = repeller_scale(gain, half_n, r2, d2)
-        out[0], out[1], out[2] = s * dx, s * dy, s * dz
-        return out
-    return force
-
-
 def _rotational(b: _BoundRotationalImpedance, fr: _Frames) -> Tick:
     R, J, dq = fr.rotation(b.frame), fr.jacobian(b.frame), fr.d.qvel
     fr.angular.add(b.frame)
@@ -137,12 +114,9 @@ def _rotational(b: _BoundRotationalImpedance, fr: _Frames) -> Tick:
     return force
 
 
-#: terms whose force is a function of its own (a task impedance's is written inline)
-_FORCES: dict[type, Callable[..., Tick]] = {
-    _BoundRepeller: _repeller,
-    _BoundRotationalImpedance: _rotational,
-}
-_TASK = (_BoundTaskImpedance, *_FORCES)
+#: terms whose force is a function of its own (the others' are written inline)
+_FORCES: dict[type, Callable[..., Tick]] = {_BoundRotationalImpedance: _rotational}
+_TASK = (_BoundTaskImpedance, _BoundRepeller, *_FORCES)
 
 
 def _limit(b: _BoundTorqueLimit, fr: _Frames) -> Tick:
@@ -190,6 +164,29 @@ def _force_expr(b: BoundAction, fr: _Frames, src: _Source) -> str:
         xp, xv, xn = src.name(x[:3], "x"), src.name(x[3:], "x"), src.name(x, "x")
         src.lines += [f"{xp}[:] = {p}", f"{J}.dot({dq}, out={xv})"]
         return f"{src.name(b.F0, 'F')}[k] - {src.name(b.G, 'G')}.dot({xn})"
+    if type(b) is _BoundRepeller:  # _BoundRepeller.force, its locals suffixed with a number
+        assert isinstance(b, _BoundRepeller)
+        i = len(src.names)
+        p, o, out = (src.name(fr.position(b.frame), "p"), src.name(b.o, "o"),
+                     src.name(np.zeros(6), "out"))
+        gain, half_n, eps2 = src.name(b.k, "k"), src.name(b.half_n, "n"), src.name(b.eps2, "e")
+        src.names.update(inf=math.inf, S_SAFE=_S_SAFE, repeller_scale=repeller_scale)
+        dx, dy, dz, d2, r2, s = (f"{v}_{i}" for v in ("dx", "dy", "dz", "d2", "r2", "s"))
+        src.lines += [
+            f"px_{i}, py_{i}, pz_{i} = {p}.tolist()",
+            f"ox_{i}, oy_{i}, oz_{i} = {o}[k]",
+            f"{dx}, {dy}, {dz} = px_{i} - ox_{i}, py_{i} - oy_{i}, pz_{i} - oz_{i}",
+            f"{d2} = {dx} * {dx} + {dy} * {dy} + {dz} * {dz}",
+            f"{r2} = {d2} + {eps2}",
+            "try:",
+            f"    {s} = {gain} * {r2}**-{half_n} if {d2} > 0.0 else 0.0",
+            "except (OverflowError, ZeroDivisionError):",
+            f"    {s} = inf",
+            f"if {s} > S_SAFE:",
+            f"    {s} = repeller_scale({gain}, {half_n}, {r2}, {d2})",
+            f"{out}[0], {out}[1], {out}[2] = {s} * {dx}, {s} * {dy}, {s} * {dz}",
+        ]
+        return out
     if type(b) in _FORCES:
         return f"{src.name(_FORCES[type(b)](b, fr), 'force')}(k, t)"
     raise _Unfusable(type(b).__name__)
