@@ -6,7 +6,7 @@ read-only Jacobian per tick, for what is a few small matrix-vector products. Whe
 the bound action is one the library knows (task and joint impedances, damping, repellers,
 rotational impedances, gravity compensation, torque limits, in any weighted sum) and the robot
 is the simulation's own (:class:`~primitives.simulation.views.SimulatedRobot`), :func:`fuse`
-builds one function ``torque(k, t)`` instead:
+generates one straight-line function ``torque(k, t)`` instead (its source is its ``__doc__``):
 
 - each frame's Jacobian is computed once per tick by ``mj_jacSite`` (``mj_jacBody``) into a
   buffer of the function's own, shared by every term on that frame;
