@@ -6,9 +6,10 @@ Each subclass also derives from the built-in exception it refines, so callers ma
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
 
 __all__ = [
     "PrimitivesError",
@@ -71,6 +72,8 @@ class _RunError(PrimitivesError, RuntimeError):
         q: np.ndarray | None = None,
         dq: np.ndarray | None = None,
     ) -> None:
+        import numpy as np  # here, not at the top: `import primitives` stays free of NumPy
+
         self.time = float(time)
         self.q = None if q is None else np.array(q, dtype=float)
         self.dq = None if dq is None else np.array(dq, dtype=float)
