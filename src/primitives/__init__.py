@@ -6,10 +6,11 @@ first use.
 
 from __future__ import annotations
 
-import importlib
+import sys
 from typing import TYPE_CHECKING, Any
 
 from . import _factories
+from ._startup import defer_glfw as _defer_glfw
 from ._startup import prefer_bundled_glfw as _prefer_bundled_glfw
 from ._version import __version__
 from .errors import (
@@ -26,6 +27,7 @@ from .errors import (
 )
 
 _prefer_bundled_glfw()  # before anything imports mujoco: saves ~0.2 s of a cold start
+_defer_glfw()  # pyGLFW (and cffi, pycparser) run when something renders: ~40 ms more
 
 __all__ = [
     "__version__",
@@ -88,10 +90,13 @@ _factories.provide_simulation(_simulation_of)
 
 
 def __getattr__(name: str) -> Any:
+    # __import__, not importlib.import_module: the same import, and `-X importtime` logs it
     if name in _SUBMODULES:
-        return importlib.import_module(f".{name}", __name__)
+        __import__(f"{__name__}.{name}")
+        return sys.modules[f"{__name__}.{name}"]
     if name in _LAZY:
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        __import__(f"{__name__}.{_LAZY[name]}")
+        return getattr(sys.modules[f"{__name__}.{_LAZY[name]}"], name)
     raise AttributeError(f"module 'primitives' has no attribute {name!r}")
 
 
