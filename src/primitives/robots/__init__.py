@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+import sys
+from typing import TYPE_CHECKING, Any
 
-from .protocol import Robot
+if TYPE_CHECKING:  # pragma: no cover
+    from .protocol import Robot
 
 __all__ = ["Robot", "PinocchioModel", "MujocoModel", "RobotArm", "load", "available",
            "example_robot_data_path"]
 
 _LAZY = {
+    "Robot": "protocol",
     "PinocchioModel": "pinocchio_model",
     "MujocoModel": "mujoco_model",
     "RobotArm": "library",
@@ -22,5 +24,6 @@ _LAZY = {
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        __import__(f"{__name__}.{_LAZY[name]}")  # as import_module; `-X importtime` logs it
+        return getattr(sys.modules[f"{__name__}.{_LAZY[name]}"], name)
     raise AttributeError(f"module 'primitives.robots' has no attribute {name!r}")

@@ -3,28 +3,28 @@
 A :class:`RobotArm` ties one model description to both backends: ``arm.model`` is the Pinocchio
 model (the default for control), ``arm.simulation()`` a fresh MuJoCo simulation of the same
 description, ``arm.mujoco_model()`` the MuJoCo backend of the protocol. Nothing is read or
-compiled until a robot is loaded.
+compiled until a robot is loaded, and :func:`load` compiles the MuJoCo model only: the Pinocchio
+model (and the import of Pinocchio) waits for the first read of ``arm.model``.
 """
 
 from __future__ import annotations
 
-import functools
-import importlib.metadata
 import importlib.resources
 import re
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from .._factories import simulation_factory
 from ..errors import PrimitivesError, UnknownNameError
 
 if TYPE_CHECKING:  # pragma: no cover
     import mujoco
+    import numpy.typing as npt
 
     from ..simulation import Simulation
     from .mujoco_model import MujocoModel
@@ -42,7 +42,8 @@ class RobotArm:
     name : str
         The name it was loaded by.
     model : PinocchioModel
-        Kinematics and dynamics for controllers (the Robot protocol).
+        Kinematics and dynamics for controllers (the Robot protocol). An arm from :func:`load`
+        builds it on first read (once, also when threads read it at the same time).
     home : numpy.ndarray, shape (n,)
         A comfortable configuration at which simulations start by default [rad].
     """
@@ -52,10 +53,18 @@ class RobotArm:
     _mj_model: mujoco.MjModel = field(repr=False)
     home: np.ndarray = field(repr=False)
 
+    def __getattr__(self, attr: str) -> Any:
+        # Only reached while an arm from load() has no model yet (see _Description.arm).
+        source = self.__dict__.get("_source") if attr == "model" else None
+        if source is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {attr!r}",
+                                 name=attr, obj=self)
+        return source.model_of(self)
+
     @property
     def dof(self) -> int:
         """Number of joints."""
-        return self.model.dof
+        return len(self.home)  # one angle per joint of the model (checked when it is made)
 
     @property
     def frames(self) -> tuple[str, ...]:
@@ -95,19 +104,13 @@ class RobotArm:
         return sim
 
     def __post_init__(self) -> None:
-        from .._validation import as_vector  # local: the module's imports are arranged elsewhere
-
-        home = as_vector(self.home, "home", self.model.dof)  # one finite angle per joint
-        home.setflags(write=False)  # the default start of every simulation of this arm
-        object.__setattr__(self, "home", home)
+        object.__setattr__(self, "home", _home(self.home, self.model.dof))
 
     def __reduce__(self) -> tuple[object, ...]:
         # A loaded arm pickles as its name (and home): the worker loads it again, cheaply and
         # without shipping the compiled models. Any other arm pickles its models by value.
-        cached = _load_cached.cache_info().currsize and self.name in _LOADERS and (
-            _load_cached(self.name).mj_model is self._mj_model
-            and _load_cached(self.name).model.pinocchio_model is self.model.pinocchio_model)
-        if cached:
+        source = _DESCRIPTIONS.get(self.name)
+        if source is not None and source.made(self):
             return (_reload, (self.name, self.home.tolist()))
         return (RobotArm, (self.name, self.model, self._mj_model, self.home.tolist()))
 
@@ -115,22 +118,102 @@ class RobotArm:
         return f"RobotArm({self.name!r}, dof={self.dof})"
 
 
+def _home(home: npt.ArrayLike, dof: int) -> np.ndarray:
+    from .._validation import as_vector  # local: the module's imports are arranged elsewhere
+
+    home = as_vector(home, "home", dof)  # one finite angle per joint
+    home.setflags(write=False)  # the default start of every simulation of this arm
+    return home
+
+
+class _Description:
+    """One loaded robot: its MuJoCo model and home, and its Pinocchio model once needed.
+
+    ``pinocchio`` builds the shared :class:`PinocchioModel` (it imports Pinocchio), at most
+    once, under the lock; every arm then gets its own state around the same ``pinocchio.Model``.
+    """
+
+    def __init__(self, name: str, mj: mujoco.MjModel, home: npt.ArrayLike,
+                 pinocchio: Callable[[], PinocchioModel]) -> None:
+        self.name = name
+        self.mj_model = mj
+        self.home = np.array(home, dtype=float)  # our constants: one finite angle per joint
+        if self.home.shape != (mj.nv,):
+            raise PrimitivesError(f"{name}: home has shape {self.home.shape}, not ({mj.nv},)")
+        self.home.setflags(write=False)
+        self._pinocchio = pinocchio
+        self._base: PinocchioModel | None = None
+        self._lock = threading.Lock()
+
+    def arm(self, home: npt.ArrayLike | None = None) -> RobotArm:
+        """A new arm of this description (at its own ``home``), without its model yet."""
+        if home is None:
+            own = self.home.copy()
+            own.setflags(write=False)
+        else:
+            own = _home(home, len(self.home))
+        arm = object.__new__(RobotArm)
+        for k, v in (("name", self.name), ("_mj_model", self.mj_model), ("home", own),
+                     ("_source", self)):
+            object.__setattr__(arm, k, v)
+        return arm
+
+    def base(self) -> PinocchioModel:
+        """The shared Pinocchio model, built on the first call."""
+        with self._lock:
+            if self._base is None:
+                base = self._pinocchio()
+                if base.dof != len(self.home):
+                    raise PrimitivesError(f"{self.name}: Pinocchio has {base.dof} joints, "
+                                          f"MuJoCo {len(self.home)}")
+                self._base = base
+            return self._base
+
+    def model_of(self, arm: RobotArm) -> PinocchioModel:
+        """``arm.model`` of an arm from :meth:`arm`: made on the first call, then kept."""
+        from .pinocchio_model import PinocchioModel
+
+        base = self.base()
+        with self._lock:
+            model = arm.__dict__.get("model")
+            if model is None:
+                # its own Pinocchio state, sharing the (immutable) compiled models
+                model = PinocchioModel(base.pinocchio_model, torque_limits=base.torque_limits,
+                                       frames=base._frames)
+                object.__setattr__(arm, "model", model)
+            return model
+
+    def made(self, arm: RobotArm) -> bool:
+        """Whether ``arm`` holds this description's models (then it pickles by name)."""
+        if arm._mj_model is not self.mj_model:
+            return False
+        model = arm.__dict__.get("model")
+        if model is None:
+            return arm.__dict__.get("_source") is self
+        with self._lock:
+            return self._base is not None and (
+                model.pinocchio_model is self._base.pinocchio_model)
+
+
 # --- the bundled planar arms -------------------------------------------------------------------
 def _asset(filename: str) -> Path:
     return Path(str(importlib.resources.files("primitives.robots") / "assets" / filename))
 
 
-def _from_mjcf(name: str, filename: str, home: npt.ArrayLike) -> RobotArm:
+def _from_mjcf(name: str, filename: str, home: npt.ArrayLike) -> _Description:
     import mujoco
-
-    from .pinocchio_model import PinocchioModel
 
     path = _asset(filename)
     mj = mujoco.MjModel.from_xml_path(str(path))
-    model = PinocchioModel.from_file(path, gravity=mj.opt.gravity)
-    frames = {k: v for k, v in model._frames.items() if k not in ("universe", "box")}
-    model = PinocchioModel(model.pinocchio_model, frames=frames)
-    return RobotArm(name, model, mj, np.asarray(home, dtype=float))
+
+    def pinocchio() -> PinocchioModel:
+        from .pinocchio_model import PinocchioModel
+
+        model = PinocchioModel.from_file(path, gravity=mj.opt.gravity)
+        frames = {k: v for k, v in model._frames.items() if k not in ("universe", "box")}
+        return PinocchioModel(model.pinocchio_model, frames=frames)
+
+    return _Description(name, mj, np.asarray(home, dtype=float), pinocchio)
 
 
 # --- arms from example-robot-data --------------------------------------------------------------
@@ -142,6 +225,8 @@ def example_robot_data_path() -> Path:
     PrimitivesError
         The distribution is not installed, or ships no robots folder.
     """
+    import importlib.metadata
+
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError as exc:
@@ -188,33 +273,33 @@ def _urdf_text(root: Path, rel: str) -> str:
     return re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
 
 
-def _from_urdf(name: str) -> RobotArm:
-    import mujoco
-    import pinocchio as pin
+def _efforts(text: str, joints: list[str]) -> np.ndarray:
+    """The URDF's ``<limit effort>`` of each of ``joints`` [N m], as Pinocchio reads them."""
+    import xml.etree.ElementTree as ET
 
-    from .pinocchio_model import PinocchioModel
+    limits = {}
+    for j in ET.fromstring(text).findall("joint"):
+        limit = j.find("limit")
+        if limit is not None and limit.get("effort") is not None:
+            limits[j.get("name")] = float(limit.get("effort", ""))
+    missing = [j for j in joints if j not in limits]
+    if missing:
+        raise PrimitivesError(f"the URDF gives no effort limit for the joints {missing}")
+    return np.array([limits[j] for j in joints], dtype=float)
+
+
+def _from_urdf(name: str) -> _Description:
+    import mujoco
 
     spec_ = _URDF_ARMS[name]
     text = _urdf_text(example_robot_data_path(), spec_.urdf)
 
-    # Pinocchio: the URDF, with the locked joints removed at q = 0.
-    full = pin.buildModelFromXML(text)
-    lock = [full.getJointId(j) for j in spec_.locked]
-    model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
-    parent = model.getFrameId(spec_.ee_parent)
-    if parent >= len(model.frames):
-        raise PrimitivesError(f"{name}: the URDF has no frame {spec_.ee_parent!r}")
-    pf = model.frames[parent]
-    placement = pf.placement * pin.SE3(np.eye(3), np.array(spec_.ee_offset))
-    model.addFrame(pin.Frame("ee", pf.parentJoint, parent, placement, pin.FrameType.OP_FRAME))
-    frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
-    effort = np.array(model.effortLimit, dtype=float)
-
     # MuJoCo: the same URDF, static links kept as bodies, locked joints and their mimic
-    # constraint removed, torque motors on the arm joints, self-collision off.
-    text = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" '
+    # constraint removed, torque motors on the arm joints (limited to the URDF's efforts, which
+    # the Pinocchio model has as its torque limits), self-collision off.
+    mjcf = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" '
                   r'fusestatic="false" strippath="false" angle="radian"/></mujoco>', text, count=1)
-    spec = mujoco.MjSpec.from_string(text)
+    spec = mujoco.MjSpec.from_string(mjcf)
     spec.option.timestep = 0.001
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     for j in list(spec.joints):
@@ -229,19 +314,44 @@ def _from_urdf(name: str) -> RobotArm:
         raise PrimitivesError(f"{name}: MuJoCo kept no body {spec_.ee_parent!r}")
     site = body.add_site()
     site.name, site.pos = "ee", list(spec_.ee_offset)
-    for j, lim in zip([j for j in spec.joints], effort):
+    joints = list(spec.joints)
+    for j, lim in zip(joints, _efforts(text, [j.name for j in joints])):
         act = spec.add_actuator()
         act.name, act.target = f"motor_{j.name}", j.name
         act.trntype = mujoco.mjtTrn.mjTRN_JOINT
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.ctrlrange = [-lim, lim]
     mj = spec.compile()
-    model.gravity.linear = np.array(mj.opt.gravity)
-    return RobotArm(name, PinocchioModel(model, torque_limits=effort, frames=frames), mj,
-                    np.array(spec_.home))
+    names = [j.name for j in joints]
+
+    def pinocchio() -> PinocchioModel:
+        import pinocchio as pin
+
+        from .pinocchio_model import PinocchioModel
+
+        # the URDF, with the locked joints removed at q = 0
+        full = pin.buildModelFromXML(text)
+        lock = [full.getJointId(j) for j in spec_.locked]
+        model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
+        if list(model.names[1:]) != names:
+            raise PrimitivesError(f"{name}: Pinocchio's joints {list(model.names[1:])} are not "
+                                  f"MuJoCo's {names}")
+        parent = model.getFrameId(spec_.ee_parent)
+        if parent >= len(model.frames):
+            raise PrimitivesError(f"{name}: the URDF has no frame {spec_.ee_parent!r}")
+        pf = model.frames[parent]
+        placement = pf.placement * pin.SE3(np.eye(3), np.array(spec_.ee_offset))
+        model.addFrame(pin.Frame("ee", pf.parentJoint, parent, placement,
+                                 pin.FrameType.OP_FRAME))
+        frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
+        effort = np.array(model.effortLimit, dtype=float)
+        model.gravity.linear = np.array(mj.opt.gravity)
+        return PinocchioModel(model, torque_limits=effort, frames=frames)
+
+    return _Description(name, mj, np.array(spec_.home), pinocchio)
 
 
-_LOADERS: dict[str, tuple[Callable[[], RobotArm], str]] = {
+_LOADERS: dict[str, tuple[Callable[[], _Description], str]] = {
     "planar2": (lambda: _from_mjcf("planar2", "planar2.xml", [0.0, 0.0]),
                 "the paper's 2-link planar arm (examples 1-7)"),
     "planar2-box": (lambda: _from_mjcf("planar2-box", "planar2_box.xml", [0.0, 0.0]),
@@ -259,18 +369,28 @@ def available() -> dict[str, str]:
     return {k: v[1] for k, v in _LOADERS.items()}
 
 
-@functools.cache
-def _load_cached(name: str) -> RobotArm:
-    return _LOADERS[name][0]()
+_DESCRIPTIONS: dict[str, _Description] = {}
+_DESCRIPTIONS_LOCK = threading.Lock()
+
+
+def _description(name: str) -> _Description:
+    # compiled once per process (also when threads load the same robot at once)
+    with _DESCRIPTIONS_LOCK:
+        if name not in _DESCRIPTIONS:
+            _DESCRIPTIONS[name] = _LOADERS[name][0]()
+        return _DESCRIPTIONS[name]
 
 
 def _reload(name: str, home: list[float]) -> RobotArm:
-    arm = load(name)
-    return RobotArm(arm.name, arm.model, arm.mj_model, np.array(home))
+    return _description(name).arm(home)
 
 
 def load(name: str) -> RobotArm:
     """Load a robot by name.
+
+    The MuJoCo model is compiled on the first load of a name in a process; the Pinocchio model
+    on the first read of ``arm.model`` (or of what needs it: ``frames``, ``forward_kinematics``,
+    a simulation's controller).
 
     Parameters
     ----------
@@ -289,10 +409,5 @@ def load(name: str) -> RobotArm:
     """
     if not isinstance(name, str) or name not in _LOADERS:  # a list is no key (TypeError)
         raise UnknownNameError("robot", name, _LOADERS)
-    arm = _load_cached(name)
     # Each caller gets its own Pinocchio state, sharing the (immutable) compiled models.
-    from .pinocchio_model import PinocchioModel
-
-    m = arm.model
-    model = PinocchioModel(m.pinocchio_model, torque_limits=m.torque_limits, frames=m._frames)
-    return RobotArm(arm.name, model, arm.mj_model, arm.home.copy())
+    return _description(name).arm()
