@@ -4,15 +4,23 @@
 
 Rows: ``import primitives``; loading planar2 and the Panda; importing, constructing, fitting and
 rolling out a first DMP; a first native run. Each is the median over fresh processes minus a
-bare interpreter's start. Then the modules that dominate a cold ``robots.load("planar2")``,
-from ``python -X importtime`` (self time, one run).
+bare interpreter's start. The processes run as after ``pip install`` (which compiles every
+module to bytecode): our modules' bytecode is cached in a temporary folder, also when
+``PYTHONDONTWRITEBYTECODE`` is set; the last column is the CPU time with it unset (every module
+of ours compiled from source in every process, as in an editable install that writes no
+bytecode). Then the modules that dominate a cold ``robots.load("planar2")``, from
+``python -X importtime`` (self time, one run), and whether it imported Pinocchio, SciPy,
+matplotlib, cffi or ran pyGLFW.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import subprocess
 import sys
+import tempfile
+from collections.abc import Iterator
 
 import _bench  # before numpy: pins BLAS to one thread
 
@@ -48,18 +56,55 @@ def importtime(code: str, top: int) -> list[str]:
     return [f"  {name:28s} {us / 1e3:7.1f} ms ({us / total:4.0%})" for name, us in best]
 
 
+@contextlib.contextmanager
+def bytecode(cached: bool, folder: str) -> Iterator[None]:
+    """Child processes cache bytecode in ``folder`` (``cached``) or write none at all."""
+    saved = {k: os.environ.get(k) for k in ("PYTHONDONTWRITEBYTECODE", "PYTHONPYCACHEPREFIX")}
+    if cached:
+        os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+        os.environ["PYTHONPYCACHEPREFIX"] = folder
+    else:
+        os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
+        os.environ.pop("PYTHONPYCACHEPREFIX", None)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+CHECK = ("import sys; from primitives import _startup; print(sorted(m for m in ('pinocchio', "
+         "'scipy', 'matplotlib', 'cffi', 'pycparser') if m in sys.modules) + (['glfw'] if "
+         "'glfw' in sys.modules and not _startup.is_deferred('glfw') else []))")
+
+
 def main() -> None:
     args = _bench.arguments(__doc__.splitlines()[0])
     repeats = 1 if args.quick else 5
     print(_bench.machine())
-    print(f"{'cold start':46s} {'wall [s]':>9s} {'CPU [s]':>8s} {'goal [s]':>9s}")
-    for label, (code, goal) in CASES.items():
-        wall, cpu = _bench.cold(code, repeats)
-        verdict = "" if goal is None else f"{goal:9.2f} {'met' if wall <= goal else 'NOT met'}"
-        print(f"{label:46s} {wall:9.3f} {cpu:8.3f} {verdict}", flush=True)
-    print("what a cold robots.load('planar2') imports, by top-level package (self time):")
-    for line in importtime(CASES["load planar2"][0], 8):
-        print(line)
+    print(f"{'cold start':46s} {'wall [s]':>9s} {'CPU [s]':>8s} {'goal [s]':>9s} "
+          f"{'':7s} {'CPU, no bytecode [s]':>20s}")
+    with tempfile.TemporaryDirectory() as folder:
+        for label, (code, goal) in CASES.items():
+            with bytecode(True, folder):
+                _bench.cold(code, 1)  # writes the bytecode
+                wall, cpu = _bench.cold(code, repeats)
+            with bytecode(False, folder):
+                _, cpu_compiling = _bench.cold(code, repeats)
+            met = "" if goal is None else "met" if wall <= goal else "NOT met"
+            verdict = "" if goal is None else f"{goal:9.2f} {met:7s}"
+            print(f"{label:46s} {wall:9.3f} {cpu:8.3f} {verdict:17s} {cpu_compiling:20.3f}",
+                  flush=True)
+        with bytecode(True, folder):
+            print("what a cold robots.load('planar2') imports, by top-level package (self time):")
+            for line in importtime(CASES["load planar2"][0], 8):
+                print(line)
+            out = subprocess.run([sys.executable, "-c", CASES["load planar2"][0] + "; " + CHECK],
+                                 check=True, capture_output=True, text=True).stdout.strip()
+    print(f"of Pinocchio, SciPy, matplotlib, cffi, pycparser, pyGLFW it ran: {out}")
 
 
 if __name__ == "__main__":

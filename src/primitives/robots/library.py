@@ -9,10 +9,11 @@ model (and the import of Pinocchio) waits for the first read of ``arm.model``.
 
 from __future__ import annotations
 
+import importlib.metadata
 import importlib.resources
 import re
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -225,20 +226,35 @@ def example_robot_data_path() -> Path:
     PrimitivesError
         The distribution is not installed, or ships no robots folder.
     """
-    import importlib.metadata
-
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError as exc:
         raise PrimitivesError(
             "example-robot-data is not installed; `pip install example-robot-data`"
         ) from exc
-    for f in dist.files or ():
-        parts = Path(str(f)).parts
+    for f in _files_naming(dist, "example-robot-data", "robots"):
+        parts = Path(f).parts
         if "example-robot-data" in parts and "robots" in parts:
             i = parts.index("robots")
             return Path(str(dist.locate_file(Path(*parts[: i + 1]))))
     raise PrimitivesError("example-robot-data ships no 'robots' folder in this installation")
+
+
+def _files_naming(dist: importlib.metadata.Distribution, *words: str) -> Iterator[str]:
+    """The files of ``dist`` (in ``dist.files``' order) whose paths contain all ``words``.
+
+    ``dist.files`` makes a path object of each of the distribution's thousand files (~50 ms);
+    this reads the lines of its ``RECORD`` (which ``dist.files`` is made from) one at a time.
+    """
+    import csv
+    import io
+
+    record = dist.read_text("RECORD")
+    if record is None:  # not a wheel's install: what dist.files reads otherwise
+        yield from (str(f) for f in dist.files or () if all(w in str(f) for w in words))
+        return
+    lines = (line for line in io.StringIO(record) if all(w in line for w in words))
+    yield from (str(importlib.metadata.PackagePath(row[0])) for row in csv.reader(lines) if row)
 
 
 @dataclass(frozen=True)
@@ -273,21 +289,6 @@ def _urdf_text(root: Path, rel: str) -> str:
     return re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
 
 
-def _efforts(text: str, joints: list[str]) -> np.ndarray:
-    """The URDF's ``<limit effort>`` of each of ``joints`` [N m], as Pinocchio reads them."""
-    import xml.etree.ElementTree as ET
-
-    limits = {}
-    for j in ET.fromstring(text).findall("joint"):
-        limit = j.find("limit")
-        if limit is not None and limit.get("effort") is not None:
-            limits[j.get("name")] = float(limit.get("effort", ""))
-    missing = [j for j in joints if j not in limits]
-    if missing:
-        raise PrimitivesError(f"the URDF gives no effort limit for the joints {missing}")
-    return np.array([limits[j] for j in joints], dtype=float)
-
-
 def _from_urdf(name: str) -> _Description:
     import mujoco
 
@@ -315,7 +316,10 @@ def _from_urdf(name: str) -> _Description:
     site = body.add_site()
     site.name, site.pos = "ee", list(spec_.ee_offset)
     joints = list(spec.joints)
-    for j, lim in zip(joints, _efforts(text, [j.name for j in joints])):
+    for j in joints:
+        lim = float(j.actfrcrange[1])  # MuJoCo's reading of the URDF's <limit effort>
+        if not lim > 0:
+            raise PrimitivesError(f"{name}: the URDF gives joint {j.name!r} no effort limit")
         act = spec.add_actuator()
         act.name, act.target = f"motor_{j.name}", j.name
         act.trntype = mujoco.mjtTrn.mjTRN_JOINT
