@@ -79,7 +79,7 @@ out = {{'after_load': after_load, 'after_model': loaded(), 'props': props, 'gaps
 
 @pytest.mark.parametrize("name", ["panda", "ur5"])
 def test_the_motor_limits_read_from_the_urdf_are_pinocchios_torque_limits(name: str) -> None:
-    # MuJoCo's motors are limited before Pinocchio is imported: by our reading of the URDF
+    # MuJoCo's motors are limited before Pinocchio is imported: by MuJoCo's reading of the URDF
     arm = pm.robots.load(name)
     lo, hi = arm.mj_model.actuator_ctrlrange.T
     assert np.array_equal(hi, arm.model.torque_limits) and np.array_equal(lo, -hi)
