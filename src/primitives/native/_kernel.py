@@ -62,11 +62,13 @@ from ._layout import (
     R_NFRAME,
     R_NSTEP,
     R_NU,
+    R_NSIG,
     R_NV,
     R_P,
     R_Q,
     R_R,
     R_SAT,
+    R_SIG,
     R_STATUS,
     R_TAU,
     R_VMAX2,
@@ -75,6 +77,8 @@ from ._layout import (
     RUN_SIZE,
     SITE,
     TASK,
+    VAR,
+    VAR_INERTIA,
 )
 
 # numba's decorators confuse type checkers; everything below is typed by numba itself
@@ -116,6 +120,25 @@ def call_jacobian(typingctx: Any, function: Any, m: Any, d: Any, jacp: Any, inde
     return _types.void(function, m, d, jacp, index), codegen
 
 
+@_intrinsic
+def call_fullm(typingctx: Any, function: Any, m: Any, d: Any, dst: Any) -> Any:
+    """``((void (*)(m, d, dst)) function)(m, d, dst)``: MuJoCo's ``mj_fullM``."""
+    from llvmlite import ir
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        vp = _cgutils.voidptr_t
+        fnty = ir.FunctionType(ir.VoidType(), [vp, vp, vp])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fn, [args[1], args[2], args[3]])
+        return context.get_dummy_value()
+    return _types.void(function, m, d, dst), codegen
+
+
+def scratch_size(nv: int) -> int:
+    """Floats of per-data scratch: J (3 nv), tau (nv), 8 slots, M (nv^2), X (3 nv), 32."""
+    return 4 * nv + 8 + nv * nv + 3 * nv + 32
+
+
 @numba.njit(inline="always")
 def f64(address: int, shape: Any) -> Any:
     """A float64 array over memory we own, at ``address``."""
@@ -147,11 +170,130 @@ def park(ctx: Any, run: Any, rows: int, first: int, nv: int, nu: int
         passive[i] = 0.0
 
 
+@numba.njit(cache=True, error_model="numpy")
+def sym3_eigen(A: Any, w: Any, V: Any) -> None:  # pragma: no cover - runs in compiled code
+    """Eigenvalues ``w`` (3) and eigenvectors (columns of ``V``, 3 x 3) of the symmetric ``A``.
+
+    Cyclic Jacobi rotations on the upper triangle of ``A`` (overwritten); exact zeros stay
+    zero, so a planar arm's empty z direction keeps an eigenvalue of exactly 0.
+    """
+    for i in range(3):
+        for j in range(3):
+            V[i, j] = 1.0 if i == j else 0.0
+        for j in range(i):
+            A[i, j] = A[j, i]
+    for _ in range(60):
+        off = abs(A[0, 1]) + abs(A[0, 2]) + abs(A[1, 2])
+        if off == 0.0:
+            break
+        for p in range(2):
+            for q in range(p + 1, 3):
+                apq = A[p, q]
+                if apq == 0.0:
+                    continue
+                app = A[p, p]
+                aqq = A[q, q]
+                if abs(apq) <= 1e-300 or abs(apq) < 1e-19 * (abs(app) + abs(aqq)):
+                    A[p, q] = 0.0
+                    A[q, p] = 0.0
+                    continue
+                theta = (aqq - app) / (2.0 * apq)
+                if abs(theta) > 1e150:
+                    t = 0.5 / theta
+                else:
+                    t = 1.0 / (abs(theta) + np.sqrt(theta * theta + 1.0))
+                    if theta < 0.0:
+                        t = -t
+                c = 1.0 / np.sqrt(t * t + 1.0)
+                sn = t * c
+                for r in range(3):  # A <- A J (columns p, q)
+                    arp = A[r, p]
+                    arq = A[r, q]
+                    A[r, p] = c * arp - sn * arq
+                    A[r, q] = sn * arp + c * arq
+                for r in range(3):  # A <- J^T A (rows p, q)
+                    apr = A[p, r]
+                    aqr = A[q, r]
+                    A[p, r] = c * apr - sn * aqr
+                    A[q, r] = sn * apr + c * aqr
+                A[p, q] = 0.0
+                A[q, p] = 0.0
+                for r in range(3):
+                    vrp = V[r, p]
+                    vrq = V[r, q]
+                    V[r, p] = c * vrp - sn * vrq
+                    V[r, q] = sn * vrp + c * vrq
+    for i in range(3):
+        w[i] = A[i, i]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def inertia_sqrt(jac: Any, M: Any, X: Any, work: Any, nv: int, out: Any
+                 ) -> None:  # pragma: no cover - runs in compiled code
+    """``Lambda^(1/2)`` of ``(J_v M^-1 J_v^T)^+`` into ``out`` (9), as the Python path's.
+
+    ``M`` (nv x nv, destroyed) is solved against ``J_v^T`` by Gaussian elimination with
+    partial pivoting (as LAPACK's ``gesv``), ``A = J_v X`` decomposed by :func:`sym3_eigen`;
+    eigenvalues at most ``1e-10`` times the largest count as zero (the pseudo-inverse).
+    """
+    Mm = M.reshape((nv, nv))
+    Xm = X.reshape((nv, 3))
+    for j in range(nv):
+        for b in range(3):
+            Xm[j, b] = jac[b * nv + j]
+    for col in range(nv):
+        piv = col
+        big = abs(Mm[col, col])
+        for i in range(col + 1, nv):
+            if abs(Mm[i, col]) > big:
+                big = abs(Mm[i, col])
+                piv = i
+        if piv != col:
+            for j in range(nv):
+                tmp = Mm[col, j]
+                Mm[col, j] = Mm[piv, j]
+                Mm[piv, j] = tmp
+            for b in range(3):
+                tmp = Xm[col, b]
+                Xm[col, b] = Xm[piv, b]
+                Xm[piv, b] = tmp
+        for i in range(col + 1, nv):
+            f = Mm[i, col] / Mm[col, col]
+            for j in range(col + 1, nv):
+                Mm[i, j] -= f * Mm[col, j]
+            for b in range(3):
+                Xm[i, b] -= f * Xm[col, b]
+    for col in range(nv - 1, -1, -1):
+        for b in range(3):
+            s = Xm[col, b]
+            for j in range(col + 1, nv):
+                s -= Mm[col, j] * Xm[j, b]
+            Xm[col, b] = s / Mm[col, col]
+    A = work[:9].reshape((3, 3))
+    V = work[9:18].reshape((3, 3))
+    w = work[18:21]
+    for a in range(3):
+        for b in range(3):
+            s = 0.0
+            for j in range(nv):
+                s += jac[a * nv + j] * Xm[j, b]
+            A[a, b] = s
+    sym3_eigen(A, w, V)
+    top = max(w[0], w[1], w[2])
+    tol = 1e-10 * max(top, 1e-300)
+    for i in range(3):
+        w[i] = 0.0 if w[i] <= tol else 1.0 / np.sqrt(w[i])
+    for a in range(3):
+        for b in range(3):
+            out[3 * a + b] = (V[a, 0] * w[0] * V[b, 0] + V[a, 1] * w[1] * V[b, 1]
+                              + V[a, 2] * w[2] * V[b, 2])
+
+
 # An explicit signature: compiled (or loaded from numba's cache) when this module is imported,
 # with plain int64 addresses, so the cache entry is the same in every process.
 @numba.njit(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
-                        _types.int64), cache=True, error_model="numpy")
-def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
+                        _types.int64, _types.int64), cache=True, error_model="numpy")
+def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full_m: int
             ) -> None:  # pragma: no cover - runs in compiled code
     """One control tick for the data ``d``, if it is registered (see the module docstring)."""
     reg = carray(as_pointer(reg_address), (REGISTRY_SLOTS, 2), dtype=np.int64)
@@ -202,10 +344,12 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
             status[e, 1] = BAD_VELOCITY
             park(ctx, run, k, e * nstep, nv, nu)
             return
-    scratch = f64(ctx[C_SCRATCH], 4 * nv + 8)
+    scratch = f64(ctx[C_SCRATCH], 4 * nv + 8 + nv * nv + 3 * nv + 32)
     jac = scratch[: 3 * nv]
     tau = scratch[3 * nv: 4 * nv]
-    fp = scratch[4 * nv:]  # force (3), position (3), saturated flag
+    fp = scratch[4 * nv: 4 * nv + 8]  # force (3), position (3), saturated flag
+    nsig = run[R_NSIG]
+    sig = f64(run[R_SIG] + 8 * nsig * r, nsig)
     for i in range(nv):
         tau[i] = 0.0
     vx = 0.0
@@ -257,6 +401,39 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
             fp[0] += p[0] * (s * dx)
             fp[1] += p[0] * (s * dy)
             fp[2] += p[0] * (s * dz)
+        elif kind == VAR:
+            # weight, damping mode, inertia_every; grid: K (9 S), p0 (3 S), v0 (3 S), then
+            # B (9 S) or c (S) and the held Lambda^(1/2) (9)
+            p = f64(par + 8 * po, 3)
+            w = p[0]
+            Kk = f64(grid + 8 * (go + 9 * k), 9)
+            x0 = f64(grid + 8 * (go + 9 * nstep + 3 * k), 3)
+            v0 = f64(grid + 8 * (go + 12 * nstep + 3 * k), 3)
+            Bk = fp  # placeholder, replaced below
+            if np.int64(p[1]) == VAR_INERTIA:
+                held = f64(grid + 8 * (go + 16 * nstep), 9)
+                if k % np.int64(p[2]) == 0:
+                    base = 4 * nv + 8
+                    call_fullm(full_m, m, d, as_pointer(ctx[C_SCRATCH] + 8 * base))
+                    inertia_sqrt(jac, scratch[base: base + nv * nv],
+                                 scratch[base + nv * nv: base + nv * nv + 3 * nv],
+                                 scratch[base + nv * nv + 3 * nv:], nv, held)
+                ck = f64(grid + 8 * (go + 15 * nstep + k), 1)[0]
+                Bk = sig[ops[o, 5]: ops[o, 5] + 9]
+                for i in range(9):
+                    Bk[i] = ck * held[i]
+            else:
+                Bk = f64(grid + 8 * (go + 15 * nstep + 9 * k), 9)
+            dx = x0[0] - fp[3]
+            dy = x0[1] - fp[4]
+            dz = x0[2] - fp[5]
+            ux = v0[0] - vx
+            uy = v0[1] - vy
+            uz = v0[2] - vz
+            for i in range(3):
+                F = (Kk[3 * i] * dx + Kk[3 * i + 1] * dy + Kk[3 * i + 2] * dz) \
+                    + (Bk[3 * i] * ux + Bk[3 * i + 1] * uy + Bk[3 * i + 2] * uz)
+                fp[i] += w * F
         elif kind == APPLY:
             for j in range(nv):
                 tau[j] += fp[0] * jac[j] + fp[1] * jac[nv + j] + fp[2] * jac[2 * nv + j]
@@ -373,11 +550,12 @@ def compiled() -> tuple[Any, np.ndarray]:
     lib = _libmujoco()
     jac_site = int(ctypes.cast(lib.mj_jacSite, ctypes.c_void_p).value or 0)
     jac_body = int(ctypes.cast(lib.mj_jacBody, ctypes.c_void_p).value or 0)
+    full_m = int(ctypes.cast(lib.mj_fullM, ctypes.c_void_p).value or 0)
     registry = np.zeros((REGISTRY_SLOTS, 2), dtype=np.int64)
     reg_address = int(registry.ctypes.data)
 
     @numba.cfunc(_types.void(_types.voidptr, _types.voidptr), error_model="numpy")
     def callback(m: Any, d: Any) -> None:  # pragma: no cover - runs in compiled code
-        control(m, d, reg_address, jac_site, jac_body)
+        control(m, d, reg_address, jac_site, jac_body, full_m)
 
     return callback, registry

@@ -12,6 +12,7 @@ total last.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -26,12 +27,14 @@ from ..eda import (
     TaskImpedance,
     TorqueLimit,
 )
+from ..eda.variable import VariableTaskImpedance, _as_matrices
 from ..errors import ShapeError, UnknownNameError
 from ..trajectory import Trajectory
 from . import _layout as K
 
 SUPPORTED = (JointImpedance, TaskImpedance, JointDamping, Repeller, GravityCompensation,
-             TorqueLimit)
+             TorqueLimit, VariableTaskImpedance)
+TASK_TERMS = (TaskImpedance, Repeller, VariableTaskImpedance)
 
 
 class Unsupported(Exception):
@@ -46,6 +49,10 @@ class Program:
     params: np.ndarray
     grid: np.ndarray
     saturation: bool  # the action reports the "saturated" signal
+    # the action's other signals in the Python path's order: (name, values on the tick grid)
+    # or (name, (column of the run's signal rows the callback writes, shape of one value))
+    signals: list[tuple[str, np.ndarray | tuple[int, tuple[int, ...]]]]
+    width: int  # columns of signal rows the callback writes
 
 
 def frame_id(model: mujoco.MjModel, name: str) -> tuple[int, int]:
@@ -91,12 +98,12 @@ class _Builder:
             flat = np.ascontiguousarray(grid, dtype=float).ravel()
             self.grid.append(flat)
             self.ng += flat.size
-        self.ops.append([kind, frame[0], frame[1], po, go, 0])
+        self.ops.append([kind, frame[0], frame[1], po, go, -1])
 
-    def program(self, saturation: bool) -> Program:
+    def program(self, saturation: bool, signals: list[Any], width: int) -> Program:
         cat = lambda parts: np.concatenate(parts) if parts else np.zeros(1)  # noqa: E731
         return Program(np.array(self.ops, dtype=np.int64).reshape(-1, K.OP_WIDTH),
-                       cat(self.params), cat(self.grid), saturation)
+                       cat(self.params), cat(self.grid), saturation, signals, width)
 
 
 def _terms(action: Action) -> tuple[list[tuple[float, Action]], np.ndarray | None]:
@@ -133,23 +140,35 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
     pairs, lim = _terms(action)
     b = _Builder(model, times)
     n = b.n
-    groups: dict[str, list[tuple[float, Action]]] = {}
-    for w, term in pairs:
-        if isinstance(term, (TaskImpedance, Repeller)):
-            groups.setdefault(term.frame, []).append((w, term))
+    groups: dict[str, list[tuple[int, float, Action]]] = {}
+    own: dict[int, list[Any]] = {}  # term index: its signals
+    width = 0
+    for i, (w, term) in enumerate(pairs):
+        if isinstance(term, TASK_TERMS):
+            groups.setdefault(term.frame, []).append((i, w, term))
     for frame, members in groups.items():
         fid = frame_id(model, frame)
         b.op(K.JAC, fid)
-        for w, term in members:
+        for i, w, term in members:
             if isinstance(term, TaskImpedance):
                 Kp, Bp = np.array(term.stiffness), np.array(term.damping)
                 F0 = _grid_force(term.virtual, Kp, Bp, times)
                 b.op(K.TASK, fid, np.concatenate([[w], Kp.ravel(), Bp.ravel()]), F0)
+            elif isinstance(term, VariableTaskImpedance):
+                own[i], width = _variable(b, fid, w, term, width)
             else:
                 assert isinstance(term, Repeller)
                 o = term.obstacle._evaluate(times, 0)
                 b.op(K.REPEL, fid, np.array([w, term.k, 0.5 * term.n, term.epsilon**2]), o)
         b.op(K.APPLY, fid)
+    # the signals as the Python path's sum names them (a repeated name gets the term's index)
+    signals: list[Any] = []
+    seen: set[str] = set()
+    for i in sorted(own):
+        for name, value in own[i]:
+            key = name if name not in seen else f"{name}_{i}"
+            seen.add(key)
+            signals.append((key, value))
     for w, term in pairs:
         if isinstance(term, JointImpedance):
             if term.virtual.n_dims != n:
@@ -168,7 +187,36 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
         if limits.shape != (n,):
             raise ShapeError(f"limits has shape {limits.shape}; the robot has {n} joints")
         b.op(K.LIMIT, params=np.asarray(limits, dtype=float))
-    return b.program(lim is not None)
+    return b.program(lim is not None, signals, width)
+
+
+def _variable(b: _Builder, fid: tuple[int, int], w: float, term: VariableTaskImpedance,
+              width: int) -> tuple[list[Any], int]:
+    """A VAR op (see the kernel): the term's signals and the signal columns now in use."""
+    times = b.times
+    S = times.shape[0]
+    x0, v0 = term.virtual._evaluate(times, 0), term.virtual._evaluate(times, 1)
+    if x0.shape[1] != 3:  # pragma: no cover - the constructor makes a 3-D trajectory
+        raise ShapeError(f"virtual has {x0.shape[1]} dimensions; a task impedance needs 3")
+    Kg, Bg = term.gains(times)  # raises as the Python path's binding does
+    Km = _as_matrices(Kg).reshape(S, 9)
+    parts = [Km.ravel(), x0.ravel(), v0.ravel()]
+    signals: list[Any] = [("stiffness", Kg)]
+    if Bg is None:  # c(t) Lambda^(1/2), the root re-evaluated every inertia_every ticks
+        mode = K.VAR_INERTIA
+        parts += [2.0 * term.damping_ratio * np.sqrt(Kg), np.zeros(9)]
+        signals.append(("damping", (width, (3, 3))))
+        column = width
+        width += 9
+    else:
+        mode = K.VAR_GRID
+        parts.append(_as_matrices(Bg).reshape(S, 9).ravel())
+        signals.append(("damping", Bg))
+        column = -1
+    b.op(K.VAR, fid, np.array([w, mode, term.inertia_every], dtype=float),
+         np.concatenate(parts))
+    b.ops[-1][5] = column
+    return signals, width
 
 
 def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.ndarray

@@ -126,6 +126,7 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
     ctx[K.C_SUBCOM], ctx[K.C_XANCHOR] = d.subtree_com.ctypes.data, d.xanchor.ctypes.data
     ctx[K.C_XAXIS] = d.xaxis.ctypes.data
     ctx[K.C_BIAS], ctx[K.C_PASSIVE] = d.qfrc_bias.ctypes.data, d.qfrc_passive.ctypes.data
+    ctx[K.C_XFRC], ctx[K.C_XIPOS] = d.xfrc_applied.ctypes.data, d.xipos.ctypes.data
     number = d.warning.number  # a strided view of the live warning table
     ctx[K.C_WARN] = number.ctypes.data + K.BADQACC * number.strides[0]
     ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
@@ -150,13 +151,17 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     Q, DQ, TAU = (np.empty((nb * steps, n)) for _ in range(3))
     P, R = np.empty((nb * steps, nf, 3)), np.empty((nb * steps, nf, 9))
     SAT = np.zeros(nb * steps)
+    nsig = max([1] + [p.width for p in programs])
+    SIG = np.zeros((nb * steps, nsig))
     status = np.zeros((nb, 2), dtype=np.int64)
     episodes = np.array([[p.ops.ctypes.data, p.ops.shape[0], p.params.ctypes.data,
                           p.grid.ctypes.data] for p in programs], dtype=np.int64)
     run = np.zeros(K.RUN_SIZE, dtype=np.int64)
-    run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU]] = n, steps, nb, nf, nu
+    run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]] = n, steps, nb, nf, nu, \
+        nsig
     for slot, arr in ((K.R_Q, Q), (K.R_DQ, DQ), (K.R_TAU, TAU), (K.R_P, P), (K.R_R, R),
-                      (K.R_SAT, SAT), (K.R_STATUS, status), (K.R_FRAMES, frame_ids),
+                      (K.R_SAT, SAT), (K.R_SIG, SIG), (K.R_STATUS, status),
+                      (K.R_FRAMES, frame_ids),
                       (K.R_EPISODES, episodes), (K.R_CTRLIDX, ctrl_index)):
         run[slot] = arr.ctypes.data
     run.view(np.float64)[K.R_VMAX2] = min(max_velocity, 1e150) ** 2
@@ -175,9 +180,11 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
         mujoco.mj_resetData(m, d)
     control = np.zeros((nb, steps, nu))
     control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)  # row index
-    scratch = [np.zeros(4 * n + 8) for _ in datas]
+    from ._kernel import scratch_size
+
+    scratch = [np.zeros(scratch_size(n)) for _ in datas]
     ctxs = [_context(d, run, s) for d, s in zip(datas, scratch)]
-    keep = (programs, Q, DQ, TAU, P, R, SAT, status, episodes, run, scratch, ctxs, frame_ids)
+    keep = (programs, Q, DQ, TAU, P, R, SAT, SIG, status, episodes, run, scratch, ctxs, frame_ids)
     from mujoco import rollout
 
     try:
@@ -198,27 +205,41 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     for e in range(nb):
         if status[e, 1] == K.OK and not float(v[e] @ v[e]) < min(max_velocity, 1e150) ** 2:
             status[e] = steps, K.BAD_VELOCITY
-    return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, status,
-                    [p.saturation for p in programs])
+    return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, SIG, status, programs)
+
+
+def _signals(program: Program, SIG: np.ndarray, SAT: np.ndarray, sl: slice, keep: int
+             ) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    for name, source in program.signals:
+        if isinstance(source, np.ndarray):
+            out[name] = _ro(source[:keep])
+        else:
+            column, shape = source
+            size = int(np.prod(shape))
+            out[name] = _ro(SIG[sl, column: column + size].reshape(-1, *shape))
+    if program.saturation:
+        out["saturated"] = _ro(SAT[sl].reshape(-1))
+    return out
 
 
 def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ: np.ndarray,
-             TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, status: np.ndarray,
-             saturation: list[bool]) -> list[Record]:
+             TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, SIG: np.ndarray,
+             status: np.ndarray, programs: Sequence[Program]) -> list[Record]:
     from ..simulation.record import Record
 
     dt = float(arm.mj_model.opt.timestep)
     times = np.arange(steps) * dt
     out: list[Record] = []
     first_error: Exception | None = None
-    for e in range(len(saturation)):
+    for e, program in enumerate(programs):
         rows, code = int(status[e, 0]), int(status[e, 1])
         keep = steps if code == K.OK else rows
         sl = slice(e * steps, e * steps + keep)
         error = None if code == K.OK else _error(code, keep, dt, Q[sl], DQ[sl])
         meta = {"robot": arm.name, "dt": dt, "control_model": "mujoco",
                 "stopped": None if error is None else str(error), "engine": "native"}
-        signals = {"saturated": _ro(SAT[sl].reshape(-1))} if saturation[e] else {}
+        signals = _signals(program, SIG, SAT, sl, keep)
         rec = Record(_ro(times[:keep]), _ro(Q[sl]), _ro(DQ[sl]), _ro(TAU[sl]),
                      {f: _ro(P[sl, i]) for i, f in enumerate(frames)},
                      {f: _ro(R[sl, i].reshape(-1, 3, 3)) for i, f in enumerate(frames)},
