@@ -14,6 +14,7 @@ import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..actions import Action
+    from ._program import Push
     from ..robots.library import RobotArm
     from ..simulation.record import Record
 
@@ -35,9 +36,14 @@ def _numba_found() -> bool:
 
 
 def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, dq0: np.ndarray,
-            frames: tuple[str, ...], threads: int, vmax: float
-            ) -> tuple[list[Record] | None, str]:
-    """The records of a native run, or None and the reason it cannot run natively."""
+            frames: tuple[str, ...], threads: int, vmax: float,
+            pushes: Sequence[Sequence[Push]] | None = None,
+            final: list[np.ndarray] | None = None) -> tuple[list[Record] | None, str]:
+    """The records of a native run, or None and the reason it cannot run natively.
+
+    ``pushes`` holds one sequence of :class:`~primitives.native._program.Push` per action;
+    ``final`` receives the episodes' end states (see :func:`~._runner.execute`).
+    """
     if not available():
         return None, "numba is not installed (pip install primitives[native])"
     m = arm.mj_model
@@ -49,7 +55,8 @@ def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, d
     times = np.arange(steps) * float(m.opt.timestep)
     limits = np.asarray(arm.model.torque_limits, dtype=float)
     try:
-        programs = [translate(a, m, times, limits) for a in acts]
-        return execute(arm, programs, steps, q0, dq0, frames, threads, vmax), ""
+        programs = [translate(a, m, times, limits, () if pushes is None else pushes[e])
+                    for e, a in enumerate(acts)]
+        return execute(arm, programs, steps, q0, dq0, frames, threads, vmax, final), ""
     except (Unsupported, CallbackBusy) as exc:
         return None, str(exc)

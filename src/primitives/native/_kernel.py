@@ -29,6 +29,7 @@ from ._layout import (
     BAD_TORQUE,
     BAD_VELOCITY,
     BADQACC,
+    CLEAR,
     C_BIAS,
     C_CTRL,
     C_LASTROW,
@@ -43,6 +44,8 @@ from ._layout import (
     C_WARN,
     C_XANCHOR,
     C_XAXIS,
+    C_XFRC,
+    C_XIPOS,
     C_XMAT,
     C_XPOS,
     CTX_SIZE,
@@ -54,6 +57,7 @@ from ._layout import (
     LIMIT,
     OK,
     OP_WIDTH,
+    PUSH,
     R_CTRLIDX,
     R_DQ,
     R_EPISODES,
@@ -401,6 +405,29 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
             fp[0] += p[0] * (s * dx)
             fp[1] += p[0] * (s * dy)
             fp[2] += p[0] * (s * dz)
+        elif kind == CLEAR:  # a pushed body's applied force and moment, before the pushes
+            xf = f64(ctx[C_XFRC] + 48 * ops[o, 2], 6)
+            for i in range(6):
+                xf[i] = 0.0
+        elif kind == PUSH:  # force f, moment m + (p - c) x f about the body's centre c
+            fid = ops[o, 2]
+            body = np.int64(f64(par + 8 * po, 1)[0])
+            if ops[o, 1] == SITE:
+                pt = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
+            else:
+                pt = f64(ctx[C_XPOS] + 24 * fid, 3)
+            c = f64(ctx[C_XIPOS] + 24 * body, 3)
+            fm = f64(grid + 8 * (go + 6 * k), 6)
+            xf = f64(ctx[C_XFRC] + 48 * body, 6)
+            rx = pt[0] - c[0]
+            ry = pt[1] - c[1]
+            rz = pt[2] - c[2]
+            xf[0] += fm[0]
+            xf[1] += fm[1]
+            xf[2] += fm[2]
+            xf[3] += fm[3] + (ry * fm[2] - rz * fm[1])
+            xf[4] += fm[4] + (rz * fm[0] - rx * fm[2])
+            xf[5] += fm[5] + (rx * fm[1] - ry * fm[0])
         elif kind == VAR:
             # weight, damping mode, inertia_every; grid: K (9 S), p0 (3 S), v0 (3 S), then
             # B (9 S) or c (S) and the held Lambda^(1/2) (9)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 # --- program op codes: rows of (kind, frame kind, frame id, param offset, grid offset,
 # signal offset: the column of the run's signal rows the op writes, or -1) ---
-JAC, TASK, REPEL, APPLY, JOINT, DAMP, GRAV, LIMIT, VAR = range(1, 10)
+JAC, TASK, REPEL, APPLY, JOINT, DAMP, GRAV, LIMIT, VAR, CLEAR, PUSH = range(1, 12)
 OP_WIDTH = 6
 SITE, BODY = 0, 1
 

@@ -11,6 +11,8 @@ total last.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,9 +51,10 @@ class Program:
     params: np.ndarray
     grid: np.ndarray
     saturation: bool  # the action reports the "saturated" signal
-    # the action's other signals in the Python path's order: (name, values on the tick grid)
-    # or (name, (column of the run's signal rows the callback writes, shape of one value))
-    signals: list[tuple[str, np.ndarray | tuple[int, tuple[int, ...]]]]
+    # the signals in the Python path's order: (name, values on the tick grid), (name, (column
+    # of the run's signal rows the callback writes, shape of one value)), or (name, None) for
+    # the torque limit's "saturated"
+    signals: list[tuple[str, np.ndarray | tuple[int, tuple[int, ...]] | None]]
     width: int  # columns of signal rows the callback writes
 
 
@@ -126,9 +129,53 @@ def _limits(limit: TorqueLimit) -> np.ndarray:
     return np.array([]) if limit.limits is None else np.asarray(limit.limits, dtype=float)
 
 
+@dataclass(frozen=True)
+class Push:
+    """A force [N] and moment [N m] (world axes) on a frame's origin over ``[t0, t1)`` [s]."""
+
+    frame: str
+    force: np.ndarray
+    t0: float
+    t1: float
+    torque: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))
+
+
+def _pushes(b: _Builder, pushes: Sequence[Push]) -> list[Any]:
+    """CLEAR and PUSH ops (as the Python loop applies pushes) and the push signals."""
+    if not pushes:
+        return []
+    m, times = b.m, b.times
+    where = []
+    for p in pushes:
+        fid = frame_id(m, p.frame)
+        body = int(m.site_bodyid[fid[1]]) if fid[0] == K.SITE else fid[1]
+        if body == 0:
+            raise Unsupported(f"frame {p.frame!r} is fixed in the world: nothing to push")
+        where.append((fid, body))
+    for body in dict.fromkeys(body for _, body in where):
+        b.op(K.CLEAR, (-1, body))
+    force = np.zeros((times.shape[0], 3))
+    torque = np.zeros((times.shape[0], 3))
+    for p, (fid, body) in zip(pushes, where):
+        on = (times >= p.t0) & (times < p.t1)
+        fm = np.zeros((times.shape[0], 6))
+        fm[on, :3] = p.force
+        fm[on, 3:] = p.torque
+        force[on] += p.force
+        torque[on] += p.torque
+        b.op(K.PUSH, fid, np.array([float(body)]), fm)
+    out: list[Any] = [("push_force", force)]
+    if any(np.any(p.torque) for p in pushes):
+        out.append(("push_torque", torque))
+    return out
+
+
 def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
-              torque_limits: np.ndarray) -> Program:
+              torque_limits: np.ndarray, pushes: Sequence[Push] = ()) -> Program:
     """Compile-ready arrays for ``action`` on ``model`` over the tick grid ``times``.
+
+    ``pushes`` are applied first at every tick, through ``xfrc_applied``, as the Python loop's
+    :meth:`~primitives.Simulation.push` does; they add the ``"push_force"`` signal.
 
     Raises
     ------
@@ -140,6 +187,7 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
     pairs, lim = _terms(action)
     b = _Builder(model, times)
     n = b.n
+    pushed = _pushes(b, pushes)
     groups: dict[str, list[tuple[int, float, Action]]] = {}
     own: dict[int, list[Any]] = {}  # term index: its signals
     width = 0
@@ -169,6 +217,9 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
             key = name if name not in seen else f"{name}_{i}"
             seen.add(key)
             signals.append((key, value))
+    if lim is not None:  # the Python path's order: the action's, saturated, the pushes'
+        signals.append(("saturated", None))
+    signals += pushed
     for w, term in pairs:
         if isinstance(term, JointImpedance):
             if term.virtual.n_dims != n:

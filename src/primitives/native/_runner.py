@@ -137,8 +137,10 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
 
 def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarray,
             dq0: np.ndarray, frames: Sequence[str], threads: int, max_velocity: float,
-            ) -> list[Record]:
+            final: list[np.ndarray] | None = None) -> list[Record]:
     """Run one episode per program (initial states ``q0[e], dq0[e]``); records in order.
+
+    ``final``, if given, receives every episode's end state (MuJoCo's full physics state).
 
     Raises the first episode's :class:`SimulationDiverged` or :class:`ControllerError` (with
     ``.record``, and ``.records`` for all episodes as far as they went).
@@ -205,6 +207,8 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     for e in range(nb):
         if status[e, 1] == K.OK and not float(v[e] @ v[e]) < min(max_velocity, 1e150) ** 2:
             status[e] = steps, K.BAD_VELOCITY
+    if final is not None:
+        final.extend(state[:, -1].copy())
     return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, SIG, status, programs)
 
 
@@ -212,14 +216,14 @@ def _signals(program: Program, SIG: np.ndarray, SAT: np.ndarray, sl: slice, keep
              ) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
     for name, source in program.signals:
-        if isinstance(source, np.ndarray):
+        if source is None:  # the torque limit's flag
+            out[name] = _ro(SAT[sl].reshape(-1))
+        elif isinstance(source, np.ndarray):
             out[name] = _ro(source[:keep])
         else:
             column, shape = source
             size = int(np.prod(shape))
             out[name] = _ro(SIG[sl, column: column + size].reshape(-1, *shape))
-    if program.saturation:
-        out["saturated"] = _ro(SAT[sl].reshape(-1))
     return out
 
 

@@ -205,11 +205,13 @@ class Simulation:
         engine : {"python", "native"}
             ``"native"`` runs the control tick compiled inside MuJoCo's step
             (:func:`primitives.native.run`; needs numba, the ``native`` extra): for sums of
-            joint and task impedances, damping, repellers and gravity compensation, in a torque
-            limit or not. It computes from MuJoCo's own kinematics, so its record equals this
-            run's with ``control_model="mujoco"`` to rounding (``meta["engine"]`` is
-            ``"native"``). A run it cannot take (another controller, scripted events or pushes,
-            ``record_every > 1``, numba missing) runs here instead, with a
+            joint and task impedances (constant or variable), damping, repellers and gravity
+            compensation, in a torque limit or not, and this simulation's pushes. It computes
+            from MuJoCo's own kinematics, so its record equals this run's with
+            ``control_model="mujoco"`` to rounding (``meta["engine"]`` is ``"native"``); the
+            simulation's data is left at the run's end state, as here. A run it cannot take
+            (another controller, scripted events, ``record_every > 1``, numba missing) runs
+            here instead, with a
             :class:`~primitives.native.NativeFallbackWarning` that says why.
 
         Raises
@@ -274,15 +276,25 @@ class Simulation:
         import warnings
 
         from ..native._engine import NativeFallbackWarning, _native
+        from ..native._program import Push as NativePush
 
-        if self._events or self._pushes:
-            reason = "scripted events and pushes run on the Python path only"
+        if self._events:
+            reason = "scripted events run on the Python path only"
         elif every != 1:
             reason = "the native engine records every step (record_every=1)"
         else:
+            pushes = [NativePush(p.frame, p.force, p.t0, p.t1, p.torque) for p in self._pushes]
+            final: list[np.ndarray] = []
             records, reason = _native(self.arm, [action], steps, q0[None], dq0[None], frames,
-                                      1, self.max_velocity)
-            if records is not None:
+                                      1, self.max_velocity, [pushes], final)
+            if records is not None:  # the data at the end state, as the Python loop leaves it
+                m, d = self.mj_model, self.mj_data
+                mujoco.mj_resetData(m, d)
+                mujoco.mj_setState(m, d, final[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
+                d.time = (steps - 1) * float(m.opt.timestep)  # the loop's clock: t_k, then + dt
+                d.time += float(m.opt.timestep)
+                ctrl = np.asarray(records[0].tau[-1])[self._actuator_dof]
+                d.ctrl[:] = ctrl if self._ctrl_scale is None else ctrl / self._ctrl_scale
                 return records[0]
         warnings.warn(f"running on the Python path: {reason}", NativeFallbackWarning,
                       stacklevel=3)
