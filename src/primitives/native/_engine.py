@@ -14,9 +14,9 @@ import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..actions import Action
-    from ._program import Push
     from ..robots.library import RobotArm
     from ..simulation.record import Record
+    from ._program import Push
 
 
 class NativeFallbackWarning(UserWarning):
