@@ -193,12 +193,18 @@ class Task:
         Draws per evaluation (their costs are averaged); 1 without a disturbance.
     control_model : {"pinocchio", "mujoco"}
         Which backend the controller reads (see :class:`~primitives.Simulation`).
+    engine : {"python", "native"}
+        ``"native"`` runs episodes through :func:`primitives.native.run` (the control tick
+        compiled into MuJoCo's step), pushes included; its records equal the Python path's to
+        rounding, disturbances included (pushes, sensor noise, a payload). An episode it cannot
+        take (an action without a compiled form, numba missing) runs on the Python path with a
+        :class:`~primitives.native.NativeFallbackWarning` that says why.
     """
 
     def __init__(self, robot: RobotArm, policy: Any, cost: Cost, duration: float,
                  q: npt.ArrayLike | None = None, dq: npt.ArrayLike | None = None, *,
                  disturbance: Disturbance | None = None, repeats: int = 1,
-                 control_model: str = "pinocchio") -> None:
+                 control_model: str = "pinocchio", engine: str = "python") -> None:
         from ..robots.library import RobotArm
 
         if not isinstance(robot, RobotArm):
@@ -216,7 +222,9 @@ class Task:
         if control_model not in ("pinocchio", "mujoco"):
             raise InvalidParameterError(
                 f"control_model must be 'pinocchio' or 'mujoco'; got {control_model!r}")
-        self.robot, self.policy, self.cost = robot, policy, cost
+        if engine not in ("python", "native"):
+            raise InvalidParameterError(f"engine must be 'python' or 'native'; got {engine!r}")
+        self.robot, self.policy, self.cost, self.engine = robot, policy, cost, engine
         self.duration = positive(duration, "duration")
         n = robot.dof
         self.q = readonly(robot.home.copy() if q is None else as_vector(q, "q", n))
@@ -237,6 +245,7 @@ class Task:
 
         state = dict(state)
         state["robot"] = load(state["robot"])
+        state.setdefault("engine", "python")  # a task pickled before engines existed
         self.__dict__.update(state)
 
     # --- episodes -------------------------------------------------------------------------
@@ -250,8 +259,12 @@ class Task:
             draw = self.disturbance.draw(key, self.duration, len(self.times), arm.dof)
             if draw["payload"] > 0.0:
                 arm = _with_payload(arm, self.disturbance.frame, draw["payload"])
-            if draw["noise"] is not None:
-                action = _Noisy(action, draw["noise"])
+        if self.engine == "native":
+            rec = self._native(arm, action, draw)
+            if rec is not None:
+                return rec
+        if draw is not None and draw["noise"] is not None:
+            action = _Noisy(action, draw["noise"])
         sim = arm.simulation(control_model=self.control_model, progress=False)
         if draw is not None:
             dist = self.disturbance
@@ -260,6 +273,35 @@ class Task:
                 if np.any(f):
                     _pulse(sim, dist.frame, f, float(t0), float(t0) + dist.pulse_duration)
         return sim.run(action, self.duration, q=self.q, dq=self.dq)
+
+    def _native(self, arm: RobotArm, action: Action, draw: dict[str, Any] | None
+                ) -> Record | None:
+        """The native engine's record, or None after warning why this episode cannot take it."""
+        import warnings
+
+        from ..native._engine import NativeFallbackWarning, _native
+        from ..native._program import Push
+        from ..simulation.checks import step_count
+
+        pushes: list[Push] = []
+        noise, controller = None, None
+        if draw is not None:
+            dist = self.disturbance
+            assert dist is not None
+            noise = draw["noise"]
+            if draw["payload"] > 0.0 and self.control_model == "pinocchio":
+                controller = self.robot.mj_model  # the controller does not know the payload
+            pushes = [Push(dist.frame, f, float(t0), float(t0) + dist.pulse_duration)
+                      for t0, f in zip(draw["starts"], draw["forces"]) if np.any(f)]
+        dt = float(arm.mj_model.opt.timestep)
+        records, reason = _native(arm, [action], step_count(self.duration, dt), self.q[None],
+                                  self.dq[None], ("ee",), 1, 1e4, [pushes], None, [noise],
+                                  controller)
+        if records is not None:
+            return records[0]
+        warnings.warn(f"running on the Python path: {reason}", NativeFallbackWarning,
+                      stacklevel=3)
+        return None
 
     def episode(self, theta: npt.ArrayLike, key: int | None = None) -> Episode:
         """One rollout's cost; a rollout that raises or diverges costs ``inf`` (with why)."""
@@ -289,5 +331,6 @@ class Task:
         return Episode(float(np.mean([e.cost for e in eps])), steps)
 
     def __repr__(self) -> str:
+        engine = "" if self.engine == "python" else f", engine={self.engine!r}"
         return (f"Task({self.robot.name!r}, {self.policy!r}, duration={self.duration:g}, "
-                f"repeats={self.repeats})")
+                f"repeats={self.repeats}{engine})")

@@ -10,6 +10,7 @@ import functools
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+import mujoco
 import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -38,10 +39,15 @@ def _numba_found() -> bool:
 def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, dq0: np.ndarray,
             frames: tuple[str, ...], threads: int, vmax: float,
             pushes: Sequence[Sequence[Push]] | None = None,
-            final: list[np.ndarray] | None = None) -> tuple[list[Record] | None, str]:
+            final: list[np.ndarray] | None = None,
+            noise: Sequence[np.ndarray | None] | None = None,
+            controller: mujoco.MjModel | None = None) -> tuple[list[Record] | None, str]:
     """The records of a native run, or None and the reason it cannot run natively.
 
-    ``pushes`` holds one sequence of :class:`~primitives.native._program.Push` per action;
+    ``pushes`` holds one sequence of :class:`~primitives.native._program.Push` per action,
+    ``noise`` one array of shape (steps, 2, n) or None per action (added to the q and dq the
+    controller reads); ``controller`` is the model the controller computes with when it is not
+    the simulated one (same joints and bodies, other masses: a payload it does not know);
     ``final`` receives the episodes' end states (see :func:`~._runner.execute`).
     """
     if not available():
@@ -55,8 +61,14 @@ def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, d
     times = np.arange(steps) * float(m.opt.timestep)
     limits = np.asarray(arm.model.torque_limits, dtype=float)
     try:
-        programs = [translate(a, m, times, limits, () if pushes is None else pushes[e])
+        cm = m if controller is None else controller
+        own = cm is not m
+        if own and (cm.nv != m.nv or cm.nbody != m.nbody):
+            return None, "the controller's model has other joints or bodies than the simulated one"
+        programs = [translate(a, cm, times, limits, () if pushes is None else pushes[e],
+                              None if noise is None else noise[e], own)
                     for e, a in enumerate(acts)]
-        return execute(arm, programs, steps, q0, dq0, frames, threads, vmax, final), ""
+        return execute(arm, programs, steps, q0, dq0, frames, threads, vmax, final,
+                       cm if own else None), ""
     except (Unsupported, CallbackBusy) as exc:
         return None, str(exc)

@@ -40,6 +40,9 @@ from ._layout import (
     C_SITE_XMAT,
     C_SITE_XPOS,
     C_SUBCOM,
+    C_VIEW,
+    C_VIEWDATA,
+    C_VIEWMODEL,
     C_WARN,
     C_XANCHOR,
     C_XAXIS,
@@ -122,6 +125,20 @@ def call_jacobian(typingctx: Any, function: Any, m: Any, d: Any, jacp: Any, inde
         builder.call(fn, [args[1], args[2], args[3], _cgutils.get_null_value(vp), idx])
         return context.get_dummy_value()
     return _types.void(function, m, d, jacp, index), codegen
+
+
+@_intrinsic
+def call_stage(typingctx: Any, function: Any, m: Any, d: Any) -> Any:
+    """``((void (*)(m, d)) function)(m, d)``: a MuJoCo stage such as ``mj_fwdPosition``."""
+    from llvmlite import ir
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        vp = _cgutils.voidptr_t
+        fnty = ir.FunctionType(ir.VoidType(), [vp, vp])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fn, [args[1], args[2]])
+        return context.get_dummy_value()
+    return _types.void(function, m, d), codegen
 
 
 @_intrinsic
@@ -296,9 +313,10 @@ def inertia_sqrt(jac: Any, M: Any, X: Any, work: Any, nv: int, out: Any
 # An explicit signature: compiled (or loaded from numba's cache) when this module is imported,
 # with plain int64 addresses, so the cache entry is the same in every process.
 @numba.njit(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
-                        _types.int64, _types.int64), cache=True, error_model="numpy")
-def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full_m: int
-            ) -> None:  # pragma: no cover - runs in compiled code
+                        _types.int64, _types.int64, _types.int64), cache=True,
+            error_model="numpy")
+def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full_m: int,
+            fwd_position: int) -> None:  # pragma: no cover - runs in compiled code
     """One control tick for the data ``d``, if it is registered (see the module docstring)."""
     reg = carray(as_pointer(reg_address), (REGISTRY_SLOTS, 2), dtype=np.int64)
     me = as_address(d)
@@ -360,6 +378,28 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
     vy = 0.0
     vz = 0.0
     ep = carray(as_pointer(run[R_EPISODES]), (nbatch, EPISODE_WIDTH), dtype=np.int64)
+    # what the controller reads: the simulated data, or its own view (noisy state, own model)
+    kx = ctx
+    km = m
+    kd = d
+    qc = q
+    dqc = dq
+    if ep[e, 5] != 0 and ctx[C_VIEW] != 0:
+        kx = carray(as_pointer(ctx[C_VIEW]), CTX_SIZE, dtype=np.int64)
+        km = as_pointer(ctx[C_VIEWMODEL])
+        kd = as_pointer(ctx[C_VIEWDATA])
+        qc = f64(kx[C_QPOS], nv)
+        dqc = f64(kx[C_QVEL], nv)
+        if ep[e, 4] != 0:  # q + n_q, dq + n_dq, as the Python path's arithmetic
+            nz = f64(ep[e, 4] + 16 * nv * k, 2 * nv)
+            for i in range(nv):
+                qc[i] = q[i] + nz[i]
+                dqc[i] = dq[i] + nz[nv + i]
+        else:
+            for i in range(nv):
+                qc[i] = q[i]
+                dqc[i] = dq[i]
+        call_stage(fwd_position, km, kd)
     nops = ep[e, 1]
     ops = carray(as_pointer(ep[e, 0]), (nops, OP_WIDTH), dtype=np.int64)
     par = ep[e, 2]
@@ -372,19 +412,19 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
         if kind == JAC:
             fid = ops[o, 2]
             if ops[o, 1] == SITE:
-                pos = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
-                call_jacobian(jac_site, m, d, as_pointer(ctx[C_SCRATCH]), fid)
+                pos = f64(kx[C_SITE_XPOS] + 24 * fid, 3)
+                call_jacobian(jac_site, km, kd, as_pointer(ctx[C_SCRATCH]), fid)
             else:
-                pos = f64(ctx[C_XPOS] + 24 * fid, 3)
-                call_jacobian(jac_body, m, d, as_pointer(ctx[C_SCRATCH]), fid)
+                pos = f64(kx[C_XPOS] + 24 * fid, 3)
+                call_jacobian(jac_body, km, kd, as_pointer(ctx[C_SCRATCH]), fid)
             fp[3], fp[4], fp[5] = pos[0], pos[1], pos[2]
             vx = 0.0
             vy = 0.0
             vz = 0.0
             for j in range(nv):
-                vx += jac[j] * dq[j]
-                vy += jac[nv + j] * dq[j]
-                vz += jac[2 * nv + j] * dq[j]
+                vx += jac[j] * dqc[j]
+                vy += jac[nv + j] * dqc[j]
+                vz += jac[2 * nv + j] * dqc[j]
             fp[0], fp[1], fp[2] = 0.0, 0.0, 0.0
         elif kind == TASK:
             p = f64(par + 8 * po, 19)  # weight, K (3x3), B (3x3)
@@ -441,7 +481,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
                 held = f64(grid + 8 * (go + 16 * nstep), 9)
                 if k % np.int64(p[2]) == 0:
                     base = 4 * nv + 8
-                    call_fullm(full_m, m, d, as_pointer(ctx[C_SCRATCH] + 8 * base))
+                    call_fullm(full_m, km, kd, as_pointer(ctx[C_SCRATCH] + 8 * base))
                     inertia_sqrt(jac, scratch[base: base + nv * nv],
                                  scratch[base + nv * nv: base + nv * nv + 3 * nv],
                                  scratch[base + nv * nv + 3 * nv:], nv, held)
@@ -471,7 +511,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
             for i in range(nv):
                 s = 0.0
                 for j in range(nv):
-                    s += p[1 + nv * i + j] * q[j] + p[1 + nv * nv + nv * i + j] * dq[j]
+                    s += p[1 + nv * i + j] * qc[j] + p[1 + nv * nv + nv * i + j] * dqc[j]
                 tau[i] += w * (f0[i] - s)
         elif kind == DAMP:
             p = f64(par + 8 * po, 1 + nv * nv)  # weight, minus B
@@ -479,7 +519,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
             for i in range(nv):
                 s = 0.0
                 for j in range(nv):
-                    s += p[1 + nv * i + j] * dq[j]
+                    s += p[1 + nv * i + j] * dqc[j]
                 tau[i] += w * s
         elif kind == GRAV:
             # G_i = -m_sub g . (a_i x (c_sub - x_i)) for a hinge, -m_sub g . a_i for a slide
@@ -489,10 +529,10 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
                 jnt = np.int64(p[4 + 4 * i])
                 body = np.int64(p[5 + 4 * i])
                 mass = p[7 + 4 * i]
-                ax = f64(ctx[C_XAXIS] + 24 * jnt, 3)
+                ax = f64(kx[C_XAXIS] + 24 * jnt, 3)
                 if p[6 + 4 * i] == 0.0:
-                    an = f64(ctx[C_XANCHOR] + 24 * jnt, 3)
-                    c = f64(ctx[C_SUBCOM] + 24 * body, 3)
+                    an = f64(kx[C_XANCHOR] + 24 * jnt, 3)
+                    c = f64(kx[C_SUBCOM] + 24 * body, 3)
                     rx = c[0] - an[0]
                     ry = c[1] - an[1]
                     rz = c[2] - an[2]
@@ -578,11 +618,12 @@ def compiled() -> tuple[Any, np.ndarray]:
     jac_site = int(ctypes.cast(lib.mj_jacSite, ctypes.c_void_p).value or 0)
     jac_body = int(ctypes.cast(lib.mj_jacBody, ctypes.c_void_p).value or 0)
     full_m = int(ctypes.cast(lib.mj_fullM, ctypes.c_void_p).value or 0)
+    fwd_position = int(ctypes.cast(lib.mj_fwdPosition, ctypes.c_void_p).value or 0)
     registry = np.zeros((REGISTRY_SLOTS, 2), dtype=np.int64)
     reg_address = int(registry.ctypes.data)
 
     @numba.cfunc(_types.void(_types.voidptr, _types.voidptr), error_model="numpy")
     def callback(m: Any, d: Any) -> None:  # pragma: no cover - runs in compiled code
-        control(m, d, reg_address, jac_site, jac_body, full_m)
+        control(m, d, reg_address, jac_site, jac_body, full_m, fwd_position)
 
     return callback, registry

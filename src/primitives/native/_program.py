@@ -56,6 +56,8 @@ class Program:
     # the torque limit's "saturated"
     signals: list[tuple[str, np.ndarray | tuple[int, tuple[int, ...]] | None]]
     width: int  # columns of signal rows the callback writes
+    noise: np.ndarray | None = None  # per tick (n_q, n_dq) added to what the controller reads
+    view: bool = False  # the controller reads its own data (noise, or its own model)
 
 
 def frame_id(model: mujoco.MjModel, name: str) -> tuple[int, int]:
@@ -171,11 +173,15 @@ def _pushes(b: _Builder, pushes: Sequence[Push]) -> list[Any]:
 
 
 def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
-              torque_limits: np.ndarray, pushes: Sequence[Push] = ()) -> Program:
+              torque_limits: np.ndarray, pushes: Sequence[Push] = (),
+              noise: np.ndarray | None = None, view: bool = False) -> Program:
     """Compile-ready arrays for ``action`` on ``model`` over the tick grid ``times``.
 
     ``pushes`` are applied first at every tick, through ``xfrc_applied``, as the Python loop's
-    :meth:`~primitives.Simulation.push` does; they add the ``"push_force"`` signal.
+    :meth:`~primitives.Simulation.push` does; they add the ``"push_force"`` signal. ``noise``
+    (shape (len(times), 2, n): per tick the noise on q and on dq) is added to the state the
+    controller reads, in its own data (``view``: also without noise, for a controller model that
+    is not the simulated one); ``model`` is the controller's model.
 
     Raises
     ------
@@ -238,7 +244,14 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
         if limits.shape != (n,):
             raise ShapeError(f"limits has shape {limits.shape}; the robot has {n} joints")
         b.op(K.LIMIT, params=np.asarray(limits, dtype=float))
-    return b.program(lim is not None, signals, width)
+    prog = b.program(lim is not None, signals, width)
+    if noise is not None:
+        nz = np.ascontiguousarray(noise, dtype=float)
+        if nz.shape != (times.shape[0], 2, n):
+            raise ShapeError(f"noise has shape {nz.shape}; expected {(times.shape[0], 2, n)}")
+        prog.noise = nz.reshape(-1)
+    prog.view = view or noise is not None
+    return prog
 
 
 def _variable(b: _Builder, fid: tuple[int, int], w: float, term: VariableTaskImpedance,

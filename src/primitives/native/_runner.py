@@ -137,10 +137,13 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
 
 def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarray,
             dq0: np.ndarray, frames: Sequence[str], threads: int, max_velocity: float,
-            final: list[np.ndarray] | None = None) -> list[Record]:
+            final: list[np.ndarray] | None = None,
+            view_model: mujoco.MjModel | None = None) -> list[Record]:
     """Run one episode per program (initial states ``q0[e], dq0[e]``); records in order.
 
     ``final``, if given, receives every episode's end state (MuJoCo's full physics state).
+    ``view_model`` is the model of the controller's own data (for programs with ``view``; the
+    simulated model by default).
 
     Raises the first episode's :class:`SimulationDiverged` or :class:`ControllerError` (with
     ``.record``, and ``.records`` for all episodes as far as they went).
@@ -157,7 +160,8 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     SIG = np.zeros((nb * steps, nsig))
     status = np.zeros((nb, 2), dtype=np.int64)
     episodes = np.array([[p.ops.ctypes.data, p.ops.shape[0], p.params.ctypes.data,
-                          p.grid.ctypes.data] for p in programs], dtype=np.int64)
+                          p.grid.ctypes.data, 0 if p.noise is None else p.noise.ctypes.data,
+                          int(p.view)] for p in programs], dtype=np.int64)
     run = np.zeros(K.RUN_SIZE, dtype=np.int64)
     run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]] = n, steps, nb, nf, nu, \
         nsig
@@ -186,7 +190,16 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
 
     scratch = [np.zeros(scratch_size(n)) for _ in datas]
     ctxs = [_context(d, run, s) for d, s in zip(datas, scratch)]
-    keep = (programs, Q, DQ, TAU, P, R, SAT, SIG, status, episodes, run, scratch, ctxs, frame_ids)
+    vm = m if view_model is None else view_model
+    views = DATA.take(vm, len(datas)) if any(p.view for p in programs) else []
+    vctxs = []
+    for c, s, v in zip(ctxs, scratch, views):
+        mujoco.mj_resetData(vm, v)
+        vc = _context(v, run, s)
+        vctxs.append(vc)
+        c[K.C_VIEW], c[K.C_VIEWDATA], c[K.C_VIEWMODEL] = vc.ctypes.data, v._address, vm._address
+    keep = (programs, vctxs, Q, DQ, TAU, P, R, SAT, SIG, status, episodes, run, scratch, ctxs,
+            frame_ids)
     from mujoco import rollout
 
     try:
@@ -197,6 +210,8 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     finally:
         del keep
         DATA.give(m, datas)
+        if views:
+            DATA.give(vm, views)
     # what the callback could not see: a warning in, or a bad velocity after, the last step
     for d, c in zip(datas, ctxs):
         if int(d.warning.number[K.BADQACC]) != 0 and c[K.C_LASTROW] >= 0:
