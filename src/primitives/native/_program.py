@@ -259,9 +259,8 @@ def _variable(b: _Builder, fid: tuple[int, int], w: float, term: VariableTaskImp
     """A VAR op (see the kernel): the term's signals and the signal columns now in use."""
     times = b.times
     S = times.shape[0]
-    x0, v0 = term.virtual._evaluate(times, 0), term.virtual._evaluate(times, 1)
-    if x0.shape[1] != 3:  # pragma: no cover - the constructor makes a 3-D trajectory
-        raise ShapeError(f"virtual has {x0.shape[1]} dimensions; a task impedance needs 3")
+    s = term.virtual.sample(times)  # as the Python binding: the samples themselves if on grid
+    x0, v0 = s.positions, s.velocities
     Kg, Bg = term.gains(times)  # raises as the Python path's binding does
     Km = _as_matrices(Kg).reshape(S, 9)
     parts = [Km.ravel(), x0.ravel(), v0.ravel()]

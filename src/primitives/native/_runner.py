@@ -9,6 +9,7 @@ restores it, and the registry rows of a run are cleared however it ends.
 
 from __future__ import annotations
 
+import ctypes
 import threading
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -117,7 +118,27 @@ def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
     return idx
 
 
+_BASES: dict[int, tuple[mujoco.MjData, np.ndarray]] = {}  # data address: (data, addresses)
+_BASES_LOCK = threading.Lock()
+
+
 def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarray:
+    """The callback's context of ``d`` for one run (the data's own addresses made once)."""
+    key = d._address
+    with _BASES_LOCK:
+        entry = _BASES.get(key)
+        if entry is None or entry[0] is not d:
+            if len(_BASES) >= 64:  # datas come from the pool: a few per model
+                _BASES.clear()
+            entry = _BASES[key] = (d, _addresses(d))
+    ctx = entry[1].copy()
+    ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
+    ctx[K.C_LASTROW] = -1
+    ctypes.c_int.from_address(int(ctx[K.C_WARN])).value = 0  # the callback counts from zero
+    return ctx
+
+
+def _addresses(d: mujoco.MjData) -> np.ndarray:
     ctx = np.zeros(K.CTX_SIZE, dtype=np.int64)
     ctx[K.C_QPOS], ctx[K.C_QVEL], ctx[K.C_CTRL] = (d.qpos.ctypes.data, d.qvel.ctypes.data,
                                                    d.ctrl.ctypes.data)
@@ -129,9 +150,7 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
     ctx[K.C_XFRC], ctx[K.C_XIPOS] = d.xfrc_applied.ctypes.data, d.xipos.ctypes.data
     number = d.warning.number  # a strided view of the live warning table
     ctx[K.C_WARN] = number.ctypes.data + K.BADQACC * number.strides[0]
-    ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
-    ctx[K.C_LASTROW] = -1
-    number[K.BADQACC] = 0  # the callback counts from zero
+    assert number.dtype == np.int32
     return ctx
 
 
@@ -202,11 +221,15 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
             frame_ids)
     from mujoco import rollout
 
+    state = np.empty((nb, steps, init.shape[1]))
+    sensors = np.empty((nb, steps, m.nsensordata))
     try:
         with INSTALLED.slots([(d._address, c.ctypes.data) for d, c in zip(datas, ctxs)]):
             with rollout.Rollout(nthread=threads if threads > 1 else 0) as pool:
-                state, _ = pool.rollout(m, datas, init, control, control_spec=_CTRL,
-                                        nstep=steps)
+                # every array made here to the wrapper's specification: its checks skipped
+                pool.rollout([m] * nb, datas, init, control, control_spec=_CTRL, nstep=steps,
+                             skip_checks=True, state=state, sensordata=sensors,
+                             chunk_size=max(1, nb // (10 * threads)))
     finally:
         del keep
         DATA.give(m, datas)
