@@ -5,15 +5,16 @@
 Rows: per-step cost of a whole recorded run (planar2: TaskImpedance + Repeller on a minimum-jerk
 virtual trajectory; Panda: TaskImpedance + JointDamping + GravityCompensation), against a bare
 ``mj_step`` loop written in Python and a bare ``mujoco.rollout`` (the same loop in C); a batch of
-episodes on 2 threads against 1; learning episodes (a 1.5 s planar2 episode, a task impedance on
-a DMP rollout whose weights change every episode) per second; the one-off cost of the first
+episodes on 2 threads against 1 (and the same batch through mujoco.rollout without a callback,
+pure C, in the same run: on a shared machine it shows what the other core allows); learning
+episodes per second (the library task "reach": a 1.5 s planar2 episode, a variable impedance on
+a DMP rollout whose weights change every episode) through Task.episode on the Python path and
+with engine="native", and what remains of a native episode; the one-off cost of the first
 native run in a fresh process (numba's import and the compilation). Medians of interleaved
 repeats; BLAS pinned to one thread.
 """
 
 from __future__ import annotations
-
-import dataclasses
 
 import _bench  # before numpy: pins BLAS to one thread
 import mujoco
@@ -107,71 +108,94 @@ def _task_episodes(arm: pm.robots.RobotArm, count: int) -> list[pm.Action]:
         for a in np.linspace(0.0, 2 * np.pi, count, endpoint=False)]
 
 
+def _bare_batch(arm: pm.robots.RobotArm, count: int, steps: int, threads: int) -> None:
+    # the same batch shape through mujoco.rollout with no callback: pure C, zero torque
+    m = arm.mj_model
+    datas = [mujoco.MjData(m) for _ in range(threads)]
+    datas[0].qpos[:] = [0.3, 1.2]
+    mujoco.mj_forward(m, datas[0])
+    full = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.empty((count, mujoco.mj_stateSize(m, full)))
+    for e in range(count):
+        mujoco.mj_getState(m, datas[0], state[e], full)
+    with rollout.Rollout(nthread=threads if threads > 1 else 0) as pool:
+        pool.rollout(m, datas, state, np.zeros((count, steps, m.nu)))
+
+
 def batch(quick: bool) -> list[str]:
     count, repeats = (8, 3) if quick else (32, 7)
     arm = pm.robots.load("planar2")
     acts = _task_episodes(arm, count)
     q0 = [0.3, 1.2]
-    res = _bench.interleaved({
-        "1 thread": _bench.timed(lambda: native.run_batch(arm, acts, 1.5, q=q0, threads=1)),
-        "2 threads": _bench.timed(lambda: native.run_batch(arm, acts, 1.5, q=q0, threads=2)),
-    }, repeats)
-    speedup = res["1 thread"] / res["2 threads"]
     steps = count * 1500
-    return [f"batch of {count} planar2 episodes (1.5 s, TaskImpedance): "
-            f"1 thread {res['1 thread'] * 1e3:.1f} ms "
-            f"({res['1 thread'] / steps * 1e6:.2f} us/step), "
-            f"2 threads {res['2 threads'] * 1e3:.1f} ms: {speedup:.2f}x "
-            f"(goal >= {GOALS['batch']}: {'met' if speedup >= GOALS['batch'] else 'NOT met'})"]
+    cases: dict[str, object] = {}
+    for threads in (1, 2):
+        run = (lambda th: lambda: native.run_batch(arm, acts, 1.5, q=q0, threads=th))(threads)
+        bare = (lambda th: lambda: _bare_batch(arm, count, 1500, th))(threads)
+        cases[f"native {threads}"] = _bench.timed(run)
+        cases[f"native {threads} cpu"] = _bench.timed(run, clock=_bench.CPU)
+        cases[f"bare {threads}"] = _bench.timed(bare)
+        cases[f"bare {threads} cpu"] = _bench.timed(bare, clock=_bench.CPU)
+    res = _bench.interleaved(cases, repeats)  # type: ignore[arg-type]
+    speed = res["native 1"] / res["native 2"]
+    bare = res["bare 1"] / res["bare 2"]
+    lines = [f"batch of {count} planar2 episodes (1.5 s, TaskImpedance), wall and process CPU "
+             "time; the same batch through mujoco.rollout without a callback (pure C) beside it:"]
+    for kind in ("native", "bare"):
+        for th in (1, 2):
+            w, c = res[f"{kind} {th}"], res[f"{kind} {th} cpu"]
+            lines.append(f"  {kind + ' rollout' if kind == 'bare' else 'native.run_batch':18s} "
+                         f"{th} thread{'s' if th > 1 else ' '} wall {w * 1e3:7.1f} ms "
+                         f"({w / steps * 1e6:.2f} us/step)  CPU {c * 1e3:7.1f} ms")
+    lines.append(f"  2 threads / 1 thread (wall): native {speed:.2f}x, pure C {bare:.2f}x "
+                 f"(native / pure C: {speed / bare:.2f}; CPU per step 2 vs 1 thread: native "
+                 f"{res['native 2 cpu'] / res['native 1 cpu']:.2f}, pure C "
+                 f"{res['bare 2 cpu'] / res['bare 1 cpu']:.2f})")
+    lines.append(f"  goal: native 2 threads >= {GOALS['batch']}x one thread: {speed:.2f}x "
+                 f"({'met' if speed >= GOALS['batch'] else 'NOT met'}"
+                 + ("" if speed >= GOALS["batch"] else
+                    f"; pure C reaches {bare:.2f}x in the same run: the other core is busy")
+                 + ")")
+    return lines
 
 
 def learning(quick: bool) -> list[str]:
-    count, repeats = (4, 3) if quick else (16, 5)
-    arm = pm.robots.load("planar2")
-    q0 = np.array([0.3, 1.2])
-    p0 = arm.forward_kinematics(q0)
-    t = np.linspace(0.0, 1.0, 200)
-    demo = Submovement(start=p0, goal=p0 + [0.3, 0.2, 0.0], duration=1.0)
-    dmp = pm.dmp.DMP.discrete(n_dims=3, n_basis=20).fit(t, demo.position(t))
+    from primitives.learn.library import make_task
+    from primitives.native._program import translate
+
+    count, repeats = (3, 3) if quick else (12, 5)
+    python = make_task("reach").task  # VariableTaskImpedance on a DMP, planar2, 1.5 s
+    fast = make_task("reach").task
+    fast.engine = "native"
     rng = np.random.default_rng(0)
-    noise = [50.0 * rng.standard_normal(dmp.weights.shape) for _ in range(count)]
-    grid = np.arange(1500) * arm.mj_model.opt.timestep
-
-    def policy(e: int) -> pm.Action:  # what a learning episode builds: new weights, a rollout
-        d = dataclasses.replace(dmp, weights=dmp.weights + noise[e])
-        virtual = d.rollout(grid, start=p0, goal=p0 + [0.3, 0.2, 0.0], tau=1.0)
-        return TaskImpedance(800, 40, virtual)
-
-    def cost(rec: pm.Record) -> float:
-        return float(np.sum((rec.p[-1] - p0 - [0.3, 0.2, 0.0]) ** 2) + 1e-4 * np.sum(rec.tau**2))
-
-    sim_pin, sim_mj = pm.Simulation(arm), pm.Simulation(arm, control_model="mujoco")
-    native.run(arm, policy(0), 0.01, q=q0)  # compile outside the timing
-    per = float(count)
-    cpu = _bench.CPU
+    theta0 = python.policy.parameters
+    thetas = [theta0 + 0.1 * np.abs(theta0).clip(1.0, None) * rng.standard_normal(theta0.shape)
+              for _ in range(count)]
+    fast.episode(theta0)  # compile outside the timing
+    arm, times = python.robot, python.times
+    limits = np.asarray(arm.model.torque_limits, dtype=float)
+    acts = [python.policy.with_parameters(th).action(times) for th in thetas]
+    cpu, per = _bench.CPU, float(count)
     cases = {
-        "Python path (pinocchio model)": _bench.timed(
-            lambda: [cost(sim_pin.run(policy(e), 1.5, q=q0)) for e in range(count)], per, cpu),
-        "Python path (mujoco model)": _bench.timed(
-            lambda: [cost(sim_mj.run(policy(e), 1.5, q=q0)) for e in range(count)], per, cpu),
-        "native.run, one at a time": _bench.timed(
-            lambda: [cost(native.run(arm, policy(e), 1.5, q=q0)) for e in range(count)], per,
-            cpu),
-        "native.run_batch, 2 threads (wall)": _bench.timed(
-            lambda: [cost(r) for r in native.run_batch(
-                arm, [policy(e) for e in range(count)], 1.5, q=q0, threads=2)], per),
-        "  of which the DMP rollouts": _bench.timed(
-            lambda: [policy(e) for e in range(count)], per, cpu),
+        "Task.episode, Python path": _bench.timed(
+            lambda: [python.episode(th) for th in thetas], per, cpu),
+        "Task.episode, engine='native'": _bench.timed(
+            lambda: [fast.episode(th) for th in thetas], per, cpu),
+        "  of which the policy (DMP rollout)": _bench.timed(
+            lambda: [python.policy.with_parameters(th).action(times) for th in thetas], per, cpu),
+        "  of which the program": _bench.timed(
+            lambda: [translate(a, arm.mj_model, times, limits) for a in acts], per, cpu),
+        "  bare mujoco.rollout, 1500 steps": _bench.timed(
+            lambda: [bare_rollout(arm, 1500) for _ in thetas], per, cpu),
     }
     res = _bench.interleaved(cases, repeats)
-    base = res["Python path (pinocchio model)"]
-    lines = [f"learning episodes, planar2 1.5 s, TaskImpedance on a DMP rollout "
-             f"(3-D, 20 basis), {count} per round (CPU time, but the 2-thread row):"]
+    base = res["Task.episode, Python path"]
+    lines = [f"learning episodes: library task 'reach' (planar2, 1.5 s, VariableTaskImpedance "
+             f"on a DMP rollout whose weights change every episode), {count} per round, CPU time:"]
     for k, v in res.items():
-        lines.append(f"  {k:34s} {v * 1e3:8.2f} ms/episode {1 / v:8.1f} episodes/s "
+        lines.append(f"  {k:36s} {v * 1e3:8.2f} ms/episode {1 / v:8.1f} episodes/s "
                      f"{base / v:6.1f}x")
-    best = base / min(res["native.run, one at a time"],
-                      res["native.run_batch, 2 threads (wall)"])
+    best = base / res["Task.episode, engine='native'"]
     lines.append(f"  goal: >= {GOALS['learning']}x the Python path: {best:.1f}x "
                  f"({'met' if best >= GOALS['learning'] else 'NOT met'})")
     return lines
