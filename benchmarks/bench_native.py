@@ -38,7 +38,16 @@ def bare_loop(arm: pm.robots.RobotArm, steps: int) -> float:
     return (_bench.CPU() - t0) / steps
 
 
-def bare_rollout(arm: pm.robots.RobotArm, steps: int) -> float:
+def bare_rollout(arm: pm.robots.RobotArm, steps: int, timers: bool = True) -> float:
+    # timers=False: MuJoCo's profiling timer replaced by one reading no clock, as native runs do
+    if not timers:
+        from primitives.native._kernel import no_clock
+
+        mujoco.set_mjcb_time(no_clock().ctypes)
+        try:
+            return bare_rollout(arm, steps)
+        finally:
+            mujoco.set_mjcb_time(None)
     m = arm.mj_model
     d = mujoco.MjData(m)
     d.qpos[:] = arm.home
@@ -83,6 +92,7 @@ def _per_step_robot(arm: pm.robots.RobotArm, steps: int, repeats: int) -> list[s
     cases = {
         "bare mj_step (Python loop)": lambda: bare_loop(arm, steps),
         "bare mujoco.rollout (C loop)": lambda: bare_rollout(arm, steps),
+        "bare mujoco.rollout, no timers (as native)": lambda: bare_rollout(arm, steps, False),
         "native.run": _bench.timed(
             lambda: native.run(arm, Z, steps * dt, q=q0), steps, _bench.CPU),
         "Simulation.run, mujoco model": _bench.timed(
@@ -96,7 +106,9 @@ def _per_step_robot(arm: pm.robots.RobotArm, steps: int, repeats: int) -> list[s
         lines.append(f"{name:8s} {k:44s} {v * 1e6:8.2f} {v / base:7.2f} {v / roll:9.2f}")
     ratio = res["native.run"] / base
     lines.append(f"{name:8s} goal: native.run <= {GOALS['per step']} x bare mj_step: "
-                 f"{ratio:.2f}x ({'met' if ratio <= GOALS['per step'] else 'NOT met'})")
+                 f"{ratio:.2f}x ({'met' if ratio <= GOALS['per step'] else 'NOT met'}); "
+                 f"over the same stepping without timers: "
+                 f"{res['native.run'] / res['bare mujoco.rollout, no timers (as native)']:.2f}x")
     return lines
 
 
@@ -187,6 +199,8 @@ def learning(quick: bool) -> list[str]:
             lambda: [translate(a, arm.mj_model, times, limits) for a in acts], per, cpu),
         "  bare mujoco.rollout, 1500 steps": _bench.timed(
             lambda: [bare_rollout(arm, 1500) for _ in thetas], per, cpu),
+        "  the same without MuJoCo's timers": _bench.timed(
+            lambda: [bare_rollout(arm, 1500, False) for _ in thetas], per, cpu),
     }
     res = _bench.interleaved(cases, repeats)
     base = res["Task.episode, Python path"]

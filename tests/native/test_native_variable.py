@@ -132,3 +132,18 @@ def test_noise_and_a_controller_model_of_its_own(planar2):
     assert recs is not None, why
     quiet = native.run(planar2, action, steps * 1e-3, q=Q0)
     assert 1e-7 < np.abs(recs[0].q - quiet.q).max() < 1e-2  # the controller heard the noise
+
+
+def test_the_timer_is_replaced_only_during_a_run_and_a_users_timer_is_kept(planar2):
+    assert mujoco.get_mjcb_time() is None
+    native.run(planar2, JointDamping(1.0), 0.01)
+    assert mujoco.get_mjcb_time() is None and mujoco.get_mjcb_control() is None
+    clock = iter(range(10**9))
+    own = lambda: float(next(clock))  # noqa: E731 - a user's timer (a Python callable)
+    mujoco.set_mjcb_time(own)
+    try:
+        rec = native.run(planar2, JointDamping(1.0), 0.01)
+        assert rec.meta["engine"] == "native"
+        assert mujoco.get_mjcb_time() is own
+    finally:
+        mujoco.set_mjcb_time(None)

@@ -603,6 +603,20 @@ def _libmujoco() -> ctypes.CDLL:
 
 
 @functools.cache
+def no_clock() -> Any:
+    """A timer callback that reads no clock.
+
+    MuJoCo's profiling timers, which this library never reads, cost about a third of a small
+    arm's step through the bindings' default timer.
+    """
+    @numba.cfunc(_types.float64())
+    def clock() -> float:  # pragma: no cover - runs in compiled code
+        return 0.0
+
+    return clock
+
+
+@functools.cache
 def compiled() -> tuple[Any, np.ndarray]:
     """The C callback of this process and its registry, made on first use.
 

@@ -5,6 +5,11 @@ is under way the compiled callback is installed; it acts only on the ``MjData`` 
 runs registered with it (looked up by address), so any other simulation of the process, on any
 thread, steps as before. The first run saves the previous callback, the last run to finish
 restores it, and the registry rows of a run are cleared however it ends.
+
+While native runs are under way MuJoCo's profiling timer (``mjcb_time``) is also replaced by one
+that reads no clock, unless someone installed their own: the bindings' default timer costs about
+a third of a small arm's step, and only the diagnostic ``MjData.timer`` (which this library never
+reads) of the simulations stepping meanwhile is left at zero.
 """
 
 from __future__ import annotations
@@ -41,11 +46,12 @@ class _Installed:
         self.lock = threading.Lock()
         self.users = 0
         self.previous: Any = None
+        self.timer = False  # the no-clock timer is installed
 
     @contextmanager
     def slots(self, contexts: list[tuple[int, int]]) -> Iterator[None]:
         """Register ``(data address, context address)`` rows for the duration of a run."""
-        from ._kernel import compiled  # numba: imported by the first native run
+        from ._kernel import compiled, no_clock  # numba: imported by the first native run
 
         rows: list[int] = []
         with self.lock:
@@ -65,6 +71,9 @@ class _Installed:
             if self.users == 0:
                 self.previous = current
                 mujoco.set_mjcb_control(cfunc.ctypes)
+                self.timer = mujoco.get_mjcb_time() is None
+                if self.timer:
+                    mujoco.set_mjcb_time(no_clock().ctypes)
             self.users += 1
         try:
             yield
@@ -79,6 +88,9 @@ class _Installed:
                 if self.users == 0:
                     mujoco.set_mjcb_control(self.previous)
                     self.previous = None
+                    if self.timer:
+                        mujoco.set_mjcb_time(None)
+                        self.timer = False
 
 
 INSTALLED = _Installed()
