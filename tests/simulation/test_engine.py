@@ -55,17 +55,18 @@ def test_the_native_engine_equals_the_python_loop(name):
     assert np.abs(nat.q[-1] - nat.q[0]).max() > 1e-3  # the arm moved: not a trivial match
 
 
-def test_scripted_events_and_pushes_fall_back_with_a_warning_saying_so():
+def test_pushes_run_natively_and_scripted_events_fall_back_with_a_warning_saying_so():
     arm = pm.robots.load("planar2")
     action = _reach(arm, np.asarray(arm.home, dtype=float))
     pushed = pm.Simulation(arm, control_model="mujoco").push("ee", [0, 5.0, 0], 0.1, 0.2)
-    with pytest.warns(NativeFallbackWarning, match="events and pushes"):
-        rec = pushed.run(action, 0.3, engine="native")
-    np.testing.assert_array_equal(rec.q, pushed.run(action, 0.3).q)  # the push acted
-    assert "push_force" in rec.signals
+    rec = pushed.run(action, 0.3, engine="native")
+    assert rec.meta["engine"] == "native"
+    ref = pushed.run(action, 0.3)
+    np.testing.assert_allclose(rec.q, ref.q, rtol=0, atol=1e-12)  # the push acted alike
+    np.testing.assert_array_equal(rec.signals["push_force"], ref.signals["push_force"])
     calls: list[float] = []
     scripted = pm.Simulation(arm).at(0.1, lambda sim: calls.append(sim.time))
-    with pytest.warns(NativeFallbackWarning, match="events and pushes"):
+    with pytest.warns(NativeFallbackWarning, match="scripted events"):
         scripted.run(action, 0.3, engine="native")
     assert calls == [pytest.approx(0.1)]
 
