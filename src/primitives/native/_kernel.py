@@ -40,11 +40,17 @@ from ._layout import (
     C_SITE_XMAT,
     C_SITE_XPOS,
     C_SUBCOM,
+    C_VIEW,
+    C_VIEWDATA,
+    C_VIEWMODEL,
     C_WARN,
     C_XANCHOR,
     C_XAXIS,
+    C_XFRC,
+    C_XIPOS,
     C_XMAT,
     C_XPOS,
+    CLEAR,
     CTX_SIZE,
     DAMP,
     EPISODE_WIDTH,
@@ -54,12 +60,14 @@ from ._layout import (
     LIMIT,
     OK,
     OP_WIDTH,
+    PUSH,
     R_CTRLIDX,
     R_DQ,
     R_EPISODES,
     R_FRAMES,
     R_NBATCH,
     R_NFRAME,
+    R_NSIG,
     R_NSTEP,
     R_NU,
     R_NV,
@@ -67,6 +75,7 @@ from ._layout import (
     R_Q,
     R_R,
     R_SAT,
+    R_SIG,
     R_STATUS,
     R_TAU,
     R_VMAX2,
@@ -75,6 +84,8 @@ from ._layout import (
     RUN_SIZE,
     SITE,
     TASK,
+    VAR,
+    VAR_INERTIA,
 )
 
 # numba's decorators confuse type checkers; everything below is typed by numba itself
@@ -116,6 +127,39 @@ def call_jacobian(typingctx: Any, function: Any, m: Any, d: Any, jacp: Any, inde
     return _types.void(function, m, d, jacp, index), codegen
 
 
+@_intrinsic
+def call_stage(typingctx: Any, function: Any, m: Any, d: Any) -> Any:
+    """``((void (*)(m, d)) function)(m, d)``: a MuJoCo stage such as ``mj_fwdPosition``."""
+    from llvmlite import ir
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        vp = _cgutils.voidptr_t
+        fnty = ir.FunctionType(ir.VoidType(), [vp, vp])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fn, [args[1], args[2]])
+        return context.get_dummy_value()
+    return _types.void(function, m, d), codegen
+
+
+@_intrinsic
+def call_fullm(typingctx: Any, function: Any, m: Any, d: Any, dst: Any) -> Any:
+    """``((void (*)(m, d, dst)) function)(m, d, dst)``: MuJoCo's ``mj_fullM``."""
+    from llvmlite import ir
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        vp = _cgutils.voidptr_t
+        fnty = ir.FunctionType(ir.VoidType(), [vp, vp, vp])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fn, [args[1], args[2], args[3]])
+        return context.get_dummy_value()
+    return _types.void(function, m, d, dst), codegen
+
+
+def scratch_size(nv: int) -> int:
+    """Floats of per-data scratch: J (3 nv), tau (nv), 8 slots, M (nv^2), X (3 nv), 32."""
+    return 4 * nv + 8 + nv * nv + 3 * nv + 32
+
+
 @numba.njit(inline="always")
 def f64(address: int, shape: Any) -> Any:
     """A float64 array over memory we own, at ``address``."""
@@ -147,12 +191,132 @@ def park(ctx: Any, run: Any, rows: int, first: int, nv: int, nu: int
         passive[i] = 0.0
 
 
+@numba.njit(cache=True, error_model="numpy")
+def sym3_eigen(A: Any, w: Any, V: Any) -> None:  # pragma: no cover - runs in compiled code
+    """Eigenvalues ``w`` (3) and eigenvectors (columns of ``V``, 3 x 3) of the symmetric ``A``.
+
+    Cyclic Jacobi rotations on the upper triangle of ``A`` (overwritten); exact zeros stay
+    zero, so a planar arm's empty z direction keeps an eigenvalue of exactly 0.
+    """
+    for i in range(3):
+        for j in range(3):
+            V[i, j] = 1.0 if i == j else 0.0
+        for j in range(i):
+            A[i, j] = A[j, i]
+    for _ in range(60):
+        off = abs(A[0, 1]) + abs(A[0, 2]) + abs(A[1, 2])
+        if off == 0.0:
+            break
+        for p in range(2):
+            for q in range(p + 1, 3):
+                apq = A[p, q]
+                if apq == 0.0:
+                    continue
+                app = A[p, p]
+                aqq = A[q, q]
+                if abs(apq) <= 1e-300 or abs(apq) < 1e-19 * (abs(app) + abs(aqq)):
+                    A[p, q] = 0.0
+                    A[q, p] = 0.0
+                    continue
+                theta = (aqq - app) / (2.0 * apq)
+                if abs(theta) > 1e150:
+                    t = 0.5 / theta
+                else:
+                    t = 1.0 / (abs(theta) + np.sqrt(theta * theta + 1.0))
+                    if theta < 0.0:
+                        t = -t
+                c = 1.0 / np.sqrt(t * t + 1.0)
+                sn = t * c
+                for r in range(3):  # A <- A J (columns p, q)
+                    arp = A[r, p]
+                    arq = A[r, q]
+                    A[r, p] = c * arp - sn * arq
+                    A[r, q] = sn * arp + c * arq
+                for r in range(3):  # A <- J^T A (rows p, q)
+                    apr = A[p, r]
+                    aqr = A[q, r]
+                    A[p, r] = c * apr - sn * aqr
+                    A[q, r] = sn * apr + c * aqr
+                A[p, q] = 0.0
+                A[q, p] = 0.0
+                for r in range(3):
+                    vrp = V[r, p]
+                    vrq = V[r, q]
+                    V[r, p] = c * vrp - sn * vrq
+                    V[r, q] = sn * vrp + c * vrq
+    for i in range(3):
+        w[i] = A[i, i]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def inertia_sqrt(jac: Any, M: Any, X: Any, work: Any, nv: int, out: Any
+                 ) -> None:  # pragma: no cover - runs in compiled code
+    """``Lambda^(1/2)`` of ``(J_v M^-1 J_v^T)^+`` into ``out`` (9), as the Python path's.
+
+    ``M`` (nv x nv, destroyed) is solved against ``J_v^T`` by Gaussian elimination with
+    partial pivoting (as LAPACK's ``gesv``), ``A = J_v X`` decomposed by :func:`sym3_eigen`;
+    eigenvalues at most ``1e-10`` times the largest count as zero (the pseudo-inverse).
+    """
+    Mm = M.reshape((nv, nv))
+    Xm = X.reshape((nv, 3))
+    for j in range(nv):
+        for b in range(3):
+            Xm[j, b] = jac[b * nv + j]
+    for col in range(nv):
+        piv = col
+        big = abs(Mm[col, col])
+        for i in range(col + 1, nv):
+            if abs(Mm[i, col]) > big:
+                big = abs(Mm[i, col])
+                piv = i
+        if piv != col:
+            for j in range(nv):
+                tmp = Mm[col, j]
+                Mm[col, j] = Mm[piv, j]
+                Mm[piv, j] = tmp
+            for b in range(3):
+                tmp = Xm[col, b]
+                Xm[col, b] = Xm[piv, b]
+                Xm[piv, b] = tmp
+        for i in range(col + 1, nv):
+            f = Mm[i, col] / Mm[col, col]
+            for j in range(col + 1, nv):
+                Mm[i, j] -= f * Mm[col, j]
+            for b in range(3):
+                Xm[i, b] -= f * Xm[col, b]
+    for col in range(nv - 1, -1, -1):
+        for b in range(3):
+            s = Xm[col, b]
+            for j in range(col + 1, nv):
+                s -= Mm[col, j] * Xm[j, b]
+            Xm[col, b] = s / Mm[col, col]
+    A = work[:9].reshape((3, 3))
+    V = work[9:18].reshape((3, 3))
+    w = work[18:21]
+    for a in range(3):
+        for b in range(3):
+            s = 0.0
+            for j in range(nv):
+                s += jac[a * nv + j] * Xm[j, b]
+            A[a, b] = s
+    sym3_eigen(A, w, V)
+    top = max(w[0], w[1], w[2])
+    tol = 1e-10 * max(top, 1e-300)
+    for i in range(3):
+        w[i] = 0.0 if w[i] <= tol else 1.0 / np.sqrt(w[i])
+    for a in range(3):
+        for b in range(3):
+            out[3 * a + b] = (V[a, 0] * w[0] * V[b, 0] + V[a, 1] * w[1] * V[b, 1]
+                              + V[a, 2] * w[2] * V[b, 2])
+
+
 # An explicit signature: compiled (or loaded from numba's cache) when this module is imported,
 # with plain int64 addresses, so the cache entry is the same in every process.
 @numba.njit(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
-                        _types.int64), cache=True, error_model="numpy")
-def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
-            ) -> None:  # pragma: no cover - runs in compiled code
+                        _types.int64, _types.int64, _types.int64), cache=True,
+            error_model="numpy")
+def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full_m: int,
+            fwd_position: int) -> None:  # pragma: no cover - runs in compiled code
     """One control tick for the data ``d``, if it is registered (see the module docstring)."""
     reg = carray(as_pointer(reg_address), (REGISTRY_SLOTS, 2), dtype=np.int64)
     me = as_address(d)
@@ -202,16 +366,40 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
             status[e, 1] = BAD_VELOCITY
             park(ctx, run, k, e * nstep, nv, nu)
             return
-    scratch = f64(ctx[C_SCRATCH], 4 * nv + 8)
+    scratch = f64(ctx[C_SCRATCH], 4 * nv + 8 + nv * nv + 3 * nv + 32)
     jac = scratch[: 3 * nv]
     tau = scratch[3 * nv: 4 * nv]
-    fp = scratch[4 * nv:]  # force (3), position (3), saturated flag
+    fp = scratch[4 * nv: 4 * nv + 8]  # force (3), position (3), saturated flag
+    nsig = run[R_NSIG]
+    sig = f64(run[R_SIG] + 8 * nsig * r, nsig)
     for i in range(nv):
         tau[i] = 0.0
     vx = 0.0
     vy = 0.0
     vz = 0.0
     ep = carray(as_pointer(run[R_EPISODES]), (nbatch, EPISODE_WIDTH), dtype=np.int64)
+    # what the controller reads: the simulated data, or its own view (noisy state, own model)
+    kx = ctx
+    km = m
+    kd = d
+    qc = q
+    dqc = dq
+    if ep[e, 5] != 0 and ctx[C_VIEW] != 0:
+        kx = carray(as_pointer(ctx[C_VIEW]), CTX_SIZE, dtype=np.int64)
+        km = as_pointer(ctx[C_VIEWMODEL])
+        kd = as_pointer(ctx[C_VIEWDATA])
+        qc = f64(kx[C_QPOS], nv)
+        dqc = f64(kx[C_QVEL], nv)
+        if ep[e, 4] != 0:  # q + n_q, dq + n_dq, as the Python path's arithmetic
+            nz = f64(ep[e, 4] + 16 * nv * k, 2 * nv)
+            for i in range(nv):
+                qc[i] = q[i] + nz[i]
+                dqc[i] = dq[i] + nz[nv + i]
+        else:
+            for i in range(nv):
+                qc[i] = q[i]
+                dqc[i] = dq[i]
+        call_stage(fwd_position, km, kd)
     nops = ep[e, 1]
     ops = carray(as_pointer(ep[e, 0]), (nops, OP_WIDTH), dtype=np.int64)
     par = ep[e, 2]
@@ -224,19 +412,19 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
         if kind == JAC:
             fid = ops[o, 2]
             if ops[o, 1] == SITE:
-                pos = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
-                call_jacobian(jac_site, m, d, as_pointer(ctx[C_SCRATCH]), fid)
+                pos = f64(kx[C_SITE_XPOS] + 24 * fid, 3)
+                call_jacobian(jac_site, km, kd, as_pointer(ctx[C_SCRATCH]), fid)
             else:
-                pos = f64(ctx[C_XPOS] + 24 * fid, 3)
-                call_jacobian(jac_body, m, d, as_pointer(ctx[C_SCRATCH]), fid)
+                pos = f64(kx[C_XPOS] + 24 * fid, 3)
+                call_jacobian(jac_body, km, kd, as_pointer(ctx[C_SCRATCH]), fid)
             fp[3], fp[4], fp[5] = pos[0], pos[1], pos[2]
             vx = 0.0
             vy = 0.0
             vz = 0.0
             for j in range(nv):
-                vx += jac[j] * dq[j]
-                vy += jac[nv + j] * dq[j]
-                vz += jac[2 * nv + j] * dq[j]
+                vx += jac[j] * dqc[j]
+                vy += jac[nv + j] * dqc[j]
+                vz += jac[2 * nv + j] * dqc[j]
             fp[0], fp[1], fp[2] = 0.0, 0.0, 0.0
         elif kind == TASK:
             p = f64(par + 8 * po, 19)  # weight, K (3x3), B (3x3)
@@ -257,6 +445,62 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
             fp[0] += p[0] * (s * dx)
             fp[1] += p[0] * (s * dy)
             fp[2] += p[0] * (s * dz)
+        elif kind == CLEAR:  # a pushed body's applied force and moment, before the pushes
+            xf = f64(ctx[C_XFRC] + 48 * ops[o, 2], 6)
+            for i in range(6):
+                xf[i] = 0.0
+        elif kind == PUSH:  # force f, moment m + (p - c) x f about the body's centre c
+            fid = ops[o, 2]
+            body = np.int64(f64(par + 8 * po, 1)[0])
+            if ops[o, 1] == SITE:
+                pt = f64(ctx[C_SITE_XPOS] + 24 * fid, 3)
+            else:
+                pt = f64(ctx[C_XPOS] + 24 * fid, 3)
+            c = f64(ctx[C_XIPOS] + 24 * body, 3)
+            fm = f64(grid + 8 * (go + 6 * k), 6)
+            xf = f64(ctx[C_XFRC] + 48 * body, 6)
+            rx = pt[0] - c[0]
+            ry = pt[1] - c[1]
+            rz = pt[2] - c[2]
+            xf[0] += fm[0]
+            xf[1] += fm[1]
+            xf[2] += fm[2]
+            xf[3] += fm[3] + (ry * fm[2] - rz * fm[1])
+            xf[4] += fm[4] + (rz * fm[0] - rx * fm[2])
+            xf[5] += fm[5] + (rx * fm[1] - ry * fm[0])
+        elif kind == VAR:
+            # weight, damping mode, inertia_every; grid: K (9 S), p0 (3 S), v0 (3 S), then
+            # B (9 S) or c (S) and the held Lambda^(1/2) (9)
+            p = f64(par + 8 * po, 3)
+            w = p[0]
+            Kk = f64(grid + 8 * (go + 9 * k), 9)
+            x0 = f64(grid + 8 * (go + 9 * nstep + 3 * k), 3)
+            v0 = f64(grid + 8 * (go + 12 * nstep + 3 * k), 3)
+            Bk = fp  # placeholder, replaced below
+            if np.int64(p[1]) == VAR_INERTIA:
+                held = f64(grid + 8 * (go + 16 * nstep), 9)
+                if k % np.int64(p[2]) == 0:
+                    base = 4 * nv + 8
+                    call_fullm(full_m, km, kd, as_pointer(ctx[C_SCRATCH] + 8 * base))
+                    inertia_sqrt(jac, scratch[base: base + nv * nv],
+                                 scratch[base + nv * nv: base + nv * nv + 3 * nv],
+                                 scratch[base + nv * nv + 3 * nv:], nv, held)
+                ck = f64(grid + 8 * (go + 15 * nstep + k), 1)[0]
+                Bk = sig[ops[o, 5]: ops[o, 5] + 9]
+                for i in range(9):
+                    Bk[i] = ck * held[i]
+            else:
+                Bk = f64(grid + 8 * (go + 15 * nstep + 9 * k), 9)
+            dx = x0[0] - fp[3]
+            dy = x0[1] - fp[4]
+            dz = x0[2] - fp[5]
+            ux = v0[0] - vx
+            uy = v0[1] - vy
+            uz = v0[2] - vz
+            for i in range(3):
+                F = (Kk[3 * i] * dx + Kk[3 * i + 1] * dy + Kk[3 * i + 2] * dz) \
+                    + (Bk[3 * i] * ux + Bk[3 * i + 1] * uy + Bk[3 * i + 2] * uz)
+                fp[i] += w * F
         elif kind == APPLY:
             for j in range(nv):
                 tau[j] += fp[0] * jac[j] + fp[1] * jac[nv + j] + fp[2] * jac[2 * nv + j]
@@ -267,7 +511,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
             for i in range(nv):
                 s = 0.0
                 for j in range(nv):
-                    s += p[1 + nv * i + j] * q[j] + p[1 + nv * nv + nv * i + j] * dq[j]
+                    s += p[1 + nv * i + j] * qc[j] + p[1 + nv * nv + nv * i + j] * dqc[j]
                 tau[i] += w * (f0[i] - s)
         elif kind == DAMP:
             p = f64(par + 8 * po, 1 + nv * nv)  # weight, minus B
@@ -275,7 +519,7 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
             for i in range(nv):
                 s = 0.0
                 for j in range(nv):
-                    s += p[1 + nv * i + j] * dq[j]
+                    s += p[1 + nv * i + j] * dqc[j]
                 tau[i] += w * s
         elif kind == GRAV:
             # G_i = -m_sub g . (a_i x (c_sub - x_i)) for a hinge, -m_sub g . a_i for a slide
@@ -285,10 +529,10 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int
                 jnt = np.int64(p[4 + 4 * i])
                 body = np.int64(p[5 + 4 * i])
                 mass = p[7 + 4 * i]
-                ax = f64(ctx[C_XAXIS] + 24 * jnt, 3)
+                ax = f64(kx[C_XAXIS] + 24 * jnt, 3)
                 if p[6 + 4 * i] == 0.0:
-                    an = f64(ctx[C_XANCHOR] + 24 * jnt, 3)
-                    c = f64(ctx[C_SUBCOM] + 24 * body, 3)
+                    an = f64(kx[C_XANCHOR] + 24 * jnt, 3)
+                    c = f64(kx[C_SUBCOM] + 24 * body, 3)
                     rx = c[0] - an[0]
                     ry = c[1] - an[1]
                     rz = c[2] - an[2]
@@ -359,6 +603,20 @@ def _libmujoco() -> ctypes.CDLL:
 
 
 @functools.cache
+def no_clock() -> Any:
+    """A timer callback that reads no clock.
+
+    MuJoCo's profiling timers, which this library never reads, cost about a third of a small
+    arm's step through the bindings' default timer.
+    """
+    @numba.cfunc(_types.float64())
+    def clock() -> float:  # pragma: no cover - runs in compiled code
+        return 0.0
+
+    return clock
+
+
+@functools.cache
 def compiled() -> tuple[Any, np.ndarray]:
     """The C callback of this process and its registry, made on first use.
 
@@ -373,11 +631,13 @@ def compiled() -> tuple[Any, np.ndarray]:
     lib = _libmujoco()
     jac_site = int(ctypes.cast(lib.mj_jacSite, ctypes.c_void_p).value or 0)
     jac_body = int(ctypes.cast(lib.mj_jacBody, ctypes.c_void_p).value or 0)
+    full_m = int(ctypes.cast(lib.mj_fullM, ctypes.c_void_p).value or 0)
+    fwd_position = int(ctypes.cast(lib.mj_fwdPosition, ctypes.c_void_p).value or 0)
     registry = np.zeros((REGISTRY_SLOTS, 2), dtype=np.int64)
     reg_address = int(registry.ctypes.data)
 
     @numba.cfunc(_types.void(_types.voidptr, _types.voidptr), error_model="numpy")
     def callback(m: Any, d: Any) -> None:  # pragma: no cover - runs in compiled code
-        control(m, d, reg_address, jac_site, jac_body)
+        control(m, d, reg_address, jac_site, jac_body, full_m, fwd_position)
 
     return callback, registry

@@ -11,7 +11,10 @@ total last.
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -26,12 +29,14 @@ from ..eda import (
     TaskImpedance,
     TorqueLimit,
 )
+from ..eda.variable import VariableTaskImpedance, _as_matrices
 from ..errors import ShapeError, UnknownNameError
 from ..trajectory import Trajectory
 from . import _layout as K
 
 SUPPORTED = (JointImpedance, TaskImpedance, JointDamping, Repeller, GravityCompensation,
-             TorqueLimit)
+             TorqueLimit, VariableTaskImpedance)
+TASK_TERMS = (TaskImpedance, Repeller, VariableTaskImpedance)
 
 
 class Unsupported(Exception):
@@ -46,6 +51,13 @@ class Program:
     params: np.ndarray
     grid: np.ndarray
     saturation: bool  # the action reports the "saturated" signal
+    # the signals in the Python path's order: (name, values on the tick grid), (name, (column
+    # of the run's signal rows the callback writes, shape of one value)), or (name, None) for
+    # the torque limit's "saturated"
+    signals: list[tuple[str, np.ndarray | tuple[int, tuple[int, ...]] | None]]
+    width: int  # columns of signal rows the callback writes
+    noise: np.ndarray | None = None  # per tick (n_q, n_dq) added to what the controller reads
+    view: bool = False  # the controller reads its own data (noise, or its own model)
 
 
 def frame_id(model: mujoco.MjModel, name: str) -> tuple[int, int]:
@@ -91,12 +103,12 @@ class _Builder:
             flat = np.ascontiguousarray(grid, dtype=float).ravel()
             self.grid.append(flat)
             self.ng += flat.size
-        self.ops.append([kind, frame[0], frame[1], po, go, 0])
+        self.ops.append([kind, frame[0], frame[1], po, go, -1])
 
-    def program(self, saturation: bool) -> Program:
+    def program(self, saturation: bool, signals: list[Any], width: int) -> Program:
         cat = lambda parts: np.concatenate(parts) if parts else np.zeros(1)  # noqa: E731
         return Program(np.array(self.ops, dtype=np.int64).reshape(-1, K.OP_WIDTH),
-                       cat(self.params), cat(self.grid), saturation)
+                       cat(self.params), cat(self.grid), saturation, signals, width)
 
 
 def _terms(action: Action) -> tuple[list[tuple[float, Action]], np.ndarray | None]:
@@ -119,9 +131,57 @@ def _limits(limit: TorqueLimit) -> np.ndarray:
     return np.array([]) if limit.limits is None else np.asarray(limit.limits, dtype=float)
 
 
+@dataclass(frozen=True)
+class Push:
+    """A force [N] and moment [N m] (world axes) on a frame's origin over ``[t0, t1)`` [s]."""
+
+    frame: str
+    force: np.ndarray
+    t0: float
+    t1: float
+    torque: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))
+
+
+def _pushes(b: _Builder, pushes: Sequence[Push]) -> list[Any]:
+    """CLEAR and PUSH ops (as the Python loop applies pushes) and the push signals."""
+    if not pushes:
+        return []
+    m, times = b.m, b.times
+    where = []
+    for p in pushes:
+        fid = frame_id(m, p.frame)
+        body = int(m.site_bodyid[fid[1]]) if fid[0] == K.SITE else fid[1]
+        if body == 0:
+            raise Unsupported(f"frame {p.frame!r} is fixed in the world: nothing to push")
+        where.append((fid, body))
+    for body in dict.fromkeys(body for _, body in where):
+        b.op(K.CLEAR, (-1, body))
+    force = np.zeros((times.shape[0], 3))
+    torque = np.zeros((times.shape[0], 3))
+    for p, (fid, body) in zip(pushes, where):
+        on = (times >= p.t0) & (times < p.t1)
+        fm = np.zeros((times.shape[0], 6))
+        fm[on, :3] = p.force
+        fm[on, 3:] = p.torque
+        force[on] += p.force
+        torque[on] += p.torque
+        b.op(K.PUSH, fid, np.array([float(body)]), fm)
+    out: list[Any] = [("push_force", force)]
+    if any(np.any(p.torque) for p in pushes):
+        out.append(("push_torque", torque))
+    return out
+
+
 def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
-              torque_limits: np.ndarray) -> Program:
+              torque_limits: np.ndarray, pushes: Sequence[Push] = (),
+              noise: np.ndarray | None = None, view: bool = False) -> Program:
     """Compile-ready arrays for ``action`` on ``model`` over the tick grid ``times``.
+
+    ``pushes`` are applied first at every tick, through ``xfrc_applied``, as the Python loop's
+    :meth:`~primitives.Simulation.push` does; they add the ``"push_force"`` signal. ``noise``
+    (shape (len(times), 2, n): per tick the noise on q and on dq) is added to the state the
+    controller reads, in its own data (``view``: also without noise, for a controller model that
+    is not the simulated one); ``model`` is the controller's model.
 
     Raises
     ------
@@ -133,23 +193,39 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
     pairs, lim = _terms(action)
     b = _Builder(model, times)
     n = b.n
-    groups: dict[str, list[tuple[float, Action]]] = {}
-    for w, term in pairs:
-        if isinstance(term, (TaskImpedance, Repeller)):
-            groups.setdefault(term.frame, []).append((w, term))
+    pushed = _pushes(b, pushes)
+    groups: dict[str, list[tuple[int, float, Action]]] = {}
+    own: dict[int, list[Any]] = {}  # term index: its signals
+    width = 0
+    for i, (w, term) in enumerate(pairs):
+        if isinstance(term, TASK_TERMS):
+            groups.setdefault(term.frame, []).append((i, w, term))
     for frame, members in groups.items():
         fid = frame_id(model, frame)
         b.op(K.JAC, fid)
-        for w, term in members:
+        for i, w, term in members:
             if isinstance(term, TaskImpedance):
                 Kp, Bp = np.array(term.stiffness), np.array(term.damping)
                 F0 = _grid_force(term.virtual, Kp, Bp, times)
                 b.op(K.TASK, fid, np.concatenate([[w], Kp.ravel(), Bp.ravel()]), F0)
+            elif isinstance(term, VariableTaskImpedance):
+                own[i], width = _variable(b, fid, w, term, width)
             else:
                 assert isinstance(term, Repeller)
                 o = term.obstacle._evaluate(times, 0)
                 b.op(K.REPEL, fid, np.array([w, term.k, 0.5 * term.n, term.epsilon**2]), o)
         b.op(K.APPLY, fid)
+    # the signals as the Python path's sum names them (a repeated name gets the term's index)
+    signals: list[Any] = []
+    seen: set[str] = set()
+    for i in sorted(own):
+        for name, value in own[i]:
+            key = name if name not in seen else f"{name}_{i}"
+            seen.add(key)
+            signals.append((key, value))
+    if lim is not None:  # the Python path's order: the action's, saturated, the pushes'
+        signals.append(("saturated", None))
+    signals += pushed
     for w, term in pairs:
         if isinstance(term, JointImpedance):
             if term.virtual.n_dims != n:
@@ -168,7 +244,42 @@ def translate(action: Action, model: mujoco.MjModel, times: np.ndarray,
         if limits.shape != (n,):
             raise ShapeError(f"limits has shape {limits.shape}; the robot has {n} joints")
         b.op(K.LIMIT, params=np.asarray(limits, dtype=float))
-    return b.program(lim is not None)
+    prog = b.program(lim is not None, signals, width)
+    if noise is not None:
+        nz = np.ascontiguousarray(noise, dtype=float)
+        if nz.shape != (times.shape[0], 2, n):
+            raise ShapeError(f"noise has shape {nz.shape}; expected {(times.shape[0], 2, n)}")
+        prog.noise = nz.reshape(-1)
+    prog.view = view or noise is not None
+    return prog
+
+
+def _variable(b: _Builder, fid: tuple[int, int], w: float, term: VariableTaskImpedance,
+              width: int) -> tuple[list[Any], int]:
+    """A VAR op (see the kernel): the term's signals and the signal columns now in use."""
+    times = b.times
+    S = times.shape[0]
+    s = term.virtual.sample(times)  # as the Python binding: the samples themselves if on grid
+    x0, v0 = s.positions, s.velocities
+    Kg, Bg = term.gains(times)  # raises as the Python path's binding does
+    Km = _as_matrices(Kg).reshape(S, 9)
+    parts = [Km.ravel(), x0.ravel(), v0.ravel()]
+    signals: list[Any] = [("stiffness", Kg)]
+    if Bg is None:  # c(t) Lambda^(1/2), the root re-evaluated every inertia_every ticks
+        mode = K.VAR_INERTIA
+        parts += [2.0 * term.damping_ratio * np.sqrt(Kg), np.zeros(9)]
+        signals.append(("damping", (width, (3, 3))))
+        column = width
+        width += 9
+    else:
+        mode = K.VAR_GRID
+        parts.append(_as_matrices(Bg).reshape(S, 9).ravel())
+        signals.append(("damping", Bg))
+        column = -1
+    b.op(K.VAR, fid, np.array([w, mode, term.inertia_every], dtype=float),
+         np.concatenate(parts))
+    b.ops[-1][5] = column
+    return signals, width
 
 
 def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.ndarray

@@ -5,10 +5,16 @@ is under way the compiled callback is installed; it acts only on the ``MjData`` 
 runs registered with it (looked up by address), so any other simulation of the process, on any
 thread, steps as before. The first run saves the previous callback, the last run to finish
 restores it, and the registry rows of a run are cleared however it ends.
+
+While native runs are under way MuJoCo's profiling timer (``mjcb_time``) is also replaced by one
+that reads no clock, unless someone installed their own: the bindings' default timer costs about
+a third of a small arm's step, and only the diagnostic ``MjData.timer`` (which this library never
+reads) of the simulations stepping meanwhile is left at zero.
 """
 
 from __future__ import annotations
 
+import ctypes
 import threading
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -40,11 +46,12 @@ class _Installed:
         self.lock = threading.Lock()
         self.users = 0
         self.previous: Any = None
+        self.timer = False  # the no-clock timer is installed
 
     @contextmanager
     def slots(self, contexts: list[tuple[int, int]]) -> Iterator[None]:
         """Register ``(data address, context address)`` rows for the duration of a run."""
-        from ._kernel import compiled  # numba: imported by the first native run
+        from ._kernel import compiled, no_clock  # numba: imported by the first native run
 
         rows: list[int] = []
         with self.lock:
@@ -64,6 +71,9 @@ class _Installed:
             if self.users == 0:
                 self.previous = current
                 mujoco.set_mjcb_control(cfunc.ctypes)
+                self.timer = mujoco.get_mjcb_time() is None
+                if self.timer:
+                    mujoco.set_mjcb_time(no_clock().ctypes)
             self.users += 1
         try:
             yield
@@ -78,6 +88,9 @@ class _Installed:
                 if self.users == 0:
                     mujoco.set_mjcb_control(self.previous)
                     self.previous = None
+                    if self.timer:
+                        mujoco.set_mjcb_time(None)
+                        self.timer = False
 
 
 INSTALLED = _Installed()
@@ -117,7 +130,27 @@ def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
     return idx
 
 
+_BASES: dict[int, tuple[mujoco.MjData, np.ndarray]] = {}  # data address: (data, addresses)
+_BASES_LOCK = threading.Lock()
+
+
 def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarray:
+    """The callback's context of ``d`` for one run (the data's own addresses made once)."""
+    key = d._address
+    with _BASES_LOCK:
+        entry = _BASES.get(key)
+        if entry is None or entry[0] is not d:
+            if len(_BASES) >= 64:  # datas come from the pool: a few per model
+                _BASES.clear()
+            entry = _BASES[key] = (d, _addresses(d))
+    ctx = entry[1].copy()
+    ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
+    ctx[K.C_LASTROW] = -1
+    ctypes.c_int.from_address(int(ctx[K.C_WARN])).value = 0  # the callback counts from zero
+    return ctx
+
+
+def _addresses(d: mujoco.MjData) -> np.ndarray:
     ctx = np.zeros(K.CTX_SIZE, dtype=np.int64)
     ctx[K.C_QPOS], ctx[K.C_QVEL], ctx[K.C_CTRL] = (d.qpos.ctypes.data, d.qvel.ctypes.data,
                                                    d.ctrl.ctypes.data)
@@ -126,18 +159,22 @@ def _context(d: mujoco.MjData, run: np.ndarray, scratch: np.ndarray) -> np.ndarr
     ctx[K.C_SUBCOM], ctx[K.C_XANCHOR] = d.subtree_com.ctypes.data, d.xanchor.ctypes.data
     ctx[K.C_XAXIS] = d.xaxis.ctypes.data
     ctx[K.C_BIAS], ctx[K.C_PASSIVE] = d.qfrc_bias.ctypes.data, d.qfrc_passive.ctypes.data
+    ctx[K.C_XFRC], ctx[K.C_XIPOS] = d.xfrc_applied.ctypes.data, d.xipos.ctypes.data
     number = d.warning.number  # a strided view of the live warning table
     ctx[K.C_WARN] = number.ctypes.data + K.BADQACC * number.strides[0]
-    ctx[K.C_SCRATCH], ctx[K.C_RUN] = scratch.ctypes.data, run.ctypes.data
-    ctx[K.C_LASTROW] = -1
-    number[K.BADQACC] = 0  # the callback counts from zero
+    assert number.dtype == np.int32
     return ctx
 
 
 def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarray,
             dq0: np.ndarray, frames: Sequence[str], threads: int, max_velocity: float,
-            ) -> list[Record]:
+            final: list[np.ndarray] | None = None,
+            view_model: mujoco.MjModel | None = None) -> list[Record]:
     """Run one episode per program (initial states ``q0[e], dq0[e]``); records in order.
+
+    ``final``, if given, receives every episode's end state (MuJoCo's full physics state).
+    ``view_model`` is the model of the controller's own data (for programs with ``view``; the
+    simulated model by default).
 
     Raises the first episode's :class:`SimulationDiverged` or :class:`ControllerError` (with
     ``.record``, and ``.records`` for all episodes as far as they went).
@@ -150,13 +187,18 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     Q, DQ, TAU = (np.empty((nb * steps, n)) for _ in range(3))
     P, R = np.empty((nb * steps, nf, 3)), np.empty((nb * steps, nf, 9))
     SAT = np.zeros(nb * steps)
+    nsig = max([1] + [p.width for p in programs])
+    SIG = np.zeros((nb * steps, nsig))
     status = np.zeros((nb, 2), dtype=np.int64)
     episodes = np.array([[p.ops.ctypes.data, p.ops.shape[0], p.params.ctypes.data,
-                          p.grid.ctypes.data] for p in programs], dtype=np.int64)
+                          p.grid.ctypes.data, 0 if p.noise is None else p.noise.ctypes.data,
+                          int(p.view)] for p in programs], dtype=np.int64)
     run = np.zeros(K.RUN_SIZE, dtype=np.int64)
-    run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU]] = n, steps, nb, nf, nu
+    run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]] = n, steps, nb, nf, nu, \
+        nsig
     for slot, arr in ((K.R_Q, Q), (K.R_DQ, DQ), (K.R_TAU, TAU), (K.R_P, P), (K.R_R, R),
-                      (K.R_SAT, SAT), (K.R_STATUS, status), (K.R_FRAMES, frame_ids),
+                      (K.R_SAT, SAT), (K.R_SIG, SIG), (K.R_STATUS, status),
+                      (K.R_FRAMES, frame_ids),
                       (K.R_EPISODES, episodes), (K.R_CTRLIDX, ctrl_index)):
         run[slot] = arr.ctypes.data
     run.view(np.float64)[K.R_VMAX2] = min(max_velocity, 1e150) ** 2
@@ -175,19 +217,36 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
         mujoco.mj_resetData(m, d)
     control = np.zeros((nb, steps, nu))
     control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)  # row index
-    scratch = [np.zeros(4 * n + 8) for _ in datas]
+    from ._kernel import scratch_size
+
+    scratch = [np.zeros(scratch_size(n)) for _ in datas]
     ctxs = [_context(d, run, s) for d, s in zip(datas, scratch)]
-    keep = (programs, Q, DQ, TAU, P, R, SAT, status, episodes, run, scratch, ctxs, frame_ids)
+    vm = m if view_model is None else view_model
+    views = DATA.take(vm, len(datas)) if any(p.view for p in programs) else []
+    vctxs = []
+    for c, s, v in zip(ctxs, scratch, views):
+        mujoco.mj_resetData(vm, v)
+        vc = _context(v, run, s)
+        vctxs.append(vc)
+        c[K.C_VIEW], c[K.C_VIEWDATA], c[K.C_VIEWMODEL] = vc.ctypes.data, v._address, vm._address
+    keep = (programs, vctxs, Q, DQ, TAU, P, R, SAT, SIG, status, episodes, run, scratch, ctxs,
+            frame_ids)
     from mujoco import rollout
 
+    state = np.empty((nb, steps, init.shape[1]))
+    sensors = np.empty((nb, steps, m.nsensordata))
     try:
         with INSTALLED.slots([(d._address, c.ctypes.data) for d, c in zip(datas, ctxs)]):
             with rollout.Rollout(nthread=threads if threads > 1 else 0) as pool:
-                state, _ = pool.rollout(m, datas, init, control, control_spec=_CTRL,
-                                        nstep=steps)
+                # every array made here to the wrapper's specification: its checks skipped
+                pool.rollout([m] * nb, datas, init, control, control_spec=_CTRL, nstep=steps,
+                             skip_checks=True, state=state, sensordata=sensors,
+                             chunk_size=max(1, nb // (10 * threads)))
     finally:
         del keep
         DATA.give(m, datas)
+        if views:
+            DATA.give(vm, views)
     # what the callback could not see: a warning in, or a bad velocity after, the last step
     for d, c in zip(datas, ctxs):
         if int(d.warning.number[K.BADQACC]) != 0 and c[K.C_LASTROW] >= 0:
@@ -198,27 +257,43 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     for e in range(nb):
         if status[e, 1] == K.OK and not float(v[e] @ v[e]) < min(max_velocity, 1e150) ** 2:
             status[e] = steps, K.BAD_VELOCITY
-    return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, status,
-                    [p.saturation for p in programs])
+    if final is not None:
+        final.extend(state[:, -1].copy())
+    return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, SIG, status, programs)
+
+
+def _signals(program: Program, SIG: np.ndarray, SAT: np.ndarray, sl: slice, keep: int
+             ) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    for name, source in program.signals:
+        if source is None:  # the torque limit's flag
+            out[name] = _ro(SAT[sl].reshape(-1))
+        elif isinstance(source, np.ndarray):
+            out[name] = _ro(source[:keep])
+        else:
+            column, shape = source
+            size = int(np.prod(shape))
+            out[name] = _ro(SIG[sl, column: column + size].reshape(-1, *shape))
+    return out
 
 
 def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ: np.ndarray,
-             TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, status: np.ndarray,
-             saturation: list[bool]) -> list[Record]:
+             TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, SIG: np.ndarray,
+             status: np.ndarray, programs: Sequence[Program]) -> list[Record]:
     from ..simulation.record import Record
 
     dt = float(arm.mj_model.opt.timestep)
     times = np.arange(steps) * dt
     out: list[Record] = []
     first_error: Exception | None = None
-    for e in range(len(saturation)):
+    for e, program in enumerate(programs):
         rows, code = int(status[e, 0]), int(status[e, 1])
         keep = steps if code == K.OK else rows
         sl = slice(e * steps, e * steps + keep)
         error = None if code == K.OK else _error(code, keep, dt, Q[sl], DQ[sl])
         meta = {"robot": arm.name, "dt": dt, "control_model": "mujoco",
                 "stopped": None if error is None else str(error), "engine": "native"}
-        signals = {"saturated": _ro(SAT[sl].reshape(-1))} if saturation[e] else {}
+        signals = _signals(program, SIG, SAT, sl, keep)
         rec = Record(_ro(times[:keep]), _ro(Q[sl]), _ro(DQ[sl]), _ro(TAU[sl]),
                      {f: _ro(P[sl, i]) for i, f in enumerate(frames)},
                      {f: _ro(R[sl, i].reshape(-1, 3, 3)) for i, f in enumerate(frames)},
