@@ -150,3 +150,18 @@ def test_a_missing_attribute_is_the_usual_attribute_error() -> None:
     with pytest.raises(AttributeError, match="'RobotArm' object has no attribute 'modle'"):
         arm.modle  # noqa: B018
     assert not hasattr(arm, "_no_such")
+
+
+def test_a_mujoco_model_simulation_runs_without_pinocchio() -> None:
+    # control_model="mujoco" reads MuJoCo alone: the run must not build the Pinocchio model,
+    # and its torque must still be the law's (joint damping: tau = -B dq, recorded as applied)
+    out = _fresh("""
+import numpy as np, primitives as pm
+arm = pm.robots.load("planar2")
+run = arm.simulation(control_model="mujoco").run(pm.eda.JointDamping(2.0), 0.05,
+                                                  dq=[1.0, -0.5])
+err = float(np.abs(run.tau + 2.0 * run.dq).max())
+out = {"mods": loaded(), "err": err}
+""")
+    assert "pinocchio" not in out["mods"]
+    assert out["err"] < 1e-12

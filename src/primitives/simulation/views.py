@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable, Hashable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -28,7 +28,9 @@ import numpy.typing as npt
 
 from ..robots._frames import Values
 from ..robots.mujoco_model import MujocoModel
-from ..robots.pinocchio_model import PinocchioModel
+
+if TYPE_CHECKING:  # pragma: no cover - a mujoco-only simulation never imports Pinocchio
+    from ..robots.pinocchio_model import PinocchioModel
 
 
 class SimulatedRobot(MujocoModel):
