@@ -34,6 +34,42 @@ def test_a_lambda_travels_to_worker_processes() -> None:
         assert [o.value for o in ex.map(lambda x: x + offset, [1, 2, 3])] == [11, 12, 13]
 
 
+class _Logged:
+    """Adds ``offset``; every unpickling appends a line to ``log`` (a file)."""
+
+    def __init__(self, log: str, offset: int) -> None:
+        self.log, self.offset = log, offset
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        with open(self.log, "a") as f:
+            f.write(f"{os.getpid()}\n")
+
+    def __call__(self, x: int) -> int:
+        return x + self.offset
+
+
+def test_workers_unpickle_an_unchanged_function_once_and_a_changed_one_again(tmp_path) -> None:
+    log = tmp_path / "loads"
+    with ProcessExecutor(2) as ex:
+        fn = _Logged(str(log), 10)
+        for _ in range(3):
+            assert [o.value for o in ex.map(fn, list(range(8)), batch=1)] == list(range(10, 18))
+        loads = log.read_text().split()
+        assert 1 <= len(loads) <= 2 and len(set(loads)) == len(loads)  # once per worker
+        fn.offset = 20  # the same object, changed: sent and unpickled again, never stale
+        assert [o.value for o in ex.map(fn, list(range(8)), batch=1)] == list(range(20, 28))
+    assert len(log.read_text().split()) > len(loads)
+
+
+@pytest.mark.parametrize("make", [SequentialExecutor, lambda: ProcessExecutor(1)])
+def test_batch_must_be_a_positive_integer(make) -> None:
+    with make() as ex:
+        for bad in (0, 1.5, True):
+            with pytest.raises(pm.errors.InvalidParameterError, match="batch"):
+                ex.map(abs, [1], batch=bad)
+
+
 def _die_once(arg: tuple[str, int]) -> int:
     marker, x = arg
     if x == 3 and not Path(marker).exists():

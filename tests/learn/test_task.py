@@ -21,6 +21,40 @@ def test_a_task_pickles_its_robot_by_name_and_evaluates_the_same_after() -> None
     assert back.evaluate(th, [1, 2]).cost == task.evaluate(th, [1, 2]).cost
 
 
+def _fresh_rollout(task: pm.learn.Task, theta: np.ndarray) -> pm.Record:
+    policy = task.policy.with_parameters(theta)
+    sim = task.robot.simulation(control_model=task.control_model, progress=False)
+    return sim.run(policy.action(task.times), task.duration, q=task.q, dq=task.dq)
+
+
+def _same_record(a: pm.Record, b: pm.Record) -> bool:
+    arrays = [(a.t, b.t), (a.q, b.q), (a.dq, b.dq), (a.tau, b.tau)]
+    arrays += [(a.frames[k], b.frames[k]) for k in a.frames]
+    arrays += [(a.rotations[k], b.rotations[k]) for k in a.rotations]
+    arrays += [(a.signals[k], b.signals[k]) for k in a.signals]
+    return (a.frames.keys() == b.frames.keys() and a.signals.keys() == b.signals.keys()
+            and all(np.array_equal(x, y) for x, y in arrays))
+
+
+@pytest.mark.parametrize("control_model", ["pinocchio", "mujoco"])
+def test_the_kept_simulation_gives_a_fresh_simulations_record_bit_for_bit(control_model) -> None:
+    base = small_task()
+    task = pm.learn.Task(base.robot, base.policy, base.cost, base.duration, q=base.q,
+                         control_model=control_model)
+    rng = np.random.default_rng(3)
+    th = task.policy.parameters
+    thetas = [th + 0.5 * rng.standard_normal(th.shape) for _ in range(3)] + [th]
+    kept = [task.rollout(x) for x in thetas]  # one simulation, run four times
+    assert task._simulation() is task._simulation()
+    # a run that failed half-way leaves nothing behind either
+    with pytest.raises(pm.errors.ControllerError):
+        task._simulation().run(lambda robot, t: 1 / 0, 0.05, q=task.q)
+    kept.append(task.rollout(thetas[0]))
+    fresh = [_fresh_rollout(task, x) for x in thetas + [thetas[0]]]
+    assert all(_same_record(a, b) for a, b in zip(kept, fresh))
+    assert not _same_record(kept[0], kept[1])  # the parameters matter
+
+
 def test_a_force_pulse_displaces_the_arm_by_about_force_over_stiffness() -> None:
     task = small_task(duration=1.0)
     dist = pm.learn.Disturbance(force=1.0, pulses=1, pulse_duration=0.5, window=(0.3, 0.3))

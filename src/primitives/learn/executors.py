@@ -3,10 +3,14 @@
 Every executor maps a function over items and returns one :class:`Outcome` per item, **in
 submission order**; an item whose call raises gets an outcome with the error, and the others go
 on. Items are sent in batches (several per worker call: a call of a few milliseconds would cost
-more to ship than to run). The function and its items travel by value (cloudpickle), so a
-lambda or a function defined in a notebook works; a :class:`~primitives.learn.Task` sends its
-robot by name. Nothing a worker does depends on which worker it is, so every executor returns
-the numbers the sequential one returns, bit for bit.
+more to ship than to run), by default :data:`CHUNKS_PER_WORKER` batches per worker, which
+workers take as they become free (on a shared machine a worker that is descheduled for a while
+does fewer of them). The function and its items travel by value (cloudpickle), so a lambda or a
+function defined in a notebook works; a :class:`~primitives.learn.Task` sends its robot by
+name. The pickled function is keyed by a hash of its bytes: each worker unpickles it once and
+keeps it across batches and maps until the function changes (Ray keeps its object reference
+too, so an unchanged function is not even sent again). Nothing a worker does depends on which
+worker it is, so every executor returns the numbers the sequential one returns, bit for bit.
 
 * :class:`SequentialExecutor`: in this process, one after another.
 * :class:`ProcessExecutor`: local processes (:mod:`concurrent.futures`; forked on Linux, so
@@ -21,8 +25,10 @@ the numbers the sequential one returns, bit for bit.
 from __future__ import annotations
 
 import abc
+import hashlib
 import math
 import os
+from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -30,7 +36,12 @@ from typing import Any
 from ..errors import InvalidParameterError, UnknownNameError
 
 __all__ = ["Outcome", "Executor", "SequentialExecutor", "ProcessExecutor", "RayExecutor",
-           "as_executor"]
+           "as_executor", "CHUNKS_PER_WORKER"]
+
+#: Default number of batches per worker in one map (fewer items per batch when ``n`` is small).
+CHUNKS_PER_WORKER = 4
+#: Unpickled functions a worker keeps, most recently used first.
+_CACHE_SIZE = 4
 
 
 @dataclass(frozen=True)
@@ -41,22 +52,41 @@ class Outcome:
     error: str | None = None
 
 
-def _dumps(obj: Any) -> bytes:
+def _dumps(obj: Any) -> tuple[str, bytes]:
+    """The function pickled by value, and a digest of those bytes (its key in the workers)."""
     try:
         import cloudpickle
     except ImportError:  # pragma: no cover - ray and most scientific stacks bring it
         import pickle
 
-        return pickle.dumps(obj)
-    return cloudpickle.dumps(obj)
+        payload = pickle.dumps(obj)
+    else:
+        payload = cloudpickle.dumps(obj)
+    return hashlib.blake2b(payload, digest_size=16).hexdigest(), payload
 
 
-def _run_batch(payload: bytes, items: Sequence[Any]) -> list[Outcome]:
-    """Run in a worker: call the function on each item, catching each item's error."""
+# In each worker process: digest -> unpickled function, most recently used last.
+_FUNCTIONS: OrderedDict[str, Callable[[Any], Any]] = OrderedDict()
+
+
+def _function(digest: str, payload: bytes) -> Callable[[Any], Any]:
+    """The function of ``payload``, unpickled once per worker process and kept."""
     import pickle
 
-    function = pickle.loads(payload)  # noqa: S301 - our own payload, sent by this library
-    return _call_each(function, items)
+    function = _FUNCTIONS.get(digest)
+    if function is None:
+        function = pickle.loads(payload)  # noqa: S301 - our own payload, sent by this library
+        _FUNCTIONS[digest] = function
+        while len(_FUNCTIONS) > _CACHE_SIZE:
+            _FUNCTIONS.popitem(last=False)
+    else:
+        _FUNCTIONS.move_to_end(digest)
+    return function
+
+
+def _run_batch(digest: str, payload: bytes, items: Sequence[Any]) -> list[Outcome]:
+    """Run in a worker: call the function on each item, catching each item's error."""
+    return _call_each(_function(digest, payload), items)
 
 
 def _call_each(function: Callable[[Any], Any], items: Sequence[Any]) -> list[Outcome]:
@@ -69,8 +99,16 @@ def _call_each(function: Callable[[Any], Any], items: Sequence[Any]) -> list[Out
     return out
 
 
+def _check_batch(batch: int | None) -> None:
+    if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int)
+                              or batch < 1):
+        raise InvalidParameterError(f"batch must be a positive integer; got {batch!r}")
+
+
 def _batches(n: int, workers: int, batch: int | None) -> list[slice]:
-    size = batch if batch is not None else max(1, math.ceil(n / max(workers, 1)))
+    _check_batch(batch)
+    size = batch if batch is not None else max(
+        1, math.ceil(n / (max(workers, 1) * CHUNKS_PER_WORKER)))
     return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
@@ -86,7 +124,11 @@ class Executor(abc.ABC):
     @abc.abstractmethod
     def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
             batch: int | None = None) -> list[Outcome]:
-        """One outcome per item, in order; ``batch`` items per worker call (even split)."""
+        """One outcome per item, in order; ``batch`` items per worker call.
+
+        By default the items are split evenly into about ``CHUNKS_PER_WORKER * workers``
+        batches.
+        """
 
     def close(self) -> None:  # noqa: B027 - an optional hook, not abstract
         """Release the workers (nothing to do by default)."""
@@ -109,6 +151,7 @@ class SequentialExecutor(Executor):
     def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
             batch: int | None = None) -> list[Outcome]:
         """Call the function on each item in turn."""
+        _check_batch(batch)
         return _call_each(function, list(items))
 
 
@@ -148,7 +191,7 @@ class ProcessExecutor(Executor):
         from concurrent.futures.process import BrokenProcessPool
 
         items = list(items)
-        payload = _dumps(function)
+        digest, payload = _dumps(function)  # a few kB: sent with every batch, unpickled once
         slices = _batches(len(items), self.workers, batch)
         results: dict[int, list[Outcome]] = {}
         tries = dict.fromkeys(range(len(slices)), 0)
@@ -156,7 +199,8 @@ class ProcessExecutor(Executor):
             if self._pool is None:
                 self._pool = self._new_pool()
             todo = [i for i in range(len(slices)) if i not in results]
-            futures = {i: self._pool.submit(_run_batch, payload, items[slices[i]]) for i in todo}
+            futures = {i: self._pool.submit(_run_batch, digest, payload,
+                                                 items[slices[i]]) for i in todo}
             broken = False
             for i, fut in futures.items():
                 try:
@@ -203,15 +247,19 @@ class RayExecutor(Executor):
         self._ray = ray
         self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
         self._remote = ray.remote(max_retries=1)(_run_batch)
+        self._sent: tuple[str, Any] | None = None  # the last function's digest and object ref
 
     def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
             batch: int | None = None) -> list[Outcome]:
         """Submit one Ray task per batch; gather in order."""
         ray = self._ray
         items = list(items)
-        ref = ray.put(_dumps(function))
+        digest, payload = _dumps(function)
+        if self._sent is None or self._sent[0] != digest:  # an unchanged function stays put
+            self._sent = (digest, ray.put(payload))
+        ref = self._sent[1]
         slices = _batches(len(items), self.workers, batch)
-        refs = [self._remote.remote(ref, items[s]) for s in slices]
+        refs = [self._remote.remote(digest, ref, items[s]) for s in slices]
         out: list[Outcome] = []
         for s, r in zip(slices, refs):
             try:
@@ -220,6 +268,10 @@ class RayExecutor(Executor):
                 out.extend([Outcome(None, f"Ray task failed: {type(exc).__name__}: {exc}")]
                            * (s.stop - s.start))
         return out
+
+    def close(self) -> None:
+        """Forget the function held in Ray's object store (Ray itself keeps running)."""
+        self._sent = None
 
 
 _NAMES = {"sequential": SequentialExecutor, "processes": ProcessExecutor, "ray": RayExecutor}

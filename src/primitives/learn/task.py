@@ -6,7 +6,10 @@ the same disturbance wherever the episode runs: the optimiser gives every sample
 the same keys (common random numbers) and the executors never change a result.
 
 A task travels to worker processes as plain data: the robot by its name (each process loads it
-once, :func:`primitives.robots.load` caches the model), the rest as it is.
+once, :func:`primitives.robots.load` caches the model), the rest as it is. Each thread that runs
+episodes of a task keeps one :class:`~primitives.Simulation` of its robot and runs every episode
+without a payload or pushes on it (a run starts from MuJoCo's reset data and the state given, so
+the record is the record of a fresh simulation, bit for bit).
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -225,11 +229,13 @@ class Task:
         self.repeats = repeats if disturbance is not None else 1
         dt = float(robot.mj_model.opt.timestep)
         self.times = readonly(np.arange(int(round(self.duration / dt))) * dt)
+        self._local = threading.local()  # this thread's simulation of the robot
 
     # --- travel to workers: the robot by name --------------------------------------------
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         state["robot"] = self.robot.name
+        del state["_local"]
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -237,7 +243,16 @@ class Task:
 
         state = dict(state)
         state["robot"] = load(state["robot"])
+        state["_local"] = threading.local()
         self.__dict__.update(state)
+
+    def _simulation(self) -> Simulation:
+        """The simulation of the undisturbed robot kept by the calling thread (made once)."""
+        sim: Simulation | None = getattr(self._local, "sim", None)
+        if sim is None:
+            sim = self.robot.simulation(control_model=self.control_model, progress=False)
+            self._local.sim = sim
+        return sim
 
     # --- episodes -------------------------------------------------------------------------
     def rollout(self, theta: npt.ArrayLike, key: int | None = None) -> Record:
@@ -252,13 +267,16 @@ class Task:
                 arm = _with_payload(arm, self.disturbance.frame, draw["payload"])
             if draw["noise"] is not None:
                 action = _Noisy(action, draw["noise"])
-        sim = arm.simulation(control_model=self.control_model, progress=False)
-        if draw is not None:
-            dist = self.disturbance
+        pulses = [] if draw is None else [
+            (float(t0), f) for t0, f in zip(draw["starts"], draw["forces"]) if np.any(f)]
+        if arm is self.robot and not pulses:  # nothing of this draw stays in the simulation
+            sim = self._simulation()
+        else:
+            sim = arm.simulation(control_model=self.control_model, progress=False)
+        dist = self.disturbance
+        for t0, f in pulses:
             assert dist is not None
-            for t0, f in zip(draw["starts"], draw["forces"]):
-                if np.any(f):
-                    _pulse(sim, dist.frame, f, float(t0), float(t0) + dist.pulse_duration)
+            _pulse(sim, dist.frame, f, t0, t0 + dist.pulse_duration)
         return sim.run(action, self.duration, q=self.q, dq=self.dq)
 
     def episode(self, theta: npt.ArrayLike, key: int | None = None) -> Episode:
