@@ -1,18 +1,40 @@
 """Learning by trial: dmpbbo's two demos with their defaults, our updaters side by side, and
 the throughput of the executors on the docs' 1.5 s planar-arm episode.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_learn.py [--quick]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_learn.py [--quick] [--dmpbbo PATH]
 
-dmpbbo is not on PyPI, so its demos' *task definitions* are re-implemented here on our DMP
-(not its code): the via-point demo (1-D, tau = 0.5 s, y 1.8 -> 4.0 by minimum jerk, 10 basis
-functions, via-point 3.0 at 0.3 s with radius 0.1, acceleration weight 5e-5, initial covariance
-1000 I on zero weights, 10 samples x 40 updates) and the gain-schedule demo (1-D, 0 -> 1 in
-1 s, 7 weights fitted to minimum jerk and 5 gain weights from 10 within [10, 1000], a point mass
-tracking with gains (K, sqrt K) in a Gaussian force field of -20 at 0.5 s, cost
-``3 |y(0.5) - 0.5| + (sum K - 10) / (n 1000)``, sigmas 10 and 50, decay 0.98, 10 x 50).
+dmpbbo is not on PyPI. Its demos' *task definitions* are re-implemented here on our DMP (not its
+code), with dmpbbo 2.1's defaults: the via-point demo (``demo_bbo_of_dmps.py``, its 1-D case:
+tau = 0.5 s, y 1.8 -> 4.0, 10 basis functions, via-point 3.0 at 0.3 s with radius 0.1,
+acceleration weight 5e-5, rollouts on 76 ticks over 0.75 s, initial covariance 1000 I on zero
+weights, 10 samples x 40 updates) and the gain-schedule demo
+(``with_schedules/demo_bbo_of_dmps_with_gains.py``, constant field: 1-D, 0 -> 1 in 1 s, 7
+weights fitted to minimum jerk and 5 gain weights from 10 within [10, 1000], a point mass
+tracking with gains (K, sqrt K) under a Gaussian force field of -20 at 0.5 s, 24 ticks over
+1.2 s, cost ``3 |y(0.5) - 0.5| + (sum K - 10) / (n 1000)``, sigmas 10 and 50, decay 0.98,
+10 x 50). The costs are dmpbbo's formulas; what differs is the DMP they score: dmpbbo's default
+is Kulvicius et al. 2012 (spring-damper alpha = 20, a delayed goal, a sigmoid gate,
+unnormalised radial basis functions), ours the paper's (alpha_z = 10, an exponential phase,
+normalised Gaussians), so equal weights give other trajectories and the exploration of a weight
+means another thing; the gain schedules are dmpbbo's unnormalised RBFN against our convex
+:class:`~primitives.eda.Schedule`. dmpbbo's via-point demo updates by covariance
+adaptation (learning rate 0.5; its ``min_level=1.0`` is not an option of that updater and is
+ignored); our PI^BB decays the exploration instead (0.9 a step, dmpbbo's ``covar_update =
+"decay"`` alternative).
+
+With ``--dmpbbo PATH`` (or ``DMPBBO_PATH``), a checkout of https://github.com/stulp/dmpbbo (it
+needs pandas and jsonpickle), dmpbbo's own demo functions run as written, seeded, with its
+optimiser on its task classes, and their learning curves are printed next to ours. Two
+adaptations to today's libraries, neither changing a number: ``np.ComplexWarning`` is named
+where numpy 2 moved it, and ``DmpWithSchedules`` gets arrays that store a size-1 array's item
+as numpy < 2.4 did (checked against dmpbbo on numpy 2.3: the same curve to the last digit); the
+demos' plots, which need matplotlib < 3.6, are skipped.
+
 Printed: the cost of the mean at a few updates, and the first update whose mean is within 10 %
-of the best final cost of the three methods. Then episodes per second, sequential against two
-worker processes and a local Ray with two CPUs (interleaved, medians).
+of the worst final cost of all methods (a cost every curve reaches) and of the best one. Then
+episodes per second, sequential against two worker processes and a local Ray with two CPUs
+(interleaved, medians), next to a pure-CPU control job of the same length on the same
+executors: what the cores give right now on a shared machine.
 """
 
 from __future__ import annotations
@@ -22,6 +44,7 @@ import os
 import platform
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 
@@ -40,7 +63,7 @@ class ViaPoint:
 
     def __init__(self) -> None:
         self.dmp = pm.dmp.DMP.discrete(1, n_basis=10)
-        self.ts = np.arange(0.0, 0.5 * 1.5 + 1e-9, 0.01)
+        self.ts = np.linspace(0.0, 0.75, int(np.floor(0.75 / 0.01)) + 1)  # as dmpbbo's
         self.mean = np.zeros(10)
         self.sigma = np.full(10, np.sqrt(1000.0))
 
@@ -60,7 +83,7 @@ class GainSchedule:
     def __init__(self) -> None:
         t = np.linspace(0, 1, 51)
         self.dmp = pm.dmp.DMP.discrete(1, n_basis=7).fit(t, _minjerk(t, 0.0, 1.0)[:, None])
-        self.ts = np.arange(0.0, 1.2 + 1e-9, 0.05)
+        self.ts = np.linspace(0.0, 1.2, int(np.floor(1.2 / 0.05)) + 1)  # 24, as dmpbbo's
         self.sched = pm.eda.Schedule(5, 10.0, (10.0, 1000.0), duration=1.0)
         self.mean = np.concatenate([self.dmp.weights[0], self.sched.weights])
         self.sigma = np.concatenate([np.full(7, 10.0), np.full(5, 50.0)])
@@ -103,20 +126,140 @@ def learn(problem: object, method: str, updates: int, samples: int, seed: int,
     return np.array(curve)
 
 
-def demos(quick: bool) -> None:
-    for name, problem, updates, decay in (("via-point (dmpbbo: 10 x 40)", ViaPoint(), 40, 0.9),
-                                         ("gain schedule (dmpbbo: 10 x 50)", GainSchedule(), 50,
-                                          0.98)):
+class _Captured(Exception):  # noqa: N818 - a signal, not an error
+    """Raised after dmpbbo's optimisation, before its demo plots (which need matplotlib < 3.6)."""
+
+
+def _dmpbbo_import(path: str) -> tuple[Any, Any, str]:
+    """dmpbbo's two demo modules, imported from the checkout at ``path``, and its version."""
+    import subprocess
+    import sys
+
+    root = os.path.abspath(path)
+    if not os.path.isdir(os.path.join(root, "dmpbbo")):
+        raise SystemExit(f"--dmpbbo {path}: no dmpbbo/ package there (a checkout of "
+                         "https://github.com/stulp/dmpbbo)")
+    for p in (root, os.path.join(root, "demos", "python", "bbo_of_dmps")):
+        if p not in sys.path:
+            sys.path.insert(0, p)
+    if not hasattr(np, "ComplexWarning"):  # dmpbbo 2.1 names it where numpy < 2 had it
+        np.ComplexWarning = np.exceptions.ComplexWarning  # type: ignore[attr-defined]
+    import demo_bbo_of_dmps as via  # its via-point demo (imports its TaskViapoint)
+    from demos.python.bbo_of_dmps.with_schedules import demo_bbo_of_dmps_with_gains as gains
+
+    _lenient_schedules()
+    try:
+        rev = subprocess.run(["git", "-C", root, "describe", "--tags", "--always", "--long"],
+                             capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        rev = "unknown commit"
+    return via, gains, rev
+
+
+def _lenient_schedules() -> None:
+    """numpy >= 2.4 refuses ``a[i] = array of size 1``; dmpbbo's DmpWithSchedules does that.
+
+    Its module gets a numpy whose ``ndarray(shape)`` makes arrays that store such an array's
+    single item, as numpy < 2.4 did: the same numbers, dmpbbo's code untouched.
+    """
+    import types
+
+    from dmpbbo.dmps import DmpWithSchedules as mod
+
+    class Lenient(np.ndarray):
+        def __setitem__(self, key: Any, value: Any) -> None:
+            v = np.asarray(value)
+            super().__setitem__(key, v.item() if v.size == 1 and v.ndim > 0
+                                and np.ndim(self[key]) == 0 else value)
+
+    shim = types.ModuleType("numpy_lenient")
+    shim.__dict__.update(np.__dict__)
+    shim.ndarray = lambda shape: np.empty(shape).view(Lenient)  # type: ignore[attr-defined]
+    mod.np = shim  # type: ignore[attr-defined]
+
+
+def _dmpbbo_curve(module: Any, run: Any, seed: int) -> np.ndarray:
+    """Run one dmpbbo demo function as written, keep its session; the mean's cost per update."""
+    import random
+
+    seen: dict[str, Any] = {}
+    original = module.run_optimization_task
+
+    def capture(task: Any, solver: Any, dist: Any, updater: Any, n_updates: int,
+                n_samples: int, directory: Any = None) -> Any:
+        import contextlib
+        import io
+
+        with contextlib.redirect_stdout(io.StringIO()):  # it prints every update
+            session = original(task, solver, dist, updater, n_updates, n_samples, directory)
+        seen.update(session=session, task=task, solver=solver, n=n_updates)
+        raise _Captured
+
+    np.random.seed(seed)  # dmpbbo samples from numpy's global generator  # noqa: NPY002
+    random.seed(seed)  # and the stochastic force field from random's
+    module.run_optimization_task = capture
+    try:
+        run()
+    except _Captured:
+        pass
+    finally:
+        module.run_optimization_task = original
+    session, task, solver, n = seen["session"], seen["task"], seen["solver"], seen["n"]
+    curve = [float(np.atleast_1d(session.get_eval_costs(u)[0])[0]) for u in range(n)]
+    mean = session.ask("distribution_new", n - 1).mean  # after the last update
+    curve.append(float(task.evaluate_rollout(solver.perform_rollout(mean), mean)[0]))
+    return np.array(curve)
+
+
+def _dmpbbo_demos(path: str, seeds: int) -> tuple[dict[str, np.ndarray], str]:
+    via, gains, rev = _dmpbbo_import(path)
+    from dmpbbo.dmps.Trajectory import Trajectory
+
+    def via_1d() -> None:  # its main()'s first case: n_dims = 1, tau = 0.5, dt = 0.005
+        ts = np.linspace(0.0, 0.5, int(0.5 / 0.005) + 1)
+        via.run_demo(None, Trajectory.from_min_jerk(ts, np.array([1.8]), np.array([4.0])))
+
+    curves = {
+        "via": np.median([_dmpbbo_curve(via, via_1d, s) for s in range(seeds)], axis=0),
+        "gains": np.median([_dmpbbo_curve(gains, lambda: gains.run_optimization(False), s)
+                            for s in range(seeds)], axis=0)}
+    return curves, rev
+
+
+def demos(quick: bool, dmpbbo: str | None = None) -> None:
+    """Our three updaters on the two demos; dmpbbo's own run next to them when given."""
+    seeds = 1 if quick else 5
+    theirs: dict[str, np.ndarray] = {}
+    if dmpbbo:
+        theirs, rev = _dmpbbo_demos(dmpbbo, seeds)
+        print(f"\ndmpbbo {rev} from {os.path.abspath(dmpbbo)}: its demo functions run as "
+              f"written (run_demo, run_optimization(stochastic_field=False)), seeded "
+              f"np.random/random 0..{seeds - 1}")
+    else:
+        print("\ndmpbbo: not run (it is not on PyPI). To run its own demos next to ours: "
+              "git clone https://github.com/stulp/dmpbbo, pip install pandas jsonpickle, then "
+              "python benchmarks/bench_learn.py --dmpbbo PATH (or DMPBBO_PATH=PATH)")
+    for key, name, problem, updates, decay, label in (
+            ("via", "via-point (dmpbbo: 10 x 40)", ViaPoint(), 40, 0.9,
+             "dmpbbo (covariance adaptation)"),
+            ("gains", "gain schedule (dmpbbo: 10 x 50)", GainSchedule(), 50, 0.98,
+             "dmpbbo (PI-BB, decay 0.98)")):
         n = 8 if quick else updates
-        curves = {m: np.median([learn(problem, m, n, 10, s, decay) for s in range(
-            1 if quick else 5)], axis=0) for m in ("pibb", "pi2", "cma")}
-        target = 1.1 * min(c[-1] for c in curves.values())
+        curves = {m: np.median([learn(problem, m, n, 10, s, decay) for s in range(seeds)],
+                               axis=0) for m in ("pibb", "pi2", "cma")}
+        if key in theirs:
+            curves[label] = theirs[key][:n + 1]
+        finals = [c[-1] for c in curves.values()]
+        every, best = 1.1 * max(finals), 1.1 * min(finals)  # reached by all / by the best
         marks = sorted({0, 1, n // 4, n // 2, n})
-        print(f"\n{name}: cost of the mean (median over seeds) at updates {marks}")
+        print(f"\n{name}: cost of the mean (median over {seeds} seeds) at updates {marks}; "
+              f"the update that first reaches {every:.4g} (1.1 x the worst final cost: every "
+              f"curve gets there) and {best:.4g} (1.1 x the best final cost)")
+        width = max(len(m) for m in curves)
         for m, c in curves.items():
-            reach = int(np.argmax(c <= target)) if np.any(c <= target) else None
-            print(f"  {m:5s} " + "  ".join(f"{c[i]:9.4g}" for i in marks)
-                  + f"   reaches {target:.4g} at update {reach}")
+            first = [int(np.argmax(c <= t)) if np.any(c <= t) else "-" for t in (every, best)]
+            print(f"  {m:{width}s} " + "  ".join(f"{c[i]:9.4g}" for i in marks)
+                  + f"   to {every:.4g}: {first[0]!s:>3s}   to {best:.4g}: {first[1]!s:>3s}")
 
 
 # --- throughput -------------------------------------------------------------------------------
@@ -132,7 +275,46 @@ def _episodes(task: pm.learn.Task, n: int, seed: int) -> list[tuple[np.ndarray, 
     return [(th + 0.05 * rng.standard_normal(th.shape), []) for _ in range(n)]
 
 
+def spin(n: int) -> float:
+    """The control job: pure-Python arithmetic, no memory traffic, nothing to ship back."""
+    s = 0.0
+    for i in range(n):
+        s += i * 0.5
+    return s
+
+
+def _cpu_ticks() -> tuple[int, int]:
+    """(CPU ticks of this process and all its descendants, busy ticks of the whole machine)."""
+    ours = 0
+    try:
+        parent: dict[int, int] = {}
+        ticks: dict[int, int] = {}
+        for d in os.listdir("/proc"):
+            if d.isdigit():
+                try:
+                    with open(f"/proc/{d}/stat") as f:
+                        fields = f.read().rsplit(")", 1)[1].split()
+                except OSError:
+                    continue
+                parent[int(d)] = int(fields[1])
+                ticks[int(d)] = int(fields[11]) + int(fields[12])
+        me = os.getpid()
+        for pid, t in ticks.items():
+            p = pid
+            while p > 1 and p != me:
+                p = parent.get(p, 0)
+            ours += t if p == me else 0
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:8]]
+        return ours, sum(v) - v[3] - v[4]  # all but idle and iowait
+    except OSError:  # not Linux: no accounting
+        return 0, 0
+
+
 def throughput(quick: bool) -> None:
+    """Episodes per second on each executor, next to a pure-CPU job of the same length."""
+    import math
+
     import ray
 
     from primitives.learn.executors import ProcessExecutor, RayExecutor, SequentialExecutor
@@ -140,33 +322,78 @@ def throughput(quick: bool) -> None:
 
     task = snippet_task()
     fn = _Evaluate(task, None)
-    n, repeats = (8, 2) if quick else (24, 5)
+    n, repeats = (8, 2) if quick else (24, 7)
+    # the control job: as many loop iterations as take one episode's CPU time here
+    warm = _episodes(task, 3, 99)
+    fn(warm[0])
+    c0 = time.process_time()
+    for job in warm:
+        fn(job)
+    episode_cpu = (time.process_time() - c0) / len(warm)
+    c0 = time.process_time()
+    spin(300_000)
+    loops = int(300_000 * episode_cpu / (time.process_time() - c0))
+    hz = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    executors = {"sequential": SequentialExecutor(), "2 processes": ProcessExecutor(2),
-                 "ray, 2 CPUs": RayExecutor()}
-    for ex in executors.values():  # warm up: workers started, robot loaded
+    executors = {"sequential": (SequentialExecutor(), None),
+                 "2 processes": (ProcessExecutor(2), None),
+                 "2 processes, 2 batches": (ProcessExecutor(2), math.ceil(n / 2)),
+                 "ray, 2 CPUs": (RayExecutor(), None)}
+    for ex, _ in executors.values():  # warm up: workers started, robot loaded
         ex.map(fn, _episodes(task, 4, 0))
-    rates: dict[str, list[float]] = {k: [] for k in executors}
+        ex.map(spin, [loops // 10] * 4)
+    rate: dict[tuple[str, str], list[float]] = {}
+    cpu: dict[tuple[str, str], list[float]] = {}
+    others: list[float] = []
     for r in range(repeats):
-        for k, ex in executors.items():
-            jobs = _episodes(task, n, r)
-            t0 = time.perf_counter()
-            ex.map(fn, jobs)
-            rates[k].append(n / (time.perf_counter() - t0))
-    for ex in executors.values():
+        for k, (ex, batch) in executors.items():
+            for job, f, items in (("episodes", fn, _episodes(task, n, r)),
+                                  ("control", spin, [loops] * n)):
+                ours0, busy0 = _cpu_ticks()
+                t0 = time.perf_counter()
+                out = ex.map(f, items, batch=batch)
+                wall = time.perf_counter() - t0
+                failed = [o.error for o in out if o.error is not None]
+                if failed:
+                    raise RuntimeError(f"{k}, {job}: {len(failed)} items failed: {failed[0]}")
+                ours1, busy1 = _cpu_ticks()
+                rate.setdefault((k, job), []).append(n / wall)
+                cpu.setdefault((k, job), []).append((ours1 - ours0) / hz / n)
+                if busy1 > busy0:
+                    others.append(max(0.0, (busy1 - busy0) - (ours1 - ours0)) / hz / wall)
+    for ex, _ in executors.values():
         ex.close()
     ray.shutdown()
-    med = {k: statistics.median(v) for k, v in rates.items()}
-    print(f"\nthroughput, the docs' 1.5 s planar2 episode ({n} episodes per batch, "
-          f"median of {repeats}):")
-    for k, v in med.items():
-        print(f"  {k:12s} {v:6.2f} episodes/s   x{v / med['sequential']:.2f} sequential")
-    print(f"  ray / processes: {med['ray, 2 CPUs'] / med['2 processes']:.2f}")
+    med = {k: statistics.median(v) for k, v in rate.items()}
+    mcpu = {k: statistics.median(v) for k, v in cpu.items()}
+    seq_e, seq_c = med["sequential", "episodes"], med["sequential", "control"]
+    print(f"\nthroughput, the docs' 1.5 s planar2 episode ({episode_cpu * 1e3:.0f} ms CPU here), "
+          f"{n} per map, median of {repeats} interleaved rounds; the control job is a Python "
+          f"loop of the same CPU time on the same executor (what the cores give right now):")
+    print(f"  {'':24s} {'episodes/s':>10s} {'x seq':>6s} {'CPU ms/ep':>9s}   "
+          f"{'control/s':>9s} {'x seq':>6s}   {'x ideal':>7s}")
+    for k in executors:
+        e, c = med[k, "episodes"], med[k, "control"]
+        print(f"  {k:24s} {e:10.2f} {e / seq_e:6.2f} {mcpu[k, 'episodes'] * 1e3:9.0f}   "
+              f"{c:9.2f} {c / seq_c:6.2f}   {(e / seq_e) / (c / seq_c):7.2f}")
+    ray_e = med["ray, 2 CPUs", "episodes"] / med["2 processes", "episodes"]
+    ray_c = med["ray, 2 CPUs", "control"] / med["2 processes", "control"]
+    print(f"  ray / processes: episodes {ray_e:.2f}, control {ray_c:.2f}")
+    if others:
+        print(f"  other processes on this machine kept {statistics.median(others):.2f} of "
+              f"{os.cpu_count()} cores busy during the maps (median; min "
+              f"{min(others):.2f}, max {max(others):.2f})")
+    print("  (x seq: episodes/s over sequential; x ideal: that over the control job's x seq; "
+          "CPU ms/ep: this process and its children, Ray's own daemons included)")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="few updates and episodes (CI)")
+    ap.add_argument("--only", choices=("demos", "throughput"), help="run one part only")
+    ap.add_argument("--dmpbbo", metavar="PATH", default=os.environ.get("DMPBBO_PATH"),
+                    help="a checkout of github.com/stulp/dmpbbo: run its demos next to ours "
+                         "(default: $DMPBBO_PATH)")
     args = ap.parse_args()
     import cma
     import ray
@@ -174,8 +401,10 @@ def main() -> None:
     print(f"{platform.node()} {platform.machine()} {os.cpu_count()} CPUs, Python "
           f"{platform.python_version()}, numpy {np.__version__}, cma {cma.__version__}, "
           f"ray {ray.__version__}, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
-    demos(args.quick)
-    throughput(args.quick)
+    if args.only in (None, "demos"):
+        demos(args.quick, args.dmpbbo)
+    if args.only in (None, "throughput"):
+        throughput(args.quick)
 
 
 if __name__ == "__main__":

@@ -247,7 +247,7 @@ class RayExecutor(Executor):
         self._ray = ray
         self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
         self._remote = ray.remote(max_retries=1)(_run_batch)
-        self._sent: tuple[str, Any] | None = None  # the last function's digest and object ref
+        self._sent: tuple[str, Any] | None = None  # the last function's key and object ref
 
     def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
             batch: int | None = None) -> list[Outcome]:
@@ -255,8 +255,10 @@ class RayExecutor(Executor):
         ray = self._ray
         items = list(items)
         digest, payload = _dumps(function)
-        if self._sent is None or self._sent[0] != digest:  # an unchanged function stays put
-            self._sent = (digest, ray.put(payload))
+        # an unchanged function stays put, within one Ray session (a new ray.init, a new job)
+        key = f"{digest}/{ray.get_runtime_context().get_job_id()}"
+        if self._sent is None or self._sent[0] != key:
+            self._sent = (key, ray.put(payload))
         ref = self._sent[1]
         slices = _batches(len(items), self.workers, batch)
         refs = [self._remote.remote(digest, ref, items[s]) for s in slices]
