@@ -384,7 +384,9 @@ def throughput(quick: bool) -> None:
               f"{os.cpu_count()} cores busy during the maps (median; min "
               f"{min(others):.2f}, max {max(others):.2f})")
     print("  (x seq: episodes/s over sequential; x ideal: that over the control job's x seq; "
-          "CPU ms/ep: this process and its children, Ray's own daemons included)")
+          "CPU ms/ep: this process and its children, Ray's own daemons included; '2 batches': "
+          "one half of the map per worker, the split before batches were taken as workers "
+          "free up)")
 
 
 def main() -> None:

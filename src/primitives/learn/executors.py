@@ -40,7 +40,7 @@ __all__ = ["Outcome", "Executor", "SequentialExecutor", "ProcessExecutor", "RayE
 
 #: Default number of batches per worker in one map (fewer items per batch when ``n`` is small).
 CHUNKS_PER_WORKER = 4
-#: Unpickled functions a worker keeps, most recently used first.
+#: Unpickled functions a worker keeps (the least recently used goes first).
 _CACHE_SIZE = 4
 
 
