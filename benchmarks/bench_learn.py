@@ -324,8 +324,9 @@ def throughput(quick: bool) -> None:
     fn = _Evaluate(task, None)
     n, repeats = (8, 2) if quick else (24, 7)
     # the control job: as many loop iterations as take one episode's CPU time here
-    warm = _episodes(task, 3, 99)
-    fn(warm[0])
+    warm = _episodes(task, 4, 99)
+    for job in warm[:2]:  # the first episodes of a process are slower
+        fn(job)
     c0 = time.process_time()
     for job in warm:
         fn(job)
