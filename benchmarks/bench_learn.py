@@ -28,7 +28,7 @@ optimiser on its task classes, and their learning curves are printed next to our
 adaptations to today's libraries, neither changing a number: ``np.ComplexWarning`` is named
 where numpy 2 moved it, and ``DmpWithSchedules`` gets arrays that store a size-1 array's item
 as numpy < 2.4 did (checked against dmpbbo on numpy 2.3: the same curve to the last digit); the
-demos' plots, which need matplotlib < 3.6, are skipped.
+demos' plots, which fail on matplotlib 3.11, are skipped.
 
 Printed: the cost of the mean at a few updates, and the first update whose mean is within 10 %
 of the worst final cost of all methods (a cost every curve reaches) and of the best one. Then
@@ -127,7 +127,7 @@ def learn(problem: object, method: str, updates: int, samples: int, seed: int,
 
 
 class _Captured(Exception):  # noqa: N818 - a signal, not an error
-    """Raised after dmpbbo's optimisation, before its demo plots (which need matplotlib < 3.6)."""
+    """Raised after dmpbbo's optimisation, before its demo plots (which fail on matplotlib 3.11)."""
 
 
 def _dmpbbo_import(path: str) -> tuple[Any, Any, str]:
