@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 
 import cloudpickle as pickle
@@ -19,9 +18,7 @@ pytest.importorskip("numba", reason="the native path needs numba (the dev extra 
 
 def _engines(control_model: str = "pinocchio") -> tuple[pm.learn.Task, pm.learn.Task]:
     t = small_task(disturbed=True, duration=0.4)
-    dist = t.disturbance
-    if control_model == "mujoco":  # the Python path's noise would move the simulated arm too
-        dist = dataclasses.replace(dist, sensor_noise=0.0)
+    dist = t.disturbance  # sensor noise included: the controller reads it, the arm does not
     make = lambda engine: pm.learn.Task(  # noqa: E731
         t.robot, t.policy, t.cost, t.duration, q=t.q, disturbance=dist, repeats=2,
         control_model=control_model, engine=engine)
@@ -45,7 +42,7 @@ def test_disturbed_native_episodes_equal_the_python_path(control_model):
         ea, eb = py.evaluate(th, [1, 2]), nat.evaluate(th, [1, 2])
     assert eb.cost == pytest.approx(ea.cost, rel=1e-12, abs=1e-12)
     draw = py.disturbance.draw(1, py.duration, len(py.times), 2)
-    assert (draw["noise"] is not None) == (control_model == "pinocchio")
+    assert draw["noise"] is not None
     assert draw["payload"] > 0 and np.any(draw["forces"])
 
 
@@ -90,3 +87,18 @@ def test_an_unknown_engine_is_refused_by_name():
     t = small_task()
     with pytest.raises(InvalidParameterError, match="engine"):
         pm.learn.Task(t.robot, t.policy, t.cost, 0.3, engine="c++")
+
+
+def test_sensor_noise_moves_what_the_controller_reads_not_the_arm():
+    # With a MuJoCo control model the noisy state must not reach the simulation's own data: a
+    # joint damping acting on a zero true velocity sees only noise, so the arm at rest stays at
+    # rest up to that noise's torque, and the record's q is the true (smooth) motion.
+    arm = pm.robots.load("planar2")
+    noise = np.zeros((100, 2, 2))
+    noise[:, 0] = 0.3  # a large, constant position error: dq of the arm must not jump
+    from primitives.learn.task import _Noisy
+
+    run = arm.simulation(control_model="mujoco").run(
+        _Noisy(pm.eda.JointDamping(1.0), noise), 0.1, q=[0.2, 0.4])
+    assert np.abs(run.q - [0.2, 0.4]).max() < 1e-9  # the arm never saw the offset
+    np.testing.assert_allclose(run.tau, 0.0, atol=1e-12)
