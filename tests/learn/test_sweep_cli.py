@@ -55,3 +55,18 @@ def test_learn_command_writes_the_result_and_the_figure(tmp_path: Path) -> None:
     r = pm.learn.LearningResult.load(tmp_path / "reach.learn.npz")
     assert r.updates == 1 and r.complete
     assert (tmp_path / "reach.png").stat().st_size > 10_000
+
+
+def test_learn_command_on_the_native_engine_learns_what_the_python_engine_learns(
+        tmp_path: Path) -> None:
+    pytest.importorskip("numba", reason="the native engine needs numba (the dev extra has it)")
+    costs = {}
+    for engine in ("python", "native"):
+        out = tmp_path / engine
+        done = subprocess.run([sys.executable, "-m", "primitives", "learn", "reach", "--updates",
+                               "2", "--samples", "3", "--executor", "sequential", "--engine",
+                               engine, "--no-figures", "--out", str(out)],
+                              capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        costs[engine] = pm.learn.LearningResult.load(out / "reach.learn.npz").rollout_costs
+    np.testing.assert_allclose(costs["native"], costs["python"], rtol=1e-9)

@@ -27,6 +27,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("name", metavar="NAME", choices=sorted(TASKS),
                    help="; ".join(f"{k}: {v[1]}" for k, v in TASKS.items()))
     p.add_argument("--executor", default="processes", choices=["sequential", "processes", "ray"])
+    p.add_argument("--engine", default="python", choices=["python", "native"],
+                   help="native: episodes compiled into MuJoCo's step (needs numba, the "
+                   "native extra; the same costs to rounding)")
     p.add_argument("--method", default=None, choices=["pibb", "pi2", "cma"])
     p.add_argument("--updates", type=int, default=None)
     p.add_argument("--samples", type=int, default=None)
@@ -54,7 +57,7 @@ def compare(task: Any, theta: np.ndarray, draws: int = 24, seed: int = 10_000
                 theta[:learned.virtual.weights.size], np.log(fixed.weights),
                 theta[learned.virtual.weights.size + fixed.n_basis:]]))
         t2 = Task(task.robot, pol, task.cost, task.duration, q=task.q, dq=task.dq,
-                  disturbance=task.disturbance, repeats=task.repeats)
+                  disturbance=task.disturbance, repeats=task.repeats, engine=task.engine)
         out[f"K={k:g}"] = t2.evaluate(pol.parameters, keys).cost
     return out
 
@@ -82,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
     from .library import make_task
     from .optimize import optimize
 
-    lib = make_task(args.name)
+    lib = make_task(args.name, engine=args.engine)
     d = lib.defaults
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / f"{args.name}.learn.npz"

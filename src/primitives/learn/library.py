@@ -83,32 +83,35 @@ class ReachCost:
         return float(1e4 * miss**2 + 1e-3 * np.mean(run.signals["stiffness"]))
 
 
-def via_point(repeats: int = 4) -> LibraryTask:
-    """Buchli et al.'s via-point task with a disturbance model (see the module)."""
+def via_point(repeats: int = 4, engine: str = "python") -> LibraryTask:
+    """Buchli et al.'s via-point task with a disturbance model (see the module).
+
+    ``engine="native"`` runs its episodes compiled (see :class:`~primitives.learn.Task`).
+    """
     arm, p_i, via, goal = _geometry()
     dist = Disturbance(force=15.0, pulses=3, pulse_duration=0.1, sensor_noise=2e-4,
                        payload=0.3)
     task = Task(arm, _policy(p_i, goal), ViaPointCost(via, VIA_TIME), DURATION, q=Q_INIT,
-                disturbance=dist, repeats=repeats)
+                disturbance=dist, repeats=repeats, engine=engine)
     return LibraryTask(task, VIA_TIME, {"method": "pibb", "updates": 40, "samples": 12})
 
 
-def reach() -> LibraryTask:
-    """The undisturbed via-point reach of the first snippet."""
+def reach(engine: str = "python") -> LibraryTask:
+    """The undisturbed via-point reach of the first snippet (``engine`` as for via_point)."""
     arm, p_i, via, goal = _geometry()
-    task = Task(arm, _policy(p_i, goal), ReachCost(via), DURATION, q=Q_INIT)
+    task = Task(arm, _policy(p_i, goal), ReachCost(via), DURATION, q=Q_INIT, engine=engine)
     return LibraryTask(task, None, {"method": "pibb", "updates": 40, "samples": 12})
 
 
-TASKS: dict[str, tuple[Callable[[], LibraryTask], str]] = {
+TASKS: dict[str, tuple[Callable[..., LibraryTask], str]] = {
     "via-point": (via_point, "Buchli et al. 2011: variable impedance through a via-point, "
                   "under random pushes"),
     "reach": (reach, "the docs' via-point reach, undisturbed"),
 }
 
 
-def make_task(name: str) -> LibraryTask:
-    """The named task (see :data:`TASKS`)."""
+def make_task(name: str, engine: str = "python") -> LibraryTask:
+    """The named task (see :data:`TASKS`), its episodes on ``engine`` ("python", "native")."""
     if name not in TASKS:
         raise UnknownNameError("learning task", name, TASKS)
-    return TASKS[name][0]()
+    return TASKS[name][0](engine=engine)
