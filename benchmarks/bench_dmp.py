@@ -10,8 +10,9 @@ Rows: the paper's 2-DOF case (N=50, P=100; rollout of 3000 steps at 1 ms), a 7-D
 fitted in one call, and one online step of a 7-DOF DMP. Fits are from positions only, as the
 peers do: "refit" fits one DMP object again, "new DMP" constructs and fits a new one each time
 (what a new skill costs; ours reuses the process-wide operator of a DMP built alike), "first in
-process" is the cold cost of a basis and grid never seen before. Times are medians; ratios are
-peer / ours.
+process" is the cold cost of a basis and grid never seen before. Times are medians of the
+process CPU time (``time.process_time``), ours and the peers' raced in turn in every round;
+ratios are peer / ours.
 """
 
 from __future__ import annotations
@@ -47,15 +48,39 @@ QUICK = "--quick" in sys.argv
 
 
 def median_time(fn, repeat=7, number=1):
+    """Median process CPU time [s] of one call of ``fn`` (``repeat`` rounds of ``number``)."""
+    return race({"x": (fn, number)}, repeat)["x"]
+
+
+def race(cases, repeat=7):
+    """Median CPU time [s] of one call of each case ``name: (fn, number)``, interleaved.
+
+    Every round times each case in turn (``number`` calls on ``time.process_time``, the CPU
+    time of this process: what other processes on a shared machine take is not counted), so
+    a change of machine load hits ours and the peers alike.
+    """
     if QUICK:
-        repeat, number = min(repeat, 2), 1
-    out = []
+        repeat = min(repeat, 2)
+    out = {k: [] for k in cases}
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        out.append((time.perf_counter() - t0) / number)
-    return statistics.median(out)
+        for name, (fn, number) in cases.items():
+            number = 1 if QUICK else number
+            t0 = time.process_time()
+            for _ in range(number):
+                fn()
+            out[name].append((time.process_time() - t0) / number)
+    return {k: statistics.median(v) for k, v in out.items()}
+
+
+def row(name, ours, mp=None, pydmps=None, repeat=7, per=1):
+    """A table row: ours and the peers that are installed, raced (see :func:`race`)."""
+    cases = {"ours": ours}
+    if mp is not None and MPDMP is not None:
+        cases["mp"] = mp
+    if pydmps is not None and DMPs_discrete is not None:
+        cases["pydmps"] = pydmps
+    res = race(cases, repeat)
+    return {"name": name, **{k: v / per for k, v in res.items()}}
 
 
 def min_jerk(t, a, b, duration):
@@ -78,17 +103,12 @@ def fresh_fit_row(t, y, n_basis, number):
     """
     n = y.shape[1]
     dt = float(t[1] - t[0])
-    row = {"name": f"fit {n}-DOF (N={n_basis}, P={t.size}), new DMP",
-           "ours": median_time(lambda: DMP.discrete(n, n_basis=n_basis).fit(t, y),
-                               number=number[0])}
-    if MPDMP is not None:
-        row["mp"] = median_time(lambda: MPDMP(n_dims=n, execution_time=float(t[-1]), dt=dt,
-                                              n_weights_per_dim=n_basis).imitate(t, y),
-                                number=number[1])
-    if DMPs_discrete is not None:
-        row["pydmps"] = median_time(lambda: DMPs_discrete(n_dmps=n, n_bfs=n_basis, dt=dt)
-                                    .imitate_path(y.T), number=number[2])
-    return row
+    return row(f"fit {n}-DOF (N={n_basis}, P={t.size}), new DMP",
+               (lambda: DMP.discrete(n, n_basis=n_basis).fit(t, y), number[0]),
+               (lambda: MPDMP(n_dims=n, execution_time=float(t[-1]), dt=dt,
+                              n_weights_per_dim=n_basis).imitate(t, y), number[1]),
+               (lambda: DMPs_discrete(n_dmps=n, n_bfs=n_basis, dt=dt).imitate_path(y.T),
+                number[2]))
 
 
 def cold_fit_row(t, y, n_basis):
@@ -101,8 +121,7 @@ def cold_fit_row(t, y, n_basis):
         position_regression._SHARED.clear()
         DMP.discrete(n, n_basis=n_basis).fit(t, y)
 
-    return {"name": f"fit {n}-DOF (N={n_basis}, P={t.size}), first in process",
-            "ours": median_time(cold, number=5)}
+    return row(f"fit {n}-DOF (N={n_basis}, P={t.size}), first in process", (cold, 5))
 
 
 def many_row(rng, count=100):
@@ -116,101 +135,83 @@ def many_row(rng, count=100):
         duration = 10.0 * (1.0 + 0.1 * rng.standard_normal())
         tk, yk = demo(7, 1000, duration, rng)
         demos.append((tk, yk))
-    row = {"name": f"one 7-DOF DMP from {count} demos (N=100, P=1000)",
-           "ours": median_time(lambda: DMP.discrete(7, n_basis=100).fit_many(demos), repeat=5)}
-    if MPDMP is not None:
-        def mp_many():
-            ws = []
-            for tk, yk in demos:
-                m = MPDMP(n_dims=7, execution_time=float(tk[-1]), dt=float(tk[1] - tk[0]),
-                          n_weights_per_dim=100)
-                m.imitate(tk, yk)
-                ws.append(m.get_weights())
-            return np.mean(ws, axis=0)
 
-        row["mp"] = median_time(mp_many, repeat=3)
-    return row
+    def mp_many():
+        ws = []
+        for tk, yk in demos:
+            m = MPDMP(n_dims=7, execution_time=float(tk[-1]), dt=float(tk[1] - tk[0]),
+                      n_weights_per_dim=100)
+            m.imitate(tk, yk)
+            ws.append(m.get_weights())
+        return np.mean(ws, axis=0)
+
+    return row(f"one 7-DOF DMP from {count} demos (N=100, P=1000)",
+               (lambda: DMP.discrete(7, n_basis=100).fit_many(demos), 1), (mp_many, 1),
+               repeat=3)
+
+
+def peer(make, *steps):
+    """A configured peer object (None when the peer is not installed)."""
+    if make is None:
+        return None
+    obj = make()
+    for step in steps:
+        step(obj)
+    return obj
 
 
 def rows():
     rng = np.random.default_rng(0)
     results = []
+    mp = lambda **kw: (lambda: MPDMP(**kw)) if MPDMP is not None else None  # noqa: E731
+    pd = lambda **kw: (lambda: DMPs_discrete(**kw)) if DMPs_discrete is not None else None  # noqa: E731,E501
 
     # --- 2-DOF paper case -------------------------------------------------------------
     t, y = demo(2, 100, 1.0, rng)
     ours = DMP.discrete(2, n_basis=50)
-    row = {"name": "fit 2-DOF (N=50, P=100), refit", "ours": median_time(lambda: ours.fit(t, y),
-                                                                          number=200)}
-    if MPDMP is not None:
-        mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50)
-        row["mp"] = median_time(lambda: mp.imitate(t, y), number=50)
-    if DMPs_discrete is not None:
-        pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.01)
-        row["pydmps"] = median_time(lambda: pd.imitate_path(y.T), number=20)
-    results.append(row)
+    m2 = peer(mp(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50))
+    p2 = peer(pd(n_dmps=2, n_bfs=50, dt=0.01))
+    results.append(row("fit 2-DOF (N=50, P=100), refit", (lambda: ours.fit(t, y), 200),
+                       (lambda: m2.imitate(t, y), 50), (lambda: p2.imitate_path(y.T), 20)))
     results.append(fresh_fit_row(t, y, 50, number=(200, 50, 20)))
 
     fitted = ours.fit(t, y)
     times = np.arange(0, 3, 1e-3)
-    row = {"name": "rollout 2-DOF, 3000 steps (per step)", "steps": 3000,
-           "ours": median_time(lambda: fitted.rollout(times), number=20) / 3000}
-    if MPDMP is not None:
-        mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.001, n_weights_per_dim=50)
-        mp.imitate(t, y)
-        mp.configure(start_y=y[0], goal_y=y[-1])
-        row["mp"] = median_time(lambda: mp.open_loop(run_t=3.0, step_function="euler-cython"),
-                                repeat=5) / 3000
-    if DMPs_discrete is not None:
-        pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.001)
-        pd.imitate_path(y.T)
-        row["pydmps"] = median_time(lambda: pd.rollout(timesteps=3000), repeat=5) / 3000
-    results.append(row)
+    m2r = peer(mp(n_dims=2, execution_time=1.0, dt=0.001, n_weights_per_dim=50),
+               lambda m: m.imitate(t, y), lambda m: m.configure(start_y=y[0], goal_y=y[-1]))
+    p2r = peer(pd(n_dmps=2, n_bfs=50, dt=0.001), lambda p: p.imitate_path(y.T))
+    results.append(row("rollout 2-DOF, 3000 steps (per step)", (lambda: fitted.rollout(times), 20),
+                       (lambda: m2r.open_loop(run_t=3.0, step_function="euler-cython"), 1),
+                       (lambda: p2r.rollout(timesteps=3000), 1), per=3000))
 
     # --- 7-DOF ------------------------------------------------------------------------
     t7, y7 = demo(7, 1000, 10.0, rng)
     ours7 = DMP.discrete(7, n_basis=100)
-    row = {"name": "fit 7-DOF (N=100, P=1000), refit",
-           "ours": median_time(lambda: ours7.fit(t7, y7), number=20)}
-    if MPDMP is not None:
-        mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.01, n_weights_per_dim=100)
-        row["mp"] = median_time(lambda: mp7.imitate(t7, y7), number=5)
-    if DMPs_discrete is not None:
-        pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.01)
-        row["pydmps"] = median_time(lambda: pd7.imitate_path(y7.T), number=3)
-    results.append(row)
-    results.append(fresh_fit_row(t7, y7, 100, number=(20, 5, 3)))
+    m7 = peer(mp(n_dims=7, execution_time=10.0, dt=0.01, n_weights_per_dim=100))
+    p7 = peer(pd(n_dmps=7, n_bfs=100, dt=0.01))
+    results.append(row("fit 7-DOF (N=100, P=1000), refit", (lambda: ours7.fit(t7, y7), 20),
+                       (lambda: m7.imitate(t7, y7), 2), (lambda: p7.imitate_path(y7.T), 1)))
+    results.append(fresh_fit_row(t7, y7, 100, number=(20, 2, 1)))
     results.append(many_row(rng))
 
     f7 = ours7.fit(t7, y7)
     times3 = np.arange(0, 3, 1e-3)
-    row = {"name": "rollout 7-DOF (N=100), 3000 steps (per step)",
-           "ours": median_time(lambda: f7.rollout(times3, tau=3.0), number=10) / 3000}
-    if MPDMP is not None:
-        mp3 = MPDMP(n_dims=7, execution_time=3.0, dt=0.001, n_weights_per_dim=100)
-        mp3.imitate(t7 * 0.3, y7)
-        mp3.configure(start_y=y7[0], goal_y=y7[-1])
-        row["mp"] = median_time(lambda: mp3.open_loop(step_function="euler-cython"),
-                                repeat=5) / 3000
-    if DMPs_discrete is not None:
-        pd3 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.001)
-        pd3.imitate_path(y7.T)
-        row["pydmps"] = median_time(lambda: pd3.rollout(timesteps=3000), repeat=5) / 3000
-    results.append(row)
+    m3 = peer(mp(n_dims=7, execution_time=3.0, dt=0.001, n_weights_per_dim=100),
+              lambda m: m.imitate(t7 * 0.3, y7),
+              lambda m: m.configure(start_y=y7[0], goal_y=y7[-1]))
+    p3 = peer(pd(n_dmps=7, n_bfs=100, dt=0.001), lambda p: p.imitate_path(y7.T))
+    results.append(row("rollout 7-DOF (N=100), 3000 steps (per step)",
+                       (lambda: f7.rollout(times3, tau=3.0), 10),
+                       (lambda: m3.open_loop(step_function="euler-cython"), 1),
+                       (lambda: p3.rollout(timesteps=3000), 1), per=3000))
 
     times7 = np.arange(0, 10, 1e-3)
-    row = {"name": "rollout 7-DOF, 10 s at 1 ms (per step)",
-           "ours": median_time(lambda: f7.rollout(times7), number=5) / 10000}
-    if MPDMP is not None:
-        mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.001, n_weights_per_dim=100)
-        mp7.imitate(t7, y7)
-        mp7.configure(start_y=y7[0], goal_y=y7[-1])
-        row["mp"] = median_time(lambda: mp7.open_loop(step_function="euler-cython"),
-                                repeat=3) / 10000
-    if DMPs_discrete is not None:
-        pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.001)
-        pd7.imitate_path(y7.T)
-        row["pydmps"] = median_time(lambda: pd7.rollout(timesteps=10000), repeat=3) / 10000
-    results.append(row)
+    m7r = peer(mp(n_dims=7, execution_time=10.0, dt=0.001, n_weights_per_dim=100),
+               lambda m: m.imitate(t7, y7), lambda m: m.configure(start_y=y7[0], goal_y=y7[-1]))
+    p7r = peer(pd(n_dmps=7, n_bfs=100, dt=0.001), lambda p: p.imitate_path(y7.T))
+    results.append(row("rollout 7-DOF, 10 s at 1 ms (per step)", (lambda: f7.rollout(times7), 5),
+                       (lambda: m7r.open_loop(step_function="euler-cython"), 1),
+                       (lambda: p7r.rollout(timesteps=10000), 1), repeat=5, per=10000))
 
     results.append(cold_fit_row(t, y, 50))
     results.append(cold_fit_row(t7, y7, 100))
@@ -218,54 +219,36 @@ def rows():
     # --- batch of 1000 ----------------------------------------------------------------
     tb = np.linspace(0, 1, 100)
     yb = np.stack([demo(2, 100, 1.0, rng)[1] for _ in range(1000)])
-    row = {"name": "fit 1000 demos 2-DOF (one call vs 1000)",
-           "ours": median_time(lambda: ours.fit_batch(tb, yb), repeat=5)}
-    if MPDMP is not None:
-        mp = MPDMP(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50)
-        row["mp"] = median_time(lambda: [mp.imitate(tb, yk) for yk in yb], repeat=3)
-    if DMPs_discrete is not None:
-        pd = DMPs_discrete(n_dmps=2, n_bfs=50, dt=0.01)
-        row["pydmps"] = median_time(lambda: [pd.imitate_path(yk.T) for yk in yb], repeat=1)
-    results.append(row)
+    mb = peer(mp(n_dims=2, execution_time=1.0, dt=0.01, n_weights_per_dim=50))
+    pb = peer(pd(n_dmps=2, n_bfs=50, dt=0.01))
+    results.append(row("fit 1000 demos 2-DOF (one call vs 1000)",
+                       (lambda: ours.fit_batch(tb, yb), 1),
+                       (lambda: [mb.imitate(tb, yk) for yk in yb], 1),
+                       (lambda: [pb.imitate_path(yk.T) for yk in yb], 1), repeat=3))
 
     # --- online step, 7-DOF -----------------------------------------------------------
     def ours_steps():
-        run = f7.start()
-        step = run.step
-        t0 = time.perf_counter()
+        step = f7.start().step
         for _ in range(5000):
             step(1e-3)
-        return (time.perf_counter() - t0) / 5000
 
-    row = {"name": "online step 7-DOF (N=100)",
-           "ours": statistics.median(ours_steps() for _ in range(7))}
-    if MPDMP is not None:
-        mp7 = MPDMP(n_dims=7, execution_time=10.0, dt=0.001, n_weights_per_dim=100)
-        mp7.imitate(t7, y7)
-        mp7.configure(start_y=y7[0], goal_y=y7[-1])
+    mo = peer(mp(n_dims=7, execution_time=10.0, dt=0.001, n_weights_per_dim=100),
+              lambda m: m.imitate(t7, y7), lambda m: m.configure(start_y=y7[0], goal_y=y7[-1]))
+    po = peer(pd(n_dmps=7, n_bfs=100, dt=0.001), lambda p: p.imitate_path(y7.T))
 
-        def mp_steps():
-            mp7.reset()
-            yy, yd = y7[0].copy(), np.zeros(7)
-            t0 = time.perf_counter()
-            for _ in range(5000):
-                yy, yd = mp7.step(yy, yd, step_function="euler-cython")
-            return (time.perf_counter() - t0) / 5000
+    def mp_steps():
+        mo.reset()
+        yy, yd = y7[0].copy(), np.zeros(7)
+        for _ in range(5000):
+            yy, yd = mo.step(yy, yd, step_function="euler-cython")
 
-        row["mp"] = statistics.median(mp_steps() for _ in range(5))
-    if DMPs_discrete is not None:
-        pd7 = DMPs_discrete(n_dmps=7, n_bfs=100, dt=0.001)
-        pd7.imitate_path(y7.T)
+    def pd_steps():
+        po.reset_state()
+        for _ in range(5000):
+            po.step()
 
-        def pd_steps():
-            pd7.reset_state()
-            t0 = time.perf_counter()
-            for _ in range(5000):
-                pd7.step()
-            return (time.perf_counter() - t0) / 5000
-
-        row["pydmps"] = statistics.median(pd_steps() for _ in range(5))
-    results.append(row)
+    results.append(row("online step 7-DOF (N=100)", (ours_steps, 1), (mp_steps, 1),
+                       (pd_steps, 1), per=5000))
     return results
 
 

@@ -60,6 +60,38 @@ class DMPBase:
         return obj
 
 
+_PLAIN = (int, float, type(None))
+#: The validated, immutable parts of a discrete DMP with the default basis, by
+#: ``(n_basis, alpha_z, beta_z, alpha_s)``: a new DMP built alike validates nothing twice.
+_DISCRETE_PARTS: dict[tuple[Any, ...],
+                      tuple[CanonicalSystem, ForcingTerm, TransformationSystem]] = {}
+
+
+def discrete_parts(n_basis: int, alpha_z: float, beta_z: float | None, alpha_s: float,
+                   centers: npt.ArrayLike | None, widths: npt.ArrayLike | None
+                   ) -> tuple[CanonicalSystem, ForcingTerm, TransformationSystem]:
+    """The canonical system, Gaussian basis and gains of ``DMP.discrete`` (validated here).
+
+    With the default centres and widths and plain ``int``/``float`` arguments the parts are
+    kept (32 sets at most): they are immutable, so DMPs built alike share them.
+    """
+    key: tuple[Any, ...] | None = None
+    if centers is None and widths is None:
+        key = (n_basis, alpha_z, beta_z, alpha_s)
+        if not all(type(v) in _PLAIN for v in key):
+            key = None  # True == 1 and numpy scalars are not keys: validated every time
+    parts = None if key is None else _DISCRETE_PARTS.get(key)
+    if parts is None:
+        cs = CanonicalSystem.discrete(alpha_s)
+        parts = (cs, ForcingTerm.gaussian(n_basis, cs.alpha_s, centers, widths),
+                 TransformationSystem(alpha_z, beta_z))
+        if key is not None:
+            if len(_DISCRETE_PARTS) >= 32:
+                _DISCRETE_PARTS.clear()
+            _DISCRETE_PARTS[key] = parts
+    return parts
+
+
 def _count(x: object, name: str) -> int:
     if isinstance(x, bool) or not isinstance(x, int | np.integer) or x < 1:
         raise InvalidParameterError(f"{name} must be a positive integer; got {x!r}")

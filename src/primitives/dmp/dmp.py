@@ -20,19 +20,18 @@ from .._deprecation import renamed_keyword
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
-from ._base import Coupling, DMPBase, GoalFilter, _count
+from ._base import Coupling, DMPBase, GoalFilter, _count, discrete_parts
 from ._renamed import OldDemoNames
 from .canonical_system import CanonicalSystem
 from .fit_report import FitReport
 from .forcing_term import ForcingTerm
 from .goal import GoalSchedule, online_goal
-from .persistence import FORMAT_VERSION, load_dmp, save_dmp
 from .regression import FitMethod, fit_dmp
 from .rollout import DMPRollout, forcing_on, rollout_dmp, rollout_online
 from .runner import DMPRunner
 from .transformation_system import TransformationSystem
 
-__all__ = ["DMP", "DMPRollout", "DMPRunner", "FORMAT_VERSION"]
+__all__ = ["DMP", "DMPRollout", "DMPRunner"]
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -170,10 +169,21 @@ class DMP(DMPBase, OldDemoNames):
         tau : float, [s]
             Time constant (replaced by the demonstration's duration in :meth:`fit`).
         """
-        n = _count(n_dims, "n_dims")
-        cs = CanonicalSystem.discrete(alpha_s)
-        ft = ForcingTerm.gaussian(n_basis, cs.alpha_s, centers, widths)
-        return cls(cs, ft, TransformationSystem(alpha_z, beta_z), np.zeros((n, ft.n_basis)), tau)
+        n = _count(n_dims, "n_dims")  # validated first, as before
+        parts = discrete_parts(n_basis, alpha_z, beta_z, alpha_s, centers, widths)
+        return cls._zero(*parts, n, positive(tau, "tau"))
+
+    @classmethod
+    def _zero(cls, canonical: CanonicalSystem, forcing_term: ForcingTerm,
+              transformation: TransformationSystem, n: int, tau: float) -> DMP:
+        """``cls(canonical, forcing_term, transformation, zeros, tau)``, validating nothing."""
+        obj = object.__new__(cls)
+        for k, v in zip(cls._FIELDS, (canonical, forcing_term, transformation,
+                                      np.zeros((n, forcing_term.n_basis)), tau, np.zeros(n),
+                                      np.zeros(n), np.ones(n), np.ones(n, dtype=bool))):
+            object.__setattr__(obj, k, readonly(v) if isinstance(v, np.ndarray) else v)
+        object.__setattr__(obj, "_cache", {})
+        return obj
 
     @classmethod
     def rhythmic(cls, n_dims: int, n_basis: int = 50, alpha_z: float = 10.0,
@@ -476,6 +486,7 @@ class DMP(DMPBase, OldDemoNames):
         Path
             The path written (exactly ``path``; no suffix is added).
         """
+        from .persistence import save_dmp  # files (and primitives._io) on first use
         return save_dmp(self, path)
 
     @classmethod
@@ -487,6 +498,7 @@ class DMP(DMPBase, OldDemoNames):
         FileFormatError
             Not a DMP file, truncated or corrupt, or written with another format version.
         """
+        from .persistence import load_dmp
         return load_dmp(cls, path)
 
     def __repr__(self) -> str:

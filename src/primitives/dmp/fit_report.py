@@ -29,7 +29,7 @@ def degenerate_mask(y: np.ndarray, y0: np.ndarray, g: np.ndarray) -> np.ndarray:
     difference would blow the shape up by its inverse), or below ``1e-10 max(1, |y|)``
     (a constant dimension).
     """
-    excursion = np.ptp(y, axis=1)                               # (B, n)
+    excursion = y.max(axis=1) - y.min(axis=1)                   # (B, n): np.ptp
     floor = 1e-10 * np.maximum(1.0, np.abs(y).max(axis=1))
     return np.abs(g - y0) > np.maximum(DEGENERATE_REL * excursion, floor)
 
@@ -106,5 +106,6 @@ class FitReport:
 
 def relative_residual(residual: np.ndarray, y: np.ndarray) -> np.ndarray:
     """``residual`` (..., n) over the excursion of ``y`` (B, P, n), pooled over demos."""
-    ex = np.ptp(y.reshape(-1, y.shape[-1]), axis=0)
+    flat = y.reshape(-1, y.shape[-1])
+    ex = flat.max(axis=0) - flat.min(axis=0)  # np.ptp
     return residual / np.where(ex > 0, ex, 1.0)

@@ -15,6 +15,8 @@ from ..errors import InvalidParameterError, ShapeError
 __all__ = ["ForcingTerm", "default_centers", "default_widths"]
 
 Kind = Literal["discrete", "rhythmic"]
+#: Basis values of blocks of phases: ``(rows, basis indices, values (rows, indices))``.
+Blocks = list[tuple[slice, np.ndarray, np.ndarray]]
 
 #: Basis exponents are clipped here: exp(-300) ~ 5e-131 is zero next to the largest basis
 #: value (1 after factoring it out) and keeps subnormal floats, 100x slower, out of the maths.
@@ -177,26 +179,46 @@ class ForcingTerm:
             raise ShapeError(f"weights must have shape (n, {self.n_basis}); got {w.shape}")
         return self.design_matrix(s) @ w.T * np.asarray(scale, dtype=float)
 
-    def evaluate_fast(self, s: np.ndarray, weights_with_ones: np.ndarray) -> np.ndarray:
+    def evaluate_fast(self, s: np.ndarray, weights_with_ones: np.ndarray,
+                      blocks: Blocks | None = None) -> np.ndarray:
         """Forcing on many phases with matrix products and one exp (internal, for rollouts).
 
         ``weights_with_ones`` is ``[[w * scale]; [1, ..., 1]]`` transposed, shape (N, n + 1);
-        returns shape (m, n). The largest exponent of each row is factored out (estimated
-        from the nearest centres), so no row underflows to 0/0. For Gaussian bases the phases
-        are processed in blocks, each with only the basis functions whose exponent comes
-        within 40 of the block's largest (the others are below 1e-17 of it: zero in doubles).
+        returns shape (m, n). ``blocks`` are :meth:`exponentials` of ``s`` (computed here
+        when None; the result is the same bit for bit).
         """
         m = s.shape[0]
         n = weights_with_ones.shape[1] - 1
         out = np.empty((m, n))
+        for sl, idx, e in self.exponentials(s) if blocks is None else blocks:
+            num = e @ weights_with_ones[idx]
+            den = num[:, -1]
+            if self.kind == "discrete":
+                np.multiply(num[:, :-1], (s[sl] / den)[:, None], out=out[sl])
+            else:
+                np.divide(num[:, :-1], den[:, None], out=out[sl])
+        return out
+
+    def exponentials(self, s: np.ndarray) -> Blocks:
+        """The basis values of :meth:`evaluate_fast` at the phases ``s`` (internal).
+
+        A list of ``(rows, basis indices, values)``: the largest exponent of each row is
+        factored out (estimated from the nearest centres), so no row underflows to 0/0. For
+        Gaussian bases the phases are processed in blocks, each with only the basis functions
+        whose exponent comes within 40 of the block's largest (the others are below 1e-17 of
+        it: zero in doubles). They do not depend on the weights: a rollout keeps them for its
+        grid (``primitives.dmp.rollout``).
+        """
+        m = s.shape[0]
         if self.kind == "rhythmic":
-            self._block(s, weights_with_ones, np.arange(self.n_basis), out)
-            return out
+            idx = np.arange(self.n_basis)
+            return [(slice(0, m), idx, self._exp_block(s, idx))]
         order = np.argsort(self.centers)
         cs, hs = self.centers[order], self.widths[order]
         reach = np.sqrt(40.0 / hs)
         lo_edge, hi_edge = cs - reach, cs + reach
         block = 512
+        out = []
         for i in range(0, m, block):
             sb = s[i:i + block]
             smin, smax = float(sb.min()), float(sb.max())
@@ -205,10 +227,11 @@ class ForcingTerm:
             j0 = max(int(np.searchsorted(cs, smin)) - 1, 0)
             j1 = min(int(np.searchsorted(cs, smax)) + 1, cs.shape[0])
             keep[j0:j1] = True
-            self._block(sb, weights_with_ones, order[keep], out[i:i + block])
+            idx = order[keep]
+            out.append((slice(i, i + sb.shape[0]), idx, self._exp_block(sb, idx)))
         return out
 
-    def _block(self, s: np.ndarray, wz: np.ndarray, idx: np.ndarray, out: np.ndarray) -> None:
+    def _exp_block(self, s: np.ndarray, idx: np.ndarray) -> np.ndarray:
         m = s.shape[0]
         c, h = self.centers[idx], self.widths[idx]
         feats = np.empty((m, 4))
@@ -237,12 +260,7 @@ class ForcingTerm:
         e = feats @ coef
         np.maximum(e, EXPONENT_FLOOR, out=e)
         np.exp(e, out=e)
-        num = e @ wz[idx]
-        den = num[:, -1]
-        if self.kind == "discrete":
-            np.multiply(num[:, :-1], (s / den)[:, None], out=out)
-        else:
-            np.divide(num[:, :-1], den[:, None], out=out)
+        return e
 
     def __repr__(self) -> str:
         name = "gaussian" if self.kind == "discrete" else "von_mises"

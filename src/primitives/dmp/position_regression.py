@@ -53,7 +53,6 @@ from collections import OrderedDict
 from typing import Any
 
 import numpy as np
-import scipy.linalg.lapack
 
 from .forcing_term import ForcingTerm
 from .transformation_system import TransformationSystem
@@ -151,9 +150,12 @@ def position_operator(forcing_term: ForcingTerm, transformation: TransformationS
     gram = resp.T @ resp
     lam = ridge * float(np.trace(gram)) / n_basis
     gram[np.diag_indices_from(gram)] += lam
-    c, op, info = scipy.linalg.lapack.dposv(gram, np.ascontiguousarray(resp.T))
-    if info != 0:  # only if lambda = 0 and the responses are dependent
+    # Cholesky in NumPy (scipy.linalg costs ~0.4 s to import cold, more than a first fit)
+    try:
+        c = np.linalg.cholesky(gram)
+    except np.linalg.LinAlgError:  # only if lambda = 0 and the responses are dependent
         return (np.linalg.pinv(resp), resp, at[:, n_basis], at[:, n_basis + 1], np.inf)
+    op = np.linalg.solve(c.T, np.linalg.solve(c, resp.T))
     d = np.abs(np.diag(c))
     condition = float((d.max() / d.min()) ** 2)  # an estimate from the Cholesky factor
     return op, resp, at[:, n_basis], at[:, n_basis + 1], condition

@@ -1,27 +1,106 @@
-"""The exact recurrence ``x[k+1] = Phi x[k] + w[k]`` of a rollout with a goal filter.
+"""The exact recurrence ``x[k+1] = Phi x[k] + w[k]`` of a rollout, and the matrix exponential.
 
-(Rollouts without a filter run the same recurrence on their input directly, in
-:meth:`TransformationSystem.propagate`.)
+Every rollout of a DMP's transformation system (two states per dimension) ends here. The
+recurrence is run in blocks of ``BLOCK`` steps with matrix products, all dimensions and blocks
+at once: within a block the state is ``Phi^i x[start] + sum_j Phi^(i-1-j) w[j]`` (one product
+with a cached (2L, 2L) matrix of powers of ``Phi``), and the states where blocks start obey the
+same recurrence with ``Phi^L``, solved by the same function (a few levels deep). This is NumPy
+only: ``scipy.signal.lfilter``, which ran the recurrence before, costs 0.6-1.5 s to import cold
+(it pulls in ``scipy.stats``), more than a whole first DMP should. The state-space form keeps
+the accuracy of the closed-form poles (no second-order scalar recurrence whose coefficients lose
+digits near 1); it agrees with the sequential loop to rounding (about 1e-15 relative per block).
 
-A DMP's transformation system has two states per dimension, so every state component obeys the
-same scalar second-order recurrence (Cayley-Hamilton),
-``x[j+2] + a1 x[j+1] + a2 x[j] = w[j+1] + (Phi + a1 I) w[j]``, run in compiled code by
-``scipy.signal.lfilter``. Its coefficients come from the closed-form eigenvalues
-``exp(lambda h)`` of the continuous system when known: computed from ``Phi``'s trace and
-determinant they lose digits near 1 (with ``alpha_z = 10``, ``beta_z = 1`` and 1 ms steps,
-5e-12 relative error instead of 1e-14).
-
-``scipy.signal`` is imported on the first rollout, not with the package: it costs about 0.6 s
-cold (it pulls in ``scipy.stats``). A NumPy closed form (cascaded first-order sections, one
-``cumsum`` each) avoided the import but was 2-3x slower for 7 dimensions and 10 000 steps
-(about 15 passes over the data against ``lfilter``'s one), so the filter stays.
+:func:`expm` is the scaling-and-squaring Pade approximant (degree 13, Higham 2005), as
+``scipy.linalg.expm``, for the small matrices of the exact discretisation: ``scipy.linalg``
+costs about 0.4 s to import cold.
 """
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 
-__all__ = ["linear_recurrence"]
+__all__ = ["BLOCK", "expm", "hold_recurrence", "linear_recurrence"]
+
+#: Steps per block of :func:`linear_recurrence` (the cost is about ``4 BLOCK`` multiply-adds
+#: per state and step, in one matrix product).
+BLOCK = 32
+
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+           129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+           40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
+
+
+def expm(a: np.ndarray) -> np.ndarray:
+    """The matrix exponential of a small square matrix ``a`` (Pade 13, scaling and squaring)."""
+    a = np.asarray(a, dtype=float)
+    norm = float(np.abs(a).sum(axis=0).max()) if a.size else 0.0
+    s = max(0, math.ceil(math.log2(norm / _THETA13))) if norm > _THETA13 else 0
+    if s:
+        a = a / 2.0**s
+    b = _PADE13
+    ident = np.eye(a.shape[0])
+    a2 = a @ a
+    a4 = a2 @ a2
+    a6 = a4 @ a2
+    u = a @ (a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2
+             + b[1] * ident)
+    v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 \
+        + b[0] * ident
+    r: np.ndarray = np.linalg.solve(v - u, v + u)
+    for _ in range(s):
+        r = r @ r
+    return r
+
+
+def _powers(phi: np.ndarray, m: int) -> np.ndarray:
+    """``phi^0 .. phi^m``, shape (m + 1, 2, 2), by doubling (log2 m batched products)."""
+    p = np.empty((m + 1, 2, 2))
+    p[0] = np.eye(2)
+    if m:
+        p[1] = phi
+    have = 2
+    while have <= m:
+        step = min(have - 1, m + 1 - have)
+        p[have:have + step] = p[have - 1] @ p[1:step + 1]
+        have += step
+    return p
+
+
+@functools.lru_cache(maxsize=32)
+def _block_matrices(phi_bytes: bytes, length: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The matrices of blocks of ``length`` steps: ``h``, ``free`` and ``phi^L``.
+
+    ``h`` (2L, 2L) maps the inputs (component, step) of a block to its states (component,
+    step) from rest, ``free`` (2, 2L) its start state to them; ``phi^L`` is (2, 2).
+    """
+    phi = np.frombuffer(phi_bytes).reshape(2, 2)
+    p = _powers(phi, length)
+    lag = np.arange(length)[:, None] - np.arange(length)[None, :]  # i - j: x[i+1] gets w[j]
+    blocks = p[np.maximum(lag, 0)] * (lag >= 0)[:, :, None, None]  # (L, L, 2, 2): [i, j, c, d]
+    h = np.ascontiguousarray(blocks.transpose(3, 1, 2, 0).reshape(2 * length, 2 * length))
+    free = np.ascontiguousarray(p[1:].transpose(2, 1, 0).reshape(2, 2 * length))
+    for a in (h, free):
+        a.setflags(write=False)
+    return h, free, p[length]
+
+
+@functools.lru_cache(maxsize=32)
+def _hold_matrix(phi_bytes: bytes, b_bytes: bytes, length: int) -> np.ndarray:
+    """The zero-state map (L + 1, 2L) of a block from first-order-hold samples ``u[0..L]``.
+
+    The input of a step is then ``w[j] = b0 u[j] + b1 u[j+1]``.
+    """
+    h = _block_matrices(phi_bytes, length)[0].reshape(2, length, 2 * length)  # [d, j, out]
+    b0, b1 = np.frombuffer(b_bytes).reshape(2, 2)
+    hu = np.zeros((length + 1, 2 * length))
+    hu[:-1] = b0[0] * h[0] + b0[1] * h[1]
+    hu[1:] += b1[0] * h[0] + b1[1] * h[1]
+    hu.setflags(write=False)
+    return hu
 
 
 def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray,
@@ -37,37 +116,73 @@ def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray,
     w : ndarray, shape (2, n, K)
         The input of each step (time last).
     poles : (complex, complex), optional
-        The eigenvalues of ``phi`` in closed form (more accurate coefficients).
+        Unused (kept for callers of 0.1; the state-space form needs no poles).
 
     Returns
     -------
     ndarray, shape (2, n, K + 1)
         ``x[0..K]`` (time last).
     """
-    from scipy.signal import lfilter  # ~0.6 s cold: on the first rollout, not at import
-
     _, n, k = w.shape
     x = np.empty((2, n, k + 1))
     x[:, :, 0] = x0
     if k == 0:
         return x
-    x[:, :, 1] = phi @ x0 + w[:, :, 0]
-    if k == 1:
-        return x
-    if poles is None:
-        a1 = -float(phi[0, 0] + phi[1, 1])
-        a2 = float(phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0])
-    else:
-        a1 = -float((poles[0] + poles[1]).real)
-        a2 = float((poles[0] * poles[1]).real)
-    q = phi + a1 * np.eye(2)
-    den = np.array([1.0, a1, a2])
-    num = np.array([1.0])
-    for c in range(2):
-        r = w[c, :, 1:] + q[c, 0] * w[0, :, :-1] + q[c, 1] * w[1, :, :-1]  # (n, K - 1)
-        x1, x0c = x[c, :, 1], x[c, :, 0]
-        zi2 = np.empty((n, 2))
-        zi2[:, 0] = -a1 * x1 - a2 * x0c
-        zi2[:, 1] = -a2 * x1
-        x[c, :, 2:], _ = lfilter(num, den, r, axis=-1, zi=zi2)
+    x[:, :, 1:] = _run(np.ascontiguousarray(phi, dtype=float), np.asarray(x0, dtype=float), w)
     return x
+
+
+def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndarray,
+                    u: np.ndarray) -> np.ndarray:
+    """States ``x[1..K]`` (2, n, K) of ``x[k+1] = phi x[k] + b0 u[k] + b1 u[k+1]``.
+
+    ``u`` (n, K + 1) is the input at the nodes (time last), ``x0`` (2, n) the initial state:
+    :func:`linear_recurrence` without forming ``w`` (one product of ``L + 1`` multiply-adds
+    per state and step instead of ``2 L``).
+    """
+    n, k1 = u.shape
+    k = k1 - 1
+    length = min(k, BLOCK)
+    nb = -(-k // length)
+    hu = _hold_matrix(phi.tobytes(), np.stack([b0, b1]).tobytes(), length)
+    up = np.zeros((n, nb * length + 1))
+    up[:, :k1] = u
+    # overlapping windows u[bL .. bL + L] of every block, one row per (dimension, block)
+    win = np.lib.stride_tricks.as_strided(
+        up, (n, nb, length + 1), (up.strides[0], length * up.strides[1], up.strides[1]),
+        writeable=False).reshape(n * nb, length + 1)
+    return _finish(phi, np.asarray(x0, dtype=float), (win @ hu).reshape(n, nb, 2, length), k)
+
+
+def _run(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """``x[1..K]`` (2, n, K) of the recurrence; blocks of ``BLOCK`` steps, recursively."""
+    _, n, k = w.shape
+    length = min(k, BLOCK)
+    nb = -(-k // length)
+    h = _block_matrices(phi.tobytes(), length)[0]
+    if nb * length != k:
+        wp = np.zeros((2, n, nb * length))
+        wp[:, :, :k] = w
+    else:
+        wp = w
+    # (2, n, nb, L) -> rows (dimension, block), columns (component, step)
+    wb = wp.reshape(2, n, nb, length).transpose(1, 2, 0, 3).reshape(n * nb, 2 * length)
+    return _finish(phi, x0, (wb @ h).reshape(n, nb, 2, length), k)
+
+
+def _finish(phi: np.ndarray, x0: np.ndarray, zs: np.ndarray, k: int) -> np.ndarray:
+    """Add the free response of each block (n, nb, 2, L) to its start state; ``x[1..K]``."""
+    n, nb, _, length = zs.shape
+    _, free, phi_l = _block_matrices(phi.tobytes(), length)
+    if nb == 1:
+        starts = x0.T  # (n, 2)
+    else:
+        ends = np.ascontiguousarray(zs[:, :-1, :, -1].transpose(2, 0, 1))  # (2, n, nb - 1)
+        s = np.empty((2, n, nb))
+        s[:, :, 0] = x0
+        s[:, :, 1:] = _run(phi_l, x0, ends)  # the block starts: the same recurrence
+        starts = s.transpose(1, 2, 0).reshape(n * nb, 2)
+    out = zs.reshape(n * nb, 2 * length) + starts @ free
+    res: np.ndarray = out.reshape(n, nb, 2, length).transpose(2, 0, 1, 3).reshape(
+        2, n, nb * length)
+    return res[:, :, :k]

@@ -13,9 +13,6 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-import scipy.linalg
-import scipy.linalg.lapack
-import scipy.sparse
 
 from .._validation import as_matrix, as_times, positive
 from ..errors import InvalidParameterError
@@ -25,6 +22,8 @@ from .period import estimate_period
 from .position_regression import DEFAULT_RIDGE, shared_position_operator
 
 if TYPE_CHECKING:
+    import scipy.sparse
+
     from .dmp import DMP
 
 __all__ = ["FitMethod", "Method", "cached_operator", "fit_dmp", "gradient_matrix",
@@ -115,6 +114,8 @@ def fit_dmp(dmp: DMP, t: npt.ArrayLike, y: npt.ArrayLike, dy: npt.ArrayLike | No
         dkey = ("derived", key)
         lin = dmp._cache.get(dkey)
         if lin is None:
+            import scipy.sparse  # not with the package: the fit from positions needs no SciPy
+
             d1 = gradient_matrix(ts)
             full = (tau * tau) * (d1 @ d1) + (tr.alpha_z * tau) * d1 \
                 + tr.stiffness * scipy.sparse.identity(p, format="csr")
@@ -155,26 +156,29 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float,
     scaled = degenerate_mask(ya, y0, g) & scale_forcing
     scale = np.where(scaled, g - y0, 1.0)                          # (B, n)
     free = free_start[None, :, None] * y0[:, None, :] + free_goal[None, :, None] * g[:, None, :]
-    rhs = np.moveaxis((ya - free) / scale[:, None, :], 1, 0).reshape(p, b * n)
+    rhs = ((ya - free) / scale[:, None, :]).transpose(1, 0, 2).reshape(p, b * n)
     w = op @ rhs                                                    # (N, B n)
     res = (resp @ w - rhs) * scale.reshape(-1)
-    rms = np.sqrt(np.mean(res * res, axis=0)).reshape(b, n)
+    rms = np.sqrt(np.add.reduce(res * res, axis=0) / p).reshape(b, n)  # np.mean, bit for bit
     weights = np.ascontiguousarray(w.T.reshape(b, n, dmp.n_basis))
-    amplitude = np.broadcast_to(dmp.amplitude, (b, n))
-    return _finish(dmp, weights, tau, y0, g, amplitude, scaled, ya, rms, cond, ridge,
+    return _finish(dmp, weights, tau, y0, g, dmp.amplitude, scaled, ya, rms, cond, ridge,
                    "positions", stacklevel=6)
 
 
 def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.ndarray,
             amplitude: np.ndarray, scaled: np.ndarray, ya: np.ndarray, rms: np.ndarray,
             cond: float, ridge: float, method: str, stacklevel: int = 5) -> tuple[DMP, ...]:
-    """The fitted DMPs, each with its :class:`FitReport`; warns once for the batch."""
+    """The fitted DMPs, each with its :class:`FitReport`; warns once for the batch.
+
+    ``amplitude`` is (B, n), or (n,) when it is the same for every demonstration.
+    """
     out = []
     reports = []
     rel = relative_residual(rms, ya)
     for i in range(weights.shape[0]):
+        amp = amplitude if amplitude.ndim == 1 else amplitude[i]  # (n,): one for all
         d = dmp._copy_with(weights=weights[i], tau=tau, demo_start=np.array(y0[i]),
-                           demo_goal=np.array(g[i]), amplitude=np.array(amplitude[i]),
+                           demo_goal=np.array(g[i]), amplitude=np.array(amp),
                            scaled=np.array(scaled[i]))
         rep = FitReport(rms[i], rel[i], cond, ridge, method, rms[i][None])
         object.__setattr__(d, "_fit_report", rep)
@@ -237,6 +241,8 @@ def samples(x: npt.ArrayLike, name: str, shape: tuple[int | None, ...], n: int) 
 
 def gradient_matrix(t: np.ndarray) -> scipy.sparse.csr_matrix:
     """Sparse (P, P) matrix of ``numpy.gradient(., t, edge_order=2)`` (second order)."""
+    import scipy.sparse
+
     p = t.shape[0]
     h = np.diff(t)
     hl, hr = h[:-1], h[1:]
@@ -261,6 +267,8 @@ def lstsq_operator(x: np.ndarray, ridge: float | None = None) -> np.ndarray:
 
     With a ``ridge`` ``rho``, ``(x^T x + lambda I)^-1 x^T`` with ``lambda = rho tr(x^T x) / N``.
     """
+    import scipy.linalg.lapack  # ~0.4 s cold: only for method="lstsq"
+
     gram = x.T @ x
     if ridge:
         gram[np.diag_indices_from(gram)] += ridge * float(np.trace(gram)) / gram.shape[0]

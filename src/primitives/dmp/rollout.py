@@ -10,6 +10,7 @@ term the system depends on its own state: :func:`rollout_online` steps a
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -33,6 +34,10 @@ __all__ = ["DMPRollout", "rollout_dmp", "rollout_online", "integration_nodes", "
 #: from ``t0`` to a grid that starts later, is integrated on a finer one.
 MAX_STEP = 1.0 / 400.0
 MAX_STEP_RHYTHMIC = 1.0 / 1000.0
+#: Memory kept for the basis values of recent rollout grids (see :func:`basis_on`) [bytes].
+BASIS_BYTES = 16 * 2**20
+_BASIS: OrderedDict[tuple[Any, ...], tuple[list[tuple[slice, np.ndarray, np.ndarray]], int]] \
+    = OrderedDict()
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -166,14 +171,45 @@ def forcing_on(dmp: DMP, ta: np.ndarray, start: np.ndarray, goal_ref: np.ndarray
     i0 = int(np.argmax(active))
     i1 = ta.shape[0] - int(np.argmax(active[::-1]))
     sl = slice(i0, i1)  # active samples are contiguous for increasing times
-    s = dmp.canonical.phase(ta[sl], tau, t0)
     scale = dmp._scale(start, goal_ref, amplitude)
     wz = np.empty((dmp.n_basis, n + 1))
     wz[:, :n] = (dmp.weights * scale[:, None]).T
     wz[:, n] = 1.0
-    out[sl] = dmp.forcing_term.evaluate_fast(s, wz)
+    s = dmp.canonical.phase(ta[sl], tau, t0)
+    out[sl] = dmp.forcing_term.evaluate_fast(s, wz, basis_on(dmp, s, ta[sl], tau, t0))
     out[sl][~active[sl]] = 0.0
     return out
+
+
+def basis_on(dmp: DMP, s: np.ndarray, ta: np.ndarray, tau: float, t0: float
+             ) -> list[tuple[slice, np.ndarray, np.ndarray]]:
+    """The basis values of the forcing term at the times ``ta`` (phases ``s``; internal).
+
+    They depend on the basis, the phase, ``tau``, ``t0`` and the times, not on the weights,
+    start or goal, so those of grids of 256 times or more are kept for the process (8 grids
+    and ``BASIS_BYTES`` at most, the least recently used dropped first): rolling out again
+    on the same times (new weights in a learning loop, a new start or goal) skips the
+    exponentials, with the same result bit for bit (``ForcingTerm.evaluate_fast`` does the
+    same arithmetic either way).
+    """
+    ft, cs = dmp.forcing_term, dmp.canonical
+    if ta.shape[0] < 256:  # a few samples (an ODE solver's calls): nothing worth keeping
+        return ft.exponentials(s)
+    key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s, tau, t0,
+           ta.tobytes())
+    hit = _BASIS.get(key)
+    if hit is not None:
+        _BASIS.move_to_end(key)
+        return hit[0]
+    blocks = ft.exponentials(s)
+    for _, _, e in blocks:
+        e.setflags(write=False)
+    size = sum(e.nbytes + i.nbytes for _, i, e in blocks)
+    if size <= BASIS_BYTES // 2:
+        _BASIS[key] = (blocks, size)
+        while len(_BASIS) > 8 or sum(v[1] for v in _BASIS.values()) > BASIS_BYTES:
+            _BASIS.popitem(last=False)
+    return blocks
 
 
 def goal_trajectory(n: int, goal: Any, goal_filter: GoalFilter | None, tau: float

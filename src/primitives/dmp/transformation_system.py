@@ -14,11 +14,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from .._validation import positive
 from .goal import FirstOrderGoal, SecondOrderGoal
-from .recurrence import linear_recurrence
+from .recurrence import expm, hold_recurrence, linear_recurrence
 
 __all__ = ["TransformationSystem"]
 
@@ -144,29 +143,10 @@ class TransformationSystem:
                      end: int, tau: float) -> None:
         """Steps ``k .. end - 1``, all of length ``dt``, input ``u`` (end + 1 - k, n), in place."""
         phi, b0, b1 = _foh(self.alpha_z, self.beta_z, tau, dt)
-        x1 = phi @ np.stack([y[k], v[k]]) + np.outer(b0, u[0]) + np.outer(b1, u[1])
-        y[k + 1], v[k + 1] = x1
-        if end - k < 2:
-            return
-        # Cayley-Hamilton: each state component obeys the same 2nd-order recurrence
-        # x[j+2] + a1 x[j+1] + a2 x[j] = b2 u[j+2] + b1 u[j+1] + b0 u[j], run by lfilter
-        from scipy.signal import lfilter  # ~0.6 s cold: on the first rollout, not at import
-
-        p1, p2 = self._poles(tau, dt)  # closed-form poles: accurate coefficients
-        a1, a2 = -float((p1 + p2).real), float((p1 * p2).real)
-        den = np.array([1.0, a1, a2])
-        p = phi + a1 * np.eye(2)
-        beta2, beta1, beta0 = b1, b0 + p @ b1, p @ b0
-        ut = np.ascontiguousarray(u.T)  # (n, end + 1 - k)
-        n = ut.shape[0]
-        for c, out in ((0, y), (1, v)):
-            num = np.array([beta2[c], beta1[c], beta0[c]])
-            xm1, xm2 = out[k + 1], out[k]
-            zi = np.empty((n, 2))
-            zi[:, 0] = num[1] * ut[:, 1] + num[2] * ut[:, 0] - a1 * xm1 - a2 * xm2
-            zi[:, 1] = num[2] * ut[:, 1] - a2 * xm1
-            res, _ = lfilter(num, den, ut[:, 2:], axis=-1, zi=zi)
-            out[k + 2:end + 1] = res.T
+        # x[j+1] = phi x[j] + b0 u[j] + b1 u[j+1], all dimensions at once (time last)
+        x = hold_recurrence(phi, b0, b1, np.stack([y[k], v[k]]), u.T)
+        y[k + 1:end + 1] = x[0].T
+        v[k + 1:end + 1] = x[1].T
 
     def _propagate_filtered(self, times: np.ndarray, forcing: np.ndarray, y0: np.ndarray,
                             v0: np.ndarray, tau: float, goal: np.ndarray,
@@ -258,7 +238,7 @@ def _foh(alpha: float, beta: float, tau: float, dt: float
     z[0, 1] = 1.0
     z[1, 0], z[1, 1], z[1, 2] = -k, -alpha / tau, k
     z[2, 3] = 1.0
-    e = scipy.linalg.expm(z * dt)
+    e = expm(z * dt)
     phi = e[:2, :2]
     bw = e[:2, 3] / dt
     return phi, e[:2, 2] - bw, bw
@@ -285,7 +265,7 @@ def _online(alpha: float, beta: float, tau: float, dt: float,
     z[1, nx + 1] = 1.0 / tau**2  # coupling
     z[1, nx + 2] = 1.0 / tau**2  # forcing
     z[nx + 2, nx + 3] = 1.0
-    e = scipy.linalg.expm(z * dt)[:nx]
+    e = expm(z * dt)[:nx]
     m = np.empty((nx, nx + 4))
     m[:, :nx] = e[:, :nx]
     m[:, nx] = e[:, nx]                               # g0
