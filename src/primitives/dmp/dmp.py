@@ -428,8 +428,8 @@ class DMP(DMPBase, OldDemoNames):
         -----
         Given the forcing term the transformation system is linear: it is integrated with its
         exact discretisation, the input (goal and forcing term) linear between integration
-        nodes, and the recurrence runs over all dimensions at once in compiled code. A goal
-        schedule is held over each step, its jumps (and ``t0 + tau``) are nodes: exact.
+        nodes, and the recurrence runs over all dimensions at once (blocked matrix products).
+        A goal schedule is held over each step, its jumps (and ``t0 + tau``) are nodes: exact.
         The nodes are ``t0`` and the output times from ``t0`` on, refined so that no step
         exceeds ``MAX_STEP * tau`` (discrete, ``tau / 400``) or ``MAX_STEP_RHYTHMIC`` of the
         period (rhythmic, ``2 pi tau / 1000``); outputs are sampled at the requested times.

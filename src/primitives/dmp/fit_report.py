@@ -10,7 +10,8 @@ import numpy as np
 from .._validation import readonly
 from ..errors import FitWarning
 
-__all__ = ["CONDITION_LIMIT", "FitReport", "RESIDUAL_LIMIT", "degenerate_mask", "DEGENERATE_REL"]
+__all__ = ["CONDITION_LIMIT", "FitReport", "RESIDUAL_LIMIT", "degenerate_mask", "DEGENERATE_REL",
+           "extremes"]
 
 #: A fit warns when its normal matrix is more ill-conditioned than this.
 CONDITION_LIMIT = 1e12
@@ -20,18 +21,30 @@ RESIDUAL_LIMIT = 0.05
 DEGENERATE_REL = 0.01
 
 
-def degenerate_mask(y: np.ndarray, y0: np.ndarray, g: np.ndarray) -> np.ndarray:
+def degenerate_mask(y: np.ndarray, y0: np.ndarray, g: np.ndarray,
+                    ext: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Which dimensions scale their forcing term with ``g - y0``: shape (B, n) of bool.
 
     A dimension is *not* scaled when ``|g - y0|`` is below ``DEGENERATE_REL`` (1 %) of the
     dimension's own excursion ``max y - min y`` over the demonstration (noisy end points of
     a movement that returns to its start differ only by sensor noise: scaling by that
     difference would blow the shape up by its inverse), or below ``1e-10 max(1, |y|)``
-    (a constant dimension).
+    (a constant dimension). ``ext`` is ``extremes(y)`` if already known.
     """
-    excursion = y.max(axis=1) - y.min(axis=1)                   # (B, n): np.ptp
-    floor = 1e-10 * np.maximum(1.0, np.abs(y).max(axis=1))
+    mx, mn = extremes(y) if ext is None else ext
+    excursion = mx - mn                                         # (B, n): np.ptp
+    floor = 1e-10 * np.maximum(1.0, np.maximum(mx, -mn))        # max |y|, exactly
     return np.abs(g - y0) > np.maximum(DEGENERATE_REL * excursion, floor)
+
+
+def extremes(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Maximum and minimum of ``y`` (B, P, n) over the samples, each (B, n), exactly.
+
+    The samples are made the contiguous axis first: reductions over a short inner axis are
+    slow.
+    """
+    yt = np.ascontiguousarray(np.swapaxes(y, 1, 2))
+    return yt.max(axis=2), yt.min(axis=2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,8 +117,9 @@ class FitReport:
                 f"ridge={self.ridge:.3g})")
 
 
-def relative_residual(residual: np.ndarray, y: np.ndarray) -> np.ndarray:
+def relative_residual(residual: np.ndarray, y: np.ndarray,
+                      ext: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """``residual`` (..., n) over the excursion of ``y`` (B, P, n), pooled over demos."""
-    flat = y.reshape(-1, y.shape[-1])
-    ex = flat.max(axis=0) - flat.min(axis=0)  # np.ptp
+    mx, mn = extremes(y) if ext is None else ext
+    ex = mx.max(axis=0) - mn.min(axis=0)  # np.ptp over every sample of every demonstration
     return residual / np.where(ex > 0, ex, 1.0)

@@ -16,7 +16,7 @@ import numpy.typing as npt
 
 from .._validation import as_matrix, as_times, positive
 from ..errors import InvalidParameterError
-from .fit_report import FitReport, degenerate_mask, relative_residual
+from .fit_report import FitReport, degenerate_mask, extremes, relative_residual
 from .forcing_term import ForcingTerm
 from .period import estimate_period
 from .position_regression import DEFAULT_RIDGE, shared_position_operator
@@ -153,7 +153,8 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float,
                                    ridge)
     op, resp, free_start, free_goal, cond = ops
     y0, g = ya[:, 0, :], ya[:, -1, :]
-    scaled = degenerate_mask(ya, y0, g) & scale_forcing
+    ext = extremes(ya)
+    scaled = degenerate_mask(ya, y0, g, ext) & scale_forcing
     scale = np.where(scaled, g - y0, 1.0)                          # (B, n)
     free = free_start[None, :, None] * y0[:, None, :] + free_goal[None, :, None] * g[:, None, :]
     rhs = ((ya - free) / scale[:, None, :]).transpose(1, 0, 2).reshape(p, b * n)
@@ -162,19 +163,20 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float,
     rms = np.sqrt(np.add.reduce(res * res, axis=0) / p).reshape(b, n)  # np.mean, bit for bit
     weights = np.ascontiguousarray(w.T.reshape(b, n, dmp.n_basis))
     return _finish(dmp, weights, tau, y0, g, dmp.amplitude, scaled, ya, rms, cond, ridge,
-                   "positions", stacklevel=6)
+                   "positions", stacklevel=6, ext=ext)
 
 
 def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.ndarray,
             amplitude: np.ndarray, scaled: np.ndarray, ya: np.ndarray, rms: np.ndarray,
-            cond: float, ridge: float, method: str, stacklevel: int = 5) -> tuple[DMP, ...]:
+            cond: float, ridge: float, method: str, stacklevel: int = 5,
+            ext: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[DMP, ...]:
     """The fitted DMPs, each with its :class:`FitReport`; warns once for the batch.
 
     ``amplitude`` is (B, n), or (n,) when it is the same for every demonstration.
     """
     out = []
     reports = []
-    rel = relative_residual(rms, ya)
+    rel = relative_residual(rms, ya, ext)
     for i in range(weights.shape[0]):
         amp = amplitude if amplitude.ndim == 1 else amplitude[i]  # (n,): one for all
         d = dmp._copy_with(weights=weights[i], tau=tau, demo_start=np.array(y0[i]),
