@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 
@@ -90,7 +91,7 @@ class FitReport:
     def problems(self) -> list[str]:
         """Sentences naming what is wrong with the fit (empty when nothing is)."""
         out = []
-        if not np.isfinite(self.condition) or self.condition > CONDITION_LIMIT:
+        if not math.isfinite(self.condition) or self.condition > CONDITION_LIMIT:
             out.append(f"the regression is ill-conditioned (condition number "
                        f"{self.condition:.3g} > {CONDITION_LIMIT:g}); use fewer basis "
                        "functions, more samples or a larger ridge")

@@ -35,8 +35,24 @@ _THETA13 = 5.371920351148152
 
 
 def expm(a: np.ndarray) -> np.ndarray:
-    """The matrix exponential of a small square matrix ``a`` (Pade 13, scaling and squaring)."""
+    """The matrix exponential of a small square matrix ``a`` (Pade 13, scaling and squaring).
+
+    A matrix that would need more than 4 squarings (a very stiff step, far outside the usual
+    gains: a DMP step of 1 ms has a norm near 0.2) is left to SciPy's ``expm``, whose norm
+    estimates square fewer times.
+    """
     a = np.asarray(a, dtype=float)
+    if a.size and float(np.abs(a).sum(axis=0).max()) <= 16.0 * _THETA13:  # <= 4 squarings
+        r = _pade13(a)
+        if np.all(np.isfinite(r)):
+            return r
+    import scipy.linalg  # many squarings of a stiff step lose digits: SciPy's estimates
+
+    out: np.ndarray = scipy.linalg.expm(a)
+    return out
+
+
+def _pade13(a: np.ndarray) -> np.ndarray:
     norm = float(np.abs(a).sum(axis=0).max()) if a.size else 0.0
     s = max(0, math.ceil(math.log2(norm / _THETA13))) if norm > _THETA13 else 0
     if s:
@@ -128,8 +144,38 @@ def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray,
     x[:, :, 0] = x0
     if k == 0:
         return x
-    x[:, :, 1:] = _run(np.ascontiguousarray(phi, dtype=float), np.asarray(x0, dtype=float), w)
+    phi = np.ascontiguousarray(phi, dtype=float)
+    if _stiff(phi):
+        x[:, :, 1:] = _sequential(phi, np.asarray(x0, dtype=float), w)
+        return x
+    with np.errstate(over="ignore", invalid="ignore"):
+        x[:, :, 1:] = _run(phi, np.asarray(x0, dtype=float), w)
+    if not np.all(np.isfinite(x[:, :, -1])):
+        x[:, :, 1:] = _sequential(phi, np.asarray(x0, dtype=float), w)
     return x
+
+
+def _stiff(phi: np.ndarray) -> bool:
+    """Whether ``phi`` is far from the identity (entries above 10).
+
+    Its explicit powers then lose digits, so the recurrence runs step by step (never for the
+    usual gains and steps).
+    """
+    return bool(np.abs(phi).max() > 10.0)
+
+
+def _sequential(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """``x[1..K]``, one step after the other.
+
+    The fallback when the powers of ``phi`` in a block overflow or lose digits (a very stiff
+    system whose state stays finite).
+    """
+    out = np.empty(w.shape)
+    x = x0
+    for j in range(w.shape[2]):
+        x = phi @ x + w[:, :, j]
+        out[:, :, j] = x
+    return out
 
 
 def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndarray,
@@ -151,7 +197,16 @@ def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndar
     win = np.lib.stride_tricks.as_strided(
         up, (n, nb, length + 1), (up.strides[0], length * up.strides[1], up.strides[1]),
         writeable=False).reshape(n * nb, length + 1)
-    return _finish(phi, np.asarray(x0, dtype=float), (win @ hu).reshape(n, nb, 2, length), k)
+    x0 = np.asarray(x0, dtype=float)
+    if _stiff(phi):
+        x = np.full((2, n, k), np.inf)
+    else:
+        with np.errstate(over="ignore", invalid="ignore"):
+            x = _finish(phi, x0, (win @ hu).reshape(n, nb, 2, length), k)
+    if not np.all(np.isfinite(x[:, :, -1])):
+        w = b0[:, None, None] * u[None, :, :-1] + b1[:, None, None] * u[None, :, 1:]
+        x = _sequential(phi, x0, w)
+    return x
 
 
 def _run(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:

@@ -156,7 +156,11 @@ def _fit_positions(dmp: DMP, ts: np.ndarray, ya: np.ndarray, ridge: float,
     ext = extremes(ya)
     scaled = degenerate_mask(ya, y0, g, ext) & scale_forcing
     scale = np.where(scaled, g - y0, 1.0)                          # (B, n)
-    free = free_start[None, :, None] * y0[:, None, :] + free_goal[None, :, None] * g[:, None, :]
+    if b == 1:  # the same products in two dimensions (broadcasting three costs more)
+        free = (free_start[:, None] * y0[0] + free_goal[:, None] * g[0])[None]
+    else:
+        free = free_start[None, :, None] * y0[:, None, :] \
+            + free_goal[None, :, None] * g[:, None, :]
     rhs = ((ya - free) / scale[:, None, :]).transpose(1, 0, 2).reshape(p, b * n)
     w = op @ rhs                                                    # (N, B n)
     res = (resp @ w - rhs) * scale.reshape(-1)
@@ -186,7 +190,8 @@ def _finish(dmp: DMP, weights: np.ndarray, tau: float, y0: np.ndarray, g: np.nda
         object.__setattr__(d, "_fit_report", rep)
         out.append(d)
         reports.append(rep)
-    reports[int(np.argmax(rel.max(axis=1)))].warn(stacklevel=stacklevel)
+    worst = 0 if len(reports) == 1 else int(np.argmax(rel.max(axis=1)))
+    reports[worst].warn(stacklevel=stacklevel)
     return tuple(out)
 
 
