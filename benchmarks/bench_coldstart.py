@@ -2,7 +2,8 @@
 
     python benchmarks/bench_coldstart.py [--quick]
 
-Rows: ``import primitives``; loading planar2 and the Panda; importing, constructing, fitting and
+Rows: ``import primitives``; the floor of any robot load (``import numpy, mujoco``, not
+ours); loading planar2 and the Panda; importing, constructing, fitting and
 rolling out a first DMP; a first native run. Each is the median over fresh processes minus a
 bare interpreter's start. The processes run as after ``pip install`` (which compiles every
 module to bytecode): our modules' bytecode is cached in a temporary folder, also when
@@ -26,6 +27,8 @@ import _bench  # before numpy: pins BLAS to one thread
 
 CASES = {
     "import primitives": ("import primitives", 0.1),
+    # what any robot load pays before a line of ours: the two imports MuJoCo needs
+    "floor: import numpy, mujoco (not ours)": ("import numpy, mujoco", None),
     "load planar2": ("import primitives as pm; pm.robots.load('planar2')", 0.3),
     "load panda": ("import primitives as pm; pm.robots.load('panda')", 0.3),
     "first DMP (import, construct, fit, roll out)": (
