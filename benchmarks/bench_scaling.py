@@ -3,12 +3,15 @@
     python benchmarks/bench_scaling.py [--quick]
 
 For planar2 (2 DOF), planar5 (5), UR5 (6) and the Panda (7), and for 1 to 6 impedance terms on
-planar2 and the Panda: a bare ``mj_step`` loop, ``primitives.native.run`` and
-``Simulation.run`` with either control model, in microseconds per step (medians of interleaved
-repeats, BLAS pinned to one thread); native.run's figure includes its fixed cost per run (the
-virtual trajectories sampled on the grid, the record: a few tenths of a millisecond), spread over
-the run's steps. The last lines fit a straight line through the per-term
-costs and say which part dominates where.
+planar2 and the Panda: a bare ``mj_step`` loop, a bare ``mujoco.rollout`` with MuJoCo's profiling
+timer replaced by one reading no clock (the stepping native runs do: see ``native/_runner.py``),
+``primitives.native.run`` and ``Simulation.run`` with either control model, in microseconds per
+step (medians of interleaved repeats, BLAS pinned to one thread); native.run's figure includes its
+fixed cost per run (the virtual trajectories sampled on the grid, the record: a few tenths of a
+millisecond), spread over the run's steps. The last lines fit a straight line through the per-term
+costs over each loop's own baseline (native over the no-timer rollout, Python over the bare
+``mj_step`` loop, which keeps the timers as ``Simulation.run`` does) and say which part dominates
+where.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from __future__ import annotations
 import _bench  # before numpy: pins BLAS to one thread
 import mujoco
 import numpy as np
+from mujoco import rollout
 
 import primitives as pm
 from primitives import native
@@ -30,7 +34,9 @@ from primitives.eda import (
 
 SECOND_FRAME = {"planar2": "link2", "planar5": "link3", "ur5": "forearm_link",
                 "panda": "panda_link4"}
-LOOPS = ("bare mj_step", "native", "Python, mujoco", "Python, pinocchio")
+LOOPS = ("bare mj_step", "bare, no timers", "native", "Python, mujoco", "Python, pinocchio")
+BASE = {"native": "bare, no timers", "Python, mujoco": "bare mj_step",
+        "Python, pinocchio": "bare mj_step"}  # the stepping each loop does, without control
 
 
 def terms(arm: pm.robots.RobotArm, count: int) -> pm.Action:
@@ -53,6 +59,25 @@ def bare(arm: pm.robots.RobotArm, steps: int) -> None:
         mujoco.mj_step(m, d)
 
 
+def bare_native(arm: pm.robots.RobotArm, steps: int) -> None:
+    """The stepping of a native run without its callback: mujoco.rollout, no-clock timer."""
+    from primitives.native._kernel import no_clock
+
+    m = arm.mj_model
+    d = mujoco.MjData(m)
+    d.qpos[:] = arm.home
+    mujoco.mj_forward(m, d)
+    full = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.empty((1, mujoco.mj_stateSize(m, full)))
+    mujoco.mj_getState(m, d, state[0], full)
+    control = np.zeros((1, steps, m.nu))
+    mujoco.set_mjcb_time(no_clock().ctypes)
+    try:
+        rollout.rollout(m, d, state, control)
+    finally:
+        mujoco.set_mjcb_time(None)
+
+
 def row(arm: pm.robots.RobotArm, action: pm.Action, steps: int, repeats: int
         ) -> dict[str, float]:
     dt = arm.mj_model.opt.timestep
@@ -61,6 +86,7 @@ def row(arm: pm.robots.RobotArm, action: pm.Action, steps: int, repeats: int
     sim_mj, sim_pin = pm.Simulation(arm, control_model="mujoco"), pm.Simulation(arm)
     cases = dict(zip(LOOPS, (
         _bench.timed(lambda: bare(arm, steps), steps / 1e6, _bench.CPU),
+        _bench.timed(lambda: bare_native(arm, steps), steps / 1e6, _bench.CPU),
         _bench.timed(lambda: native.run(arm, action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
         _bench.timed(lambda: sim_mj.run(action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
         _bench.timed(lambda: sim_pin.run(action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
@@ -97,17 +123,20 @@ def main() -> None:
             print(_line(f"{name}, {count} term{'s' if count > 1 else ''}", res[count]),
                   flush=True)
         x = np.arange(1, 7)
-        slopes[name] = {k: float(np.polyfit(x, [res[c][k] for c in x], 1)[0]) for k in LOOPS}
+        # each loop over its own baseline measured in the same round: the slope of the
+        # difference, and the difference itself
+        over = {k: [res[c][k] - res[c][base] for c in x] for k, base in BASE.items()}
+        slopes[name] = {k: float(np.polyfit(x, v, 1)[0]) for k, v in over.items()}
         b = float(np.median([res[c]["bare mj_step"] for c in x]))
-        nat = float(np.median([res[c]["native"] - res[c]["bare mj_step"] for c in x]))
-        py = float(np.median([res[c]["Python, mujoco"] - res[c]["bare mj_step"] for c in x]))
+        b0 = float(np.median([res[c]["bare, no timers"] for c in x]))
+        nat, py = float(np.median(over["native"])), float(np.median(over["Python, mujoco"]))
         print(f"   {name}: each term adds {slopes[name]['native']:.2f} us natively, "
               f"{slopes[name]['Python, mujoco']:.2f} us (mujoco model) and "
               f"{slopes[name]['Python, pinocchio']:.2f} us (pinocchio model) in Python; the "
-              f"bare step is {b:.2f} us.")
+              f"bare step is {b:.2f} us ({b0:.2f} us without timers, as native steps).")
         print(f"   {name}: natively the MuJoCo step dominates (the callback adds {nat:.2f} us, "
-              f"{nat / b:.0%} of a step); in Python the control loop does ({py:.2f} us over "
-              f"the step, {py / b:.1f} steps' worth).")
+              f"{nat / b0:.0%} of a step without timers); in Python the control loop does "
+              f"({py:.2f} us over the step, {py / b:.1f} steps' worth).")
     growth = {k: by_dof["panda"][k] / by_dof["planar2"][k] for k in LOOPS}
     print("-- from 2 to 7 DOF the cost grows "
           + ", ".join(f"{growth[k]:.2f}x ({k})" for k in LOOPS)
