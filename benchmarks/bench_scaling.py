@@ -3,18 +3,20 @@
     python benchmarks/bench_scaling.py [--quick]
 
 For planar2 (2 DOF), planar5 (5), UR5 (6) and the Panda (7), and for 1 to 6 impedance terms on
-planar2 and the Panda: a bare ``mj_step`` loop, a bare ``mujoco.rollout`` with MuJoCo's profiling
-timer replaced by one reading no clock (the stepping native runs do: see ``native/_runner.py``),
+planar2 and the Panda: a bare ``mj_step`` loop from the home posture without torques, a replay (the
+native run's torques through ``mujoco.rollout`` with MuJoCo's profiling timer replaced by one
+reading no clock: the stepping native runs do, see ``native/_runner.py``),
 ``primitives.native.run`` and ``Simulation.run`` with either control model, in microseconds per
 step (medians of interleaved repeats, BLAS pinned to one thread); native.run's figure includes its
 fixed cost per run (the virtual trajectories sampled on the grid, the record: a few tenths of a
 millisecond), spread over the run's steps. The last lines fit a straight line through the per-term
-costs over each loop's own baseline (native over the no-timer rollout, Python over the bare
-``mj_step`` loop, which keeps the timers as ``Simulation.run`` does) and say which part dominates
-where.
+costs over each loop's own baseline (native over the replay, Python over the bare ``mj_step`` loop,
+which keeps the timers as ``Simulation.run`` does) and say which part dominates where.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import _bench  # before numpy: pins BLAS to one thread
 import mujoco
@@ -34,8 +36,8 @@ from primitives.eda import (
 
 SECOND_FRAME = {"planar2": "link2", "planar5": "link3", "ur5": "forearm_link",
                 "panda": "panda_link4"}
-LOOPS = ("bare mj_step", "bare, no timers", "native", "Python, mujoco", "Python, pinocchio")
-BASE = {"native": "bare, no timers", "Python, mujoco": "bare mj_step",
+LOOPS = ("bare mj_step", "replay, no timers", "native", "Python, mujoco", "Python, pinocchio")
+BASE = {"native": "replay, no timers", "Python, mujoco": "bare mj_step",
         "Python, pinocchio": "bare mj_step"}  # the stepping each loop does, without control
 
 
@@ -59,34 +61,44 @@ def bare(arm: pm.robots.RobotArm, steps: int) -> None:
         mujoco.mj_step(m, d)
 
 
-def bare_native(arm: pm.robots.RobotArm, steps: int) -> None:
-    """The stepping of a native run without its callback: mujoco.rollout, no-clock timer."""
+def replay(arm: pm.robots.RobotArm, tau: np.ndarray, q0: np.ndarray) -> Callable[[], None]:
+    """The stepping of a native run without its callback: its torques fed to mujoco.rollout,
+    MuJoCo's profiling timer replaced by the no-clock one, as native runs step.
+
+    The same states as the native run (the Panda does not fall onto its joint limits as the
+    bare ``mj_step`` loop's does), so native over this is what the callback costs.
+    """
     from primitives.native._kernel import no_clock
+    from primitives.native._runner import actuator_dofs
 
     m = arm.mj_model
     d = mujoco.MjData(m)
-    d.qpos[:] = arm.home
+    d.qpos[:] = q0
     mujoco.mj_forward(m, d)
     full = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.empty((1, mujoco.mj_stateSize(m, full)))
     mujoco.mj_getState(m, d, state[0], full)
-    control = np.zeros((1, steps, m.nu))
-    mujoco.set_mjcb_time(no_clock().ctypes)
-    try:
-        rollout.rollout(m, d, state, control)
-    finally:
-        mujoco.set_mjcb_time(None)
+    control = np.ascontiguousarray(tau[:, actuator_dofs(m)])[None]
+    clock = no_clock()
+
+    def run() -> None:
+        mujoco.set_mjcb_time(clock.ctypes)
+        try:
+            rollout.rollout(m, d, state, control)
+        finally:
+            mujoco.set_mjcb_time(None)
+    return run
 
 
 def row(arm: pm.robots.RobotArm, action: pm.Action, steps: int, repeats: int
         ) -> dict[str, float]:
     dt = arm.mj_model.opt.timestep
     q0 = np.asarray(arm.home, dtype=float) + 0.05
-    native.run(arm, action, 2 * dt, q=q0)  # compiled once per process, outside the timing
+    rec = native.run(arm, action, steps * dt, q=q0)  # compiled outside the timing
     sim_mj, sim_pin = pm.Simulation(arm, control_model="mujoco"), pm.Simulation(arm)
     cases = dict(zip(LOOPS, (
         _bench.timed(lambda: bare(arm, steps), steps / 1e6, _bench.CPU),
-        _bench.timed(lambda: bare_native(arm, steps), steps / 1e6, _bench.CPU),
+        _bench.timed(replay(arm, rec.tau, q0), steps / 1e6, _bench.CPU),
         _bench.timed(lambda: native.run(arm, action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
         _bench.timed(lambda: sim_mj.run(action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
         _bench.timed(lambda: sim_pin.run(action, steps * dt, q=q0), steps / 1e6, _bench.CPU),
@@ -128,14 +140,14 @@ def main() -> None:
         over = {k: [res[c][k] - res[c][base] for c in x] for k, base in BASE.items()}
         slopes[name] = {k: float(np.polyfit(x, v, 1)[0]) for k, v in over.items()}
         b = float(np.median([res[c]["bare mj_step"] for c in x]))
-        b0 = float(np.median([res[c]["bare, no timers"] for c in x]))
+        b0 = float(np.median([res[c]["replay, no timers"] for c in x]))
         nat, py = float(np.median(over["native"])), float(np.median(over["Python, mujoco"]))
         print(f"   {name}: each term adds {slopes[name]['native']:.2f} us natively, "
               f"{slopes[name]['Python, mujoco']:.2f} us (mujoco model) and "
               f"{slopes[name]['Python, pinocchio']:.2f} us (pinocchio model) in Python; the "
-              f"bare step is {b:.2f} us ({b0:.2f} us without timers, as native steps).")
+              f"bare step is {b:.2f} us, the native run's own stepping (the replay) {b0:.2f} us.")
         print(f"   {name}: natively the MuJoCo step dominates (the callback adds {nat:.2f} us, "
-              f"{nat / b0:.0%} of a step without timers); in Python the control loop does "
+              f"{nat / b0:.0%} of its step); in Python the control loop does "
               f"({py:.2f} us over the step, {py / b:.1f} steps' worth).")
     growth = {k: by_dof["panda"][k] / by_dof["planar2"][k] for k in LOOPS}
     print("-- from 2 to 7 DOF the cost grows "
