@@ -120,8 +120,18 @@ def _task_episodes(arm: pm.robots.RobotArm, count: int) -> list[pm.Action]:
         for a in np.linspace(0.0, 2 * np.pi, count, endpoint=False)]
 
 
-def _bare_batch(arm: pm.robots.RobotArm, count: int, steps: int, threads: int) -> None:
-    # the same batch shape through mujoco.rollout with no callback: pure C, zero torque
+def _bare_batch(arm: pm.robots.RobotArm, count: int, steps: int, threads: int,
+                timers: bool = True) -> None:
+    # the same batch shape through mujoco.rollout with no callback: pure C, zero torque;
+    # timers=False: with the no-clock timer native runs step with
+    if not timers:
+        from primitives.native._kernel import no_clock
+
+        mujoco.set_mjcb_time(no_clock().ctypes)
+        try:
+            return _bare_batch(arm, count, steps, threads)
+        finally:
+            mujoco.set_mjcb_time(None)
     m = arm.mj_model
     datas = [mujoco.MjData(m) for _ in range(threads)]
     datas[0].qpos[:] = [0.3, 1.2]
@@ -144,29 +154,37 @@ def batch(quick: bool) -> list[str]:
     for threads in (1, 2):
         run = (lambda th: lambda: native.run_batch(arm, acts, 1.5, q=q0, threads=th))(threads)
         bare = (lambda th: lambda: _bare_batch(arm, count, 1500, th))(threads)
+        quiet = (lambda th: lambda: _bare_batch(arm, count, 1500, th, False))(threads)
         cases[f"native {threads}"] = _bench.timed(run)
         cases[f"native {threads} cpu"] = _bench.timed(run, clock=_bench.CPU)
         cases[f"bare {threads}"] = _bench.timed(bare)
         cases[f"bare {threads} cpu"] = _bench.timed(bare, clock=_bench.CPU)
+        cases[f"no timers {threads}"] = _bench.timed(quiet)
+        cases[f"no timers {threads} cpu"] = _bench.timed(quiet, clock=_bench.CPU)
     res = _bench.interleaved(cases, repeats)  # type: ignore[arg-type]
     speed = res["native 1"] / res["native 2"]
     bare = res["bare 1"] / res["bare 2"]
+    quiet = res["no timers 1"] / res["no timers 2"]
     lines = [f"batch of {count} planar2 episodes (1.5 s, TaskImpedance), wall and process CPU "
-             "time; the same batch through mujoco.rollout without a callback (pure C) beside it:"]
-    for kind in ("native", "bare"):
+             "time; the same batch through mujoco.rollout without a callback (pure C) beside it, "
+             "with MuJoCo's timers and without (the stepping native runs do):"]
+    label = {"native": "native.run_batch", "bare": "bare rollout", "no timers": "  no timers"}
+    for kind in ("native", "bare", "no timers"):
         for th in (1, 2):
             w, c = res[f"{kind} {th}"], res[f"{kind} {th} cpu"]
-            lines.append(f"  {kind + ' rollout' if kind == 'bare' else 'native.run_batch':18s} "
+            lines.append(f"  {label[kind]:18s} "
                          f"{th} thread{'s' if th > 1 else ' '} wall {w * 1e3:7.1f} ms "
                          f"({w / steps * 1e6:.2f} us/step)  CPU {c * 1e3:7.1f} ms")
     lines.append(f"  2 threads / 1 thread (wall): native {speed:.2f}x, pure C {bare:.2f}x "
                  f"(native / pure C: {speed / bare:.2f}; CPU per step 2 vs 1 thread: native "
                  f"{res['native 2 cpu'] / res['native 1 cpu']:.2f}, pure C "
-                 f"{res['bare 2 cpu'] / res['bare 1 cpu']:.2f})")
+                 f"{res['bare 2 cpu'] / res['bare 1 cpu']:.2f}); pure C without timers "
+                 f"{quiet:.2f}x")
     lines.append(f"  goal: native 2 threads >= {GOALS['batch']}x one thread: {speed:.2f}x "
                  f"({'met' if speed >= GOALS['batch'] else 'NOT met'}"
                  + ("" if speed >= GOALS["batch"] else
-                    f"; pure C reaches {bare:.2f}x in the same run: the other core is busy")
+                    f"; in the same run pure C reaches {bare:.2f}x, {quiet:.2f}x without "
+                    "timers as native steps")
                  + ")")
     return lines
 
