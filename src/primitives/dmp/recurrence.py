@@ -119,8 +119,7 @@ def _hold_matrix(phi_bytes: bytes, b_bytes: bytes, length: int) -> np.ndarray:
     return hu
 
 
-def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray,
-                      poles: tuple[complex, complex] | None = None) -> np.ndarray:
+def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
     """States of ``x[k+1] = phi x[k] + w[k]``, ``k = 0..K-1``, for a 2-state system.
 
     Parameters
@@ -131,8 +130,6 @@ def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray,
         The initial state (one column per dimension).
     w : ndarray, shape (2, n, K)
         The input of each step (time last).
-    poles : (complex, complex), optional
-        Unused (kept for callers of 0.1; the state-space form needs no poles).
 
     Returns
     -------
@@ -198,15 +195,14 @@ def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndar
         up, (n, nb, length + 1), (up.strides[0], length * up.strides[1], up.strides[1]),
         writeable=False).reshape(n * nb, length + 1)
     x0 = np.asarray(x0, dtype=float)
-    if _stiff(phi):
-        x = np.full((2, n, k), np.inf)
-    else:
+    if not _stiff(phi):
         with np.errstate(over="ignore", invalid="ignore"):
             x = _finish(phi, x0, (win @ hu).reshape(n, nb, 2, length), k)
-    if not np.all(np.isfinite(x[:, :, -1])):
-        w = b0[:, None, None] * u[None, :, :-1] + b1[:, None, None] * u[None, :, 1:]
-        x = _sequential(phi, x0, w)
-    return x
+        if np.all(np.isfinite(x[:, :, -1])):
+            return x
+    # a step matrix far from the identity, or an overflow in the blocks: step by step
+    w = b0[:, None, None] * u[None, :, :-1] + b1[:, None, None] * u[None, :, 1:]
+    return _sequential(phi, x0, w)
 
 
 def _run(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:

@@ -10,6 +10,7 @@ term the system depends on its own state: :func:`rollout_online` steps a
 from __future__ import annotations
 
 import math
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -38,6 +39,7 @@ MAX_STEP_RHYTHMIC = 1.0 / 1000.0
 BASIS_BYTES = 16 * 2**20
 _BASIS: OrderedDict[tuple[Any, ...], tuple[list[tuple[slice, np.ndarray, np.ndarray]], int]] \
     = OrderedDict()
+_BASIS_LOCK = threading.Lock()
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -197,18 +199,20 @@ def basis_on(dmp: DMP, s: np.ndarray, ta: np.ndarray, tau: float, t0: float
         return ft.exponentials(s)
     key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s, tau, t0,
            ta.tobytes())
-    hit = _BASIS.get(key)
-    if hit is not None:
-        _BASIS.move_to_end(key)
-        return hit[0]
+    with _BASIS_LOCK:  # rollouts may run in several threads at once
+        hit = _BASIS.get(key)
+        if hit is not None:
+            _BASIS.move_to_end(key)
+            return hit[0]
     blocks = ft.exponentials(s)
     for _, _, e in blocks:
         e.setflags(write=False)
-    size = sum(e.nbytes + i.nbytes for _, i, e in blocks)
+    size = sum(e.nbytes + i.nbytes for _, i, e in blocks) + len(key[-1])
     if size <= BASIS_BYTES // 2:
-        _BASIS[key] = (blocks, size)
-        while len(_BASIS) > 8 or sum(v[1] for v in _BASIS.values()) > BASIS_BYTES:
-            _BASIS.popitem(last=False)
+        with _BASIS_LOCK:
+            _BASIS[key] = (blocks, size)
+            while len(_BASIS) > 8 or sum(v[1] for v in _BASIS.values()) > BASIS_BYTES:
+                _BASIS.popitem(last=False)
     return blocks
 
 

@@ -8,9 +8,7 @@ forcing term, and the recurrence runs over every dimension at once
 
 from __future__ import annotations
 
-import cmath
 import functools
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,7 +171,7 @@ class TransformationSystem:
             dt = float(dts[a]) if b - a == 1 else float(dts[a:b].mean())
             phi, w = self._inputs(tau, dt, fs[:, a:b], fe[:, a + 1:b + 1], gt[:, a:b + 1],
                                   "step", goal_filter, None if gst is None else gst[:, :, a:b])
-            x[:, :, a:b + 1] = linear_recurrence(phi, x[:, :, a], w, self._poles(tau, dt))
+            x[:, :, a:b + 1] = linear_recurrence(phi, x[:, :, a], w)
         return x[0].T, x[1].T
 
     def _inputs(self, tau: float, dt: float, fa: np.ndarray, fb: np.ndarray, g: np.ndarray,
@@ -205,16 +203,6 @@ class TransformationSystem:
         for c in range(2):
             w[c] = b0[c] * ua + b1[c] * ub + (b0[c] + b1[c]) * g[:, :-1]
         return phi, w
-
-    def _poles(self, tau: float, dt: float) -> tuple[complex, complex]:
-        """The eigenvalues ``exp(lambda dt)`` of the step matrix, in closed form."""
-        a, b = self.alpha_z, self.beta_z
-        disc = a * a - 4.0 * a * b
-        if disc >= 0.0:
-            r = math.sqrt(disc)
-            return (math.exp((-a + r) / (2.0 * tau) * dt), math.exp((-a - r) / (2.0 * tau) * dt))
-        p = cmath.exp(complex(-a, math.sqrt(-disc)) / (2.0 * tau) * dt)
-        return p, p.conjugate()
 
     def online_matrix(self, tau: float, dt: float,
                       goal_filter: FirstOrderGoal | SecondOrderGoal | None) -> np.ndarray:
