@@ -17,10 +17,16 @@ def _step_matrix(dt):
     return scipy.linalg.expm(np.array([[0.0, 1.0], [-25.0, -10.0]]) * dt)
 
 
+# a DMP's step, and a step matrix far from the identity (the blocks hand it to the step-by-step
+# fallback): both must be the plain loop
+STEPS = {"dmp": lambda dt: _step_matrix(dt), "far": lambda dt: np.array([[0.5, 20.0], [0.0, 0.5]])}
+
+
+@pytest.mark.parametrize("step", sorted(STEPS))
 @pytest.mark.parametrize("k", [0, 1, 2, 31, 32, 33, 1025, 3000])
-def test_linear_recurrence_is_the_sequential_loop(k):
+def test_linear_recurrence_is_the_sequential_loop(k, step):
     rng = np.random.default_rng(k)
-    phi = _step_matrix(1e-3)
+    phi = STEPS[step](1e-3)
     x0, w = rng.normal(size=(2, 3)), rng.normal(size=(2, 3, k))
     ref = np.empty((2, 3, k + 1))
     ref[:, :, 0] = x0
@@ -30,10 +36,11 @@ def test_linear_recurrence_is_the_sequential_loop(k):
     assert np.abs(x - ref).max() <= 1e-13 * np.abs(ref).max()
 
 
+@pytest.mark.parametrize("step", sorted(STEPS))
 @pytest.mark.parametrize("k", [1, 2, 31, 32, 33, 1025])
-def test_hold_recurrence_is_the_sequential_loop(k):
+def test_hold_recurrence_is_the_sequential_loop(k, step):
     rng = np.random.default_rng(k)
-    phi = _step_matrix(2e-3)
+    phi = STEPS[step](2e-3)
     b0, b1 = rng.normal(size=2), rng.normal(size=2)
     x0, u = rng.normal(size=(2, 4)), rng.normal(size=(4, k + 1))
     x = x0.copy()
@@ -52,6 +59,16 @@ def test_expm_agrees_with_scipy(scale):
     a = rng.normal(size=(6, 6)) * scale
     ref = scipy.linalg.expm(a)
     assert np.abs(expm(a) - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("a", [
+    np.diag([-200.0, 1.0]),                                   # a large norm: handed to SciPy
+    np.array([[0.0, 1.0], [-25.0, -10.0]]) / 1e-3 * 0.1,      # tau 1 ms, dt 0.1 s
+    np.array([[0.0, 1.0], [-25.0, -10.0]]) / 100.0 * 1e-4,    # tau 100 s, dt 0.1 ms
+], ids=["large-norm", "stiff-dmp-step", "slow-dmp-step"])
+def test_expm_agrees_with_scipy_at_the_extremes(a):
+    ref = scipy.linalg.expm(a)
+    assert np.abs(expm(a) - ref).max() <= 1e-12 * max(np.abs(ref).max(), 1e-300)
 
 
 def test_a_long_fine_rollout_matches_a_long_double_recurrence():
@@ -127,3 +144,16 @@ def test_a_repeated_rollout_on_the_same_grid_equals_the_first_bit_for_bit(paper_
         assert np.array_equal(getattr(first, name), getattr(again, name))
         assert np.array_equal(getattr(other_first, name), getattr(other_fresh, name))
     assert not np.array_equal(first.positions, other_first.positions)
+
+
+def test_every_public_name_of_dmp_resolves_lazily():
+    # the lazy table, the TYPE_CHECKING imports and __all__ are three lists: a fresh
+    # interpreter must find every name of __all__, and an unknown one must be an AttributeError
+    code = ("import primitives.dmp as d\n"
+            "missing = [n for n in d.__all__ if getattr(d, n, None) is None]\n"
+            "assert not missing, missing\n"
+            "assert not hasattr(d, 'no_such_name')\n"
+            "print(len(d.__all__))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout) > 20

@@ -53,7 +53,9 @@ def __getattr__(name: str) -> Any:
     if where is None:
         try:  # a submodule (primitives.dmp.rollout, ...) read as an attribute
             return importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError:
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":  # a real submodule failed to import: say why
+                raise
             raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
     value = getattr(importlib.import_module(where, __name__), name)
     globals()[name] = value
