@@ -110,7 +110,7 @@ def test_after_a_run_the_robot_holds_the_last_tick_as_without_fusion(
     np.testing.assert_array_equal(after[1], sim.robot.jacobian("ee"))
 
 
-def test_what_cannot_be_fused_runs_as_before() -> None:
+def test_what_cannot_be_fused_runs_the_actions_own_torque() -> None:
     # a term of the user's, a frame only Pinocchio has, a term with signals, another robot
     arm = pm.robots.load("panda")
     p0 = arm.forward_kinematics(arm.home)
@@ -125,7 +125,14 @@ def test_what_cannot_be_fused_runs_as_before() -> None:
         bound = Z.bind(sim.robot, np.arange(3) * 0.001)
         is_view = control_model != "pinocchio"
         assert not is_view or fused.fuse(bound, sim.robot, sim.mj_model, sim.mj_data) is None
-        run = sim.run(Z, 0.05)
+        run = sim.run(Z, 0.05, q=arm.home + 0.1, dq=np.linspace(-0.5, 0.5, arm.dof))
+        assert np.abs(run.tau[0]).max() > 0.1  # a torque to compare, not zeros
+        # the first applied torque is the action's own, computed on a Pinocchio model of the
+        # arm at the same state (another backend, no simulation loop)
+        model = arm.model.fresh()
+        model.update(run.q[0], run.dq[0])
+        expected = Z.bind(model, np.arange(3) * 0.001).torque(0, 0.0)
+        np.testing.assert_allclose(run.tau[0], expected, rtol=1e-9, atol=1e-9)
         assert np.isfinite(run.tau).all() and len(run.t) == 50
 
 
