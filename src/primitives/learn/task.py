@@ -280,14 +280,14 @@ class Task:
             draw = self.disturbance.draw(key, self.duration, len(self.times), arm.dof)
             if draw["payload"] > 0.0:
                 arm = _with_payload(arm, self.disturbance.frame, draw["payload"])
+        pulses = [] if draw is None else [  # (start [s], force [N]) of the pushes
+            (float(t0), f) for t0, f in zip(draw["starts"], draw["forces"]) if np.any(f)]
         if self.engine == "native":
-            rec = self._native(arm, action, draw)
+            rec = self._native(arm, action, draw, pulses)
             if rec is not None:
                 return rec
         if draw is not None and draw["noise"] is not None:
             action = _Noisy(action, draw["noise"])
-        pulses = [] if draw is None else [
-            (float(t0), f) for t0, f in zip(draw["starts"], draw["forces"]) if np.any(f)]
         if arm is self.robot and not pulses:  # nothing of this draw stays in the simulation
             sim = self._simulation()
         else:
@@ -298,8 +298,8 @@ class Task:
             _pulse(sim, dist.frame, f, t0, t0 + dist.pulse_duration)
         return sim.run(action, self.duration, q=self.q, dq=self.dq)
 
-    def _native(self, arm: RobotArm, action: Action, draw: dict[str, Any] | None
-                ) -> Record | None:
+    def _native(self, arm: RobotArm, action: Action, draw: dict[str, Any] | None,
+                pulses: list[tuple[float, np.ndarray]]) -> Record | None:
         """The native engine's record, or None after warning why this episode cannot take it."""
         import warnings
 
@@ -315,12 +315,11 @@ class Task:
             noise = draw["noise"]
             if draw["payload"] > 0.0 and self.control_model == "pinocchio":
                 controller = self.robot.mj_model  # the controller does not know the payload
-            pushes = [Push(dist.frame, f, float(t0), float(t0) + dist.pulse_duration)
-                      for t0, f in zip(draw["starts"], draw["forces"]) if np.any(f)]
+            pushes = [Push(dist.frame, f, t0, t0 + dist.pulse_duration) for t0, f in pulses]
         dt = float(arm.mj_model.opt.timestep)
         records, reason = _native(arm, [action], step_count(self.duration, dt), self.q[None],
-                                  self.dq[None], ("ee",), 1, 1e4, [pushes], None, [noise],
-                                  controller)
+                                  self.dq[None], ("ee",), threads=1, vmax=1e4, pushes=[pushes],
+                                  noise=[noise], controller=controller)
         if records is not None:
             return records[0]
         warnings.warn(f"running on the Python path: {reason}", NativeFallbackWarning,
