@@ -119,6 +119,10 @@ def test_a_native_simulation_run_leaves_its_data_at_the_end_state(planar2):
     state = np.empty(mujoco.mj_stateSize(sim.mj_model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(sim.mj_model, d, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     assert np.all(np.isfinite(state))
+    # its poses are those of the end state (not left zero): the hand where Pinocchio puts it
+    sid = mujoco.mj_name2id(sim.mj_model, mujoco.mjtObj.mjOBJ_SITE, "ee")
+    np.testing.assert_allclose(d.site_xpos[sid], planar2.forward_kinematics(d.qpos, "ee"),
+                               rtol=0, atol=1e-12)
 
 
 def test_noise_and_a_controller_model_of_its_own(planar2):

@@ -291,6 +291,7 @@ class Simulation:
                 m, d = self.mj_model, self.mj_data
                 mujoco.mj_resetData(m, d)
                 mujoco.mj_setState(m, d, final[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
+                mujoco.mj_forward(m, d)  # poses and the rest derived from it, not left zero
                 d.time = (steps - 1) * float(m.opt.timestep)  # the loop's clock: t_k, then + dt
                 d.time += float(m.opt.timestep)
                 ctrl = np.asarray(records[0].tau[-1])[self._actuator_dof]
