@@ -48,13 +48,24 @@ def machine() -> str:
             f"Python {platform.python_version()}, {versions}; BLAS threads pinned to 1")
 
 
-def interleaved(cases: dict[str, Callable[[], float]], repeats: int) -> dict[str, float]:
-    """Median of ``repeats`` calls of every case, the cases taken in turn in every round."""
+def rounds(cases: dict[str, Callable[[], float]], repeats: int) -> dict[str, list[float]]:
+    """``repeats`` values of every case, the cases taken in turn in every round."""
     values: dict[str, list[float]] = {k: [] for k in cases}
     for _ in range(repeats):
         for name, case in cases.items():
             values[name].append(case())
-    return {k: statistics.median(v) for k, v in values.items()}
+    return values
+
+
+def interleaved(cases: dict[str, Callable[[], float]], repeats: int) -> dict[str, float]:
+    """Median of ``repeats`` calls of every case, the cases taken in turn in every round."""
+    return {k: statistics.median(v) for k, v in rounds(cases, repeats).items()}
+
+
+def round_ratio(values: dict[str, list[float]], a: str, b: str) -> float:
+    """Median over the rounds of ``a / b``: cases run side by side in each round, so the ratio
+    does not carry the drift of a shared machine's speed between rounds."""
+    return statistics.median(x / y for x, y in zip(values[a], values[b]))
 
 
 def timed(fn: Callable[[], object], per: float = 1.0,

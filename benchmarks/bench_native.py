@@ -11,10 +11,14 @@ episodes per second (the library task "reach": a 1.5 s planar2 episode, a variab
 a DMP rollout whose weights change every episode) through Task.episode on the Python path and
 with engine="native", and what remains of a native episode; the one-off cost of the first
 native run in a fresh process (numba's import and the compilation). Medians of interleaved
-repeats; BLAS pinned to one thread.
+repeats; the goals' ratios (2 threads / 1, Python / native) are medians of each round's ratio
+between calls run side by side; BLAS pinned to one thread.
 """
 
 from __future__ import annotations
+
+import statistics
+import time
 
 import _bench  # before numpy: pins BLAS to one thread
 import mujoco
@@ -145,41 +149,49 @@ def _bare_batch(arm: pm.robots.RobotArm, count: int, steps: int, threads: int,
 
 
 def batch(quick: bool) -> list[str]:
-    count, repeats = (8, 3) if quick else (32, 7)
+    count, repeats = (8, 3) if quick else (32, 11)
     arm = pm.robots.load("planar2")
     acts = _task_episodes(arm, count)
     q0 = [0.3, 1.2]
     steps = count * 1500
-    cases: dict[str, object] = {}
-    for threads in (1, 2):
-        run = (lambda th: lambda: native.run_batch(arm, acts, 1.5, q=q0, threads=th))(threads)
-        bare = (lambda th: lambda: _bare_batch(arm, count, 1500, th))(threads)
-        quiet = (lambda th: lambda: _bare_batch(arm, count, 1500, th, False))(threads)
-        cases[f"native {threads}"] = _bench.timed(run)
-        cases[f"native {threads} cpu"] = _bench.timed(run, clock=_bench.CPU)
-        cases[f"bare {threads}"] = _bench.timed(bare)
-        cases[f"bare {threads} cpu"] = _bench.timed(bare, clock=_bench.CPU)
-        cases[f"no timers {threads}"] = _bench.timed(quiet)
-        cases[f"no timers {threads} cpu"] = _bench.timed(quiet, clock=_bench.CPU)
-    res = _bench.interleaved(cases, repeats)  # type: ignore[arg-type]
-    speed = res["native 1"] / res["native 2"]
-    bare = res["bare 1"] / res["bare 2"]
-    quiet = res["no timers 1"] / res["no timers 2"]
+    kinds = {
+        "native": lambda th: native.run_batch(arm, acts, 1.5, q=q0, threads=th),
+        "bare": lambda th: _bare_batch(arm, count, 1500, th),
+        "no timers": lambda th: _bare_batch(arm, count, 1500, th, False),
+    }
+    # every round runs each kind on 1 and on 2 threads back to back (the order alternating),
+    # so a ratio is taken between calls a fraction of a second apart: on a shared machine the
+    # speed of the cores drifts over seconds, which a ratio of separate medians would carry
+    wall: dict[tuple[str, int], list[float]] = {(k, th): [] for k in kinds for th in (1, 2)}
+    cpu: dict[tuple[str, int], list[float]] = {(k, th): [] for k in kinds for th in (1, 2)}
+    for r in range(repeats):
+        for kind, fn in kinds.items():
+            for th in ((1, 2) if r % 2 == 0 else (2, 1)):
+                w0, c0 = time.perf_counter(), _bench.CPU()
+                fn(th)
+                cpu[kind, th].append(_bench.CPU() - c0)
+                wall[kind, th].append(time.perf_counter() - w0)
+    med = statistics.median
+    ratio = {k: med(a / b for a, b in zip(wall[k, 1], wall[k, 2])) for k in kinds}
     lines = [f"batch of {count} planar2 episodes (1.5 s, TaskImpedance), wall and process CPU "
-             "time; the same batch through mujoco.rollout without a callback (pure C) beside it, "
-             "with MuJoCo's timers and without (the stepping native runs do):"]
+             "time (medians); the same batch through mujoco.rollout without a callback (pure C) "
+             "beside it, with MuJoCo's timers and without (the stepping native runs do); "
+             f"{repeats} rounds, each running 1 and 2 threads back to back:"]
     label = {"native": "native.run_batch", "bare": "bare rollout", "no timers": "  no timers"}
-    for kind in ("native", "bare", "no timers"):
+    for kind in kinds:
         for th in (1, 2):
-            w, c = res[f"{kind} {th}"], res[f"{kind} {th} cpu"]
+            w, c = med(wall[kind, th]), med(cpu[kind, th])
             lines.append(f"  {label[kind]:18s} "
                          f"{th} thread{'s' if th > 1 else ' '} wall {w * 1e3:7.1f} ms "
                          f"({w / steps * 1e6:.2f} us/step)  CPU {c * 1e3:7.1f} ms")
-    lines.append(f"  2 threads / 1 thread (wall): native {speed:.2f}x, pure C {bare:.2f}x "
-                 f"(native / pure C: {speed / bare:.2f}; CPU per step 2 vs 1 thread: native "
-                 f"{res['native 2 cpu'] / res['native 1 cpu']:.2f}, pure C "
-                 f"{res['bare 2 cpu'] / res['bare 1 cpu']:.2f}); pure C without timers "
-                 f"{quiet:.2f}x")
+    speed, bare, quiet = ratio["native"], ratio["bare"], ratio["no timers"]
+    spread = sorted(a / b for a, b in zip(wall["native", 1], wall["native", 2]))
+    cpu_ratio = {k: med(cpu[k, 2]) / med(cpu[k, 1]) for k in kinds}
+    lines.append(f"  2 threads / 1 thread (wall, median of the rounds' ratios): native "
+                 f"{speed:.2f}x (rounds {spread[0]:.2f}-{spread[-1]:.2f}), pure C {bare:.2f}x, "
+                 f"pure C without timers {quiet:.2f}x (native / pure C: {speed / bare:.2f}; CPU "
+                 f"2 vs 1 thread: native {cpu_ratio['native']:.2f}, pure C "
+                 f"{cpu_ratio['bare']:.2f})")
     lines.append(f"  goal: native 2 threads >= {GOALS['batch']}x one thread: {speed:.2f}x "
                  f"({'met' if speed >= GOALS['batch'] else 'NOT met'}"
                  + ("" if speed >= GOALS["batch"] else
@@ -193,7 +205,7 @@ def learning(quick: bool) -> list[str]:
     from primitives.learn.library import make_task
     from primitives.native._program import translate
 
-    count, repeats = (3, 3) if quick else (12, 5)
+    count, repeats = (3, 3) if quick else (12, 9)
     python = make_task("reach").task  # VariableTaskImpedance on a DMP, planar2, 1.5 s
     fast = make_task("reach").task
     fast.engine = "native"
@@ -220,16 +232,17 @@ def learning(quick: bool) -> list[str]:
         "  the same without MuJoCo's timers": _bench.timed(
             lambda: [bare_rollout(arm, 1500, False) for _ in thetas], per, cpu),
     }
-    res = _bench.interleaved(cases, repeats)
+    raw = _bench.rounds(cases, repeats)
+    res = {k: statistics.median(v) for k, v in raw.items()}
     base = res["Task.episode, Python path"]
     lines = [f"learning episodes: library task 'reach' (planar2, 1.5 s, VariableTaskImpedance "
              f"on a DMP rollout whose weights change every episode), {count} per round, CPU time:"]
     for k, v in res.items():
         lines.append(f"  {k:36s} {v * 1e3:8.2f} ms/episode {1 / v:8.1f} episodes/s "
                      f"{base / v:6.1f}x")
-    best = base / res["Task.episode, engine='native'"]
-    lines.append(f"  goal: >= {GOALS['learning']}x the Python path: {best:.1f}x "
-                 f"({'met' if best >= GOALS['learning'] else 'NOT met'})")
+    best = _bench.round_ratio(raw, "Task.episode, Python path", "Task.episode, engine='native'")
+    lines.append(f"  goal: >= {GOALS['learning']}x the Python path (median of the rounds' "
+                 f"ratios): {best:.1f}x ({'met' if best >= GOALS['learning'] else 'NOT met'})")
     return lines
 
 

@@ -34,6 +34,34 @@ def test_schedule_is_held_outside_its_span_and_constant_for_equal_weights() -> N
     assert r(0.0) == r(0.2) and r(5.0) == r(1.2)
 
 
+def _normalised_basis(t: np.ndarray, n: int, t0: float, duration: float) -> np.ndarray:
+    # the docstring's formula, written out independently of the class
+    c = np.array([t0 + duration * i / (n - 1) for i in range(n)])
+    sigma = 0.5 * duration / (n - 1)
+    tc = np.minimum(np.maximum(t, t0), t0 + duration)
+    phi = np.exp(-0.5 * ((tc[:, None] - c[None, :]) / sigma) ** 2)
+    return phi / phi.sum(axis=1, keepdims=True)
+
+
+def test_schedule_on_long_grids_equals_its_formula_whichever_grid_or_span_came_before() -> None:
+    # long grids keep their basis for the process: a grid of the same length, or the same
+    # grid under another span, must not be served another grid's values
+    a = np.arange(1500) * 1e-3
+    b = a + 0.0005
+    for t0, dur, grid in ((0.2, 1.0, a), (0.2, 1.0, b), (0.3, 1.0, a), (0.2, 0.8, a),
+                          (0.2, 1.0, a)):
+        s = Schedule(8, bounds=(20.0, 1000.0), weights=np.linspace(50, 900, 8), t0=t0,
+                     duration=dur)
+        expected = _normalised_basis(grid, 8, t0, dur)
+        got = s.activations(grid)
+        assert np.allclose(got, expected, rtol=1e-12, atol=1e-15)
+        assert np.allclose(s(grid), expected @ s.weights, rtol=1e-12)
+        assert not got.flags.writeable  # shared between calls: nobody may change it
+    short = np.linspace(0.0, 1.5, 40)
+    assert np.allclose(Schedule(8, t0=0.2).activations(short),
+                       _normalised_basis(short, 8, 0.2, 1.0), rtol=1e-12, atol=1e-15)
+
+
 @pytest.mark.parametrize("bad", [(0.0, 10.0), (10.0, 5.0), (-1.0, 1.0), "ab"])
 def test_schedule_refuses_bad_bounds(bad: object) -> None:
     with pytest.raises(InvalidParameterError, match="bounds"):

@@ -21,6 +21,8 @@ current gains as the signals ``"stiffness"`` and ``"damping"``.
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -35,6 +37,13 @@ from ..trajectory import Trajectory, as_trajectory
 from .impedance import check_frame
 
 __all__ = ["Schedule", "VariableTaskImpedance", "gain_samples"]
+
+# The normalised basis of recent (schedule span, tick grid) pairs: a learning loop evaluates
+# schedules with new weights on the same grid every episode (see Schedule.activations).
+_ACTIVATIONS: OrderedDict[tuple[object, ...], np.ndarray] = OrderedDict()
+_ACTIVATIONS_LOCK = threading.Lock()
+_ACTIVATIONS_KEPT = 8
+
 
 @dataclass(frozen=True, eq=False, init=False)
 class Schedule:
@@ -105,8 +114,29 @@ class Schedule:
         return int(self.weights.shape[0])
 
     def activations(self, t: npt.ArrayLike) -> np.ndarray:
-        """Normalised basis values ``phi_i(t) / sum_j phi_j(t)``, shape (m, N); rows sum to 1."""
+        """Normalised basis values ``phi_i(t) / sum_j phi_j(t)``, shape (m, N); rows sum to 1.
+
+        They depend on the span and the times, not on the weights: those of grids of 256 times
+        or more are kept for the process (the last 8, read-only), so a learning loop that
+        evaluates new weights on the same tick grid skips the exponentials.
+        """
         ta = np.atleast_1d(np.asarray(t, dtype=float))
+        if ta.shape[0] < 256 or ta.ndim != 1:
+            return self._activations(ta)
+        key = (self.n_basis, self.t0, self.duration, ta.tobytes())
+        with _ACTIVATIONS_LOCK:  # schedules may be evaluated in several threads at once
+            hit = _ACTIVATIONS.get(key)
+            if hit is not None:
+                _ACTIVATIONS.move_to_end(key)
+                return hit
+        out = readonly(self._activations(ta))
+        with _ACTIVATIONS_LOCK:
+            _ACTIVATIONS[key] = out
+            while len(_ACTIVATIONS) > _ACTIVATIONS_KEPT:
+                _ACTIVATIONS.popitem(last=False)
+        return out
+
+    def _activations(self, ta: np.ndarray) -> np.ndarray:
         n = self.n_basis
         if n == 1:
             return np.ones((ta.shape[0], 1))

@@ -22,9 +22,11 @@ from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
+from mujoco import rollout
 
 from ..errors import ControllerError, InvalidParameterError, SimulationDiverged
 from . import _layout as K
+from ._kernel import compiled, no_clock, scratch_size  # numba: imported by a native run
 from ._program import Program, frame_id
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -51,8 +53,6 @@ class _Installed:
     @contextmanager
     def slots(self, contexts: list[tuple[int, int]]) -> Iterator[None]:
         """Register ``(data address, context address)`` rows for the duration of a run."""
-        from ._kernel import compiled, no_clock  # numba: imported by the first native run
-
         rows: list[int] = []
         with self.lock:
             cfunc, registry = compiled()  # under the lock: one callback and registry, ever
@@ -130,6 +130,64 @@ def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
     return idx
 
 
+_RUN_SIZES = [K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]
+_RUN_ARRAYS = [K.R_Q, K.R_DQ, K.R_TAU, K.R_P, K.R_R, K.R_SAT, K.R_SIG, K.R_STATUS, K.R_FRAMES,
+               K.R_EPISODES, K.R_CTRLIDX]
+_LAYOUTS: dict[tuple[int, tuple[str, ...]], tuple[mujoco.MjModel, np.ndarray, np.ndarray, int]] \
+    = {}
+_CONTROLS: dict[tuple[int, int, int], np.ndarray] = {}
+_CACHE_LOCK = threading.Lock()
+
+
+def _address(a: np.ndarray) -> int:
+    return int(a.__array_interface__["data"][0])
+
+
+def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
+                  ) -> tuple[np.ndarray, np.ndarray, int]:
+    """The actuated dofs, the frames' ids and the state size of ``m`` (kept for a few models).
+
+    A run's records and the kernel depend on them only through these arrays; the model object
+    is held with them, so its id is not reused while it is kept.
+    """
+    key = (id(m), frames)
+    with _CACHE_LOCK:
+        hit = _LAYOUTS.get(key)
+    if hit is not None and hit[0] is m:
+        return hit[1], hit[2], hit[3]
+    ctrl = actuator_dofs(m)
+    ids = np.array([frame_id(m, f) for f in frames], dtype=np.int64).reshape(-1, 2)
+    nstate = int(mujoco.mj_stateSize(m, _FULL))
+    for a in (ctrl, ids):
+        a.setflags(write=False)
+    with _CACHE_LOCK:
+        if len(_LAYOUTS) >= 16:
+            _LAYOUTS.pop(next(iter(_LAYOUTS)))
+        _LAYOUTS[key] = (m, ctrl, ids, nstate)
+    return ctrl, ids, nstate
+
+
+def _row_controls(nb: int, steps: int, nu: int) -> np.ndarray:
+    """The controls MuJoCo writes into ``ctrl`` before each step: the row's index in column 0.
+
+    The callback reads which row of the run it computes from there (and overwrites ``ctrl``);
+    the array is only read, so batches of one shape share it (the last few shapes kept).
+    """
+    key = (nb, steps, nu)
+    with _CACHE_LOCK:
+        hit = _CONTROLS.get(key)
+    if hit is not None:
+        return hit
+    control = np.zeros((nb, steps, nu))
+    control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)
+    control.setflags(write=False)
+    with _CACHE_LOCK:
+        if len(_CONTROLS) >= 4:
+            _CONTROLS.pop(next(iter(_CONTROLS)))
+        _CONTROLS[key] = control
+    return control
+
+
 _BASES: dict[int, tuple[mujoco.MjData, np.ndarray]] = {}  # data address: (data, addresses)
 _BASES_LOCK = threading.Lock()
 
@@ -181,8 +239,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     """
     m = arm.mj_model
     n, nu, nb = m.nv, m.nu, len(programs)
-    ctrl_index = actuator_dofs(m)
-    frame_ids = np.array([frame_id(m, f) for f in frames], dtype=np.int64).reshape(-1, 2)
+    ctrl_index, frame_ids, nstate = _model_layout(m, tuple(frames))
     nf = len(frames)
     Q, DQ, TAU = (np.empty((nb * steps, n)) for _ in range(3))
     P, R = np.empty((nb * steps, nf, 3)), np.empty((nb * steps, nf, 9))
@@ -190,24 +247,20 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     nsig = max([1] + [p.width for p in programs])
     SIG = np.zeros((nb * steps, nsig))
     status = np.zeros((nb, 2), dtype=np.int64)
-    episodes = np.array([[p.ops.ctypes.data, p.ops.shape[0], p.params.ctypes.data,
-                          p.grid.ctypes.data, 0 if p.noise is None else p.noise.ctypes.data,
-                          int(p.view)] for p in programs], dtype=np.int64)
+    episodes = np.array([[_address(p.ops), p.ops.shape[0], _address(p.params), _address(p.grid),
+                          0 if p.noise is None else _address(p.noise), int(p.view)]
+                         for p in programs], dtype=np.int64)
     run = np.zeros(K.RUN_SIZE, dtype=np.int64)
-    run[[K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]] = n, steps, nb, nf, nu, \
-        nsig
-    for slot, arr in ((K.R_Q, Q), (K.R_DQ, DQ), (K.R_TAU, TAU), (K.R_P, P), (K.R_R, R),
-                      (K.R_SAT, SAT), (K.R_SIG, SIG), (K.R_STATUS, status),
-                      (K.R_FRAMES, frame_ids),
-                      (K.R_EPISODES, episodes), (K.R_CTRLIDX, ctrl_index)):
-        run[slot] = arr.ctypes.data
+    run[_RUN_SIZES] = n, steps, nb, nf, nu, nsig
+    run[_RUN_ARRAYS] = [_address(a) for a in (Q, DQ, TAU, P, R, SAT, SIG, status, frame_ids,
+                                              episodes, ctrl_index)]
     run.view(np.float64)[K.R_VMAX2] = min(max_velocity, 1e150) ** 2
 
     # initial states as Simulation.run makes them: reset, set q and dq, forward
     threads = max(1, min(int(threads), nb))
     datas = DATA.take(m, threads)
     d0 = datas[0]
-    init = np.empty((nb, mujoco.mj_stateSize(m, _FULL)))
+    init = np.empty((nb, nstate))
     for e in range(nb):
         mujoco.mj_resetData(m, d0)
         d0.qpos[:], d0.qvel[:] = q0[e], dq0[e]
@@ -215,10 +268,7 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
         mujoco.mj_getState(m, d0, init[e], _FULL)
     for d in datas:
         mujoco.mj_resetData(m, d)
-    control = np.zeros((nb, steps, nu))
-    control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)  # row index
-    from ._kernel import scratch_size
-
+    control = _row_controls(nb, steps, nu)
     scratch = [np.zeros(scratch_size(n)) for _ in datas]
     ctxs = [_context(d, run, s) for d, s in zip(datas, scratch)]
     vm = m if view_model is None else view_model
@@ -231,8 +281,6 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
         c[K.C_VIEW], c[K.C_VIEWDATA], c[K.C_VIEWMODEL] = vc.ctypes.data, v._address, vm._address
     keep = (programs, vctxs, Q, DQ, TAU, P, R, SAT, SIG, status, episodes, run, scratch, ctxs,
             frame_ids)
-    from mujoco import rollout
-
     state = np.empty((nb, steps, init.shape[1]))
     sensors = np.empty((nb, steps, m.nsensordata))
     try:
