@@ -78,6 +78,26 @@ def call_fullm(typingctx: Any, function: Any, m: Any, d: Any, dst: Any) -> Any:
     return _types.void(function, m, d, dst), codegen
 
 
+@_intrinsic
+def call_control(typingctx: Any, function: Any, m: Any, d: Any, a: Any, b: Any, c: Any,
+                 e: Any, f: Any) -> Any:
+    """``((void (*)(m, d, int64 x 5)) function)(m, d, a, b, c, e, f)``: the cached interpreter.
+
+    The per-process callback calls the interpreter through its address, so compiling the
+    callback compiles this call only, not the interpreter again.
+    """
+    from llvmlite import ir
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        vp = _cgutils.voidptr_t
+        i64 = ir.IntType(64)
+        fnty = ir.FunctionType(ir.VoidType(), [vp, vp, i64, i64, i64, i64, i64])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fn, list(args[1:]))
+        return context.get_dummy_value()
+    return _types.void(function, m, d, a, b, c, e, f), codegen
+
+
 @numba.njit(inline="always")
 def f64(address: int, shape: Any) -> Any:
     """A float64 array over memory we own, at ``address``."""

@@ -7,9 +7,11 @@ episode's program and writes the torque into ``ctrl``. A data that is not in the
 (another simulation stepping in the same process) is left untouched.
 
 This module imports numba: it is imported only by a native run. The interpreter,
-:func:`control`, is compiled on first use and cached on disk by numba (it holds no address of
-this process); :func:`compiled` wraps it, once per process, in the C callback that carries the
-addresses (the registry, ``mj_jacSite``, ``mj_jacBody``). The layouts are in
+:func:`control`, is compiled into the C function :func:`control_entry` on first use and cached
+on disk by numba (it holds no address of this process); :func:`compiled` makes, once per
+process, the small C callback that carries the addresses (the registry, ``mj_jacSite``,
+``mj_jacBody``, ...) and calls the cached entry through its address, so a new process compiles
+a few instructions, not the interpreter. The layouts are in
 :mod:`primitives.native._layout`, the pointer and C-call intrinsics in
 :mod:`~primitives.native._intrinsics`, the small linear algebra in
 :mod:`~primitives.native._linalg`.
@@ -25,7 +27,15 @@ from typing import Any
 
 import numpy as np
 
-from ._intrinsics import as_address, as_pointer, call_fullm, call_jacobian, call_stage, f64
+from ._intrinsics import (
+    as_address,
+    as_pointer,
+    call_control,
+    call_fullm,
+    call_jacobian,
+    call_stage,
+    f64,
+)
 from ._layout import (
     APPLY,
     BAD_ACCELERATION,
@@ -128,11 +138,10 @@ def park(ctx: Any, run: Any, rows: int, first: int, nv: int, nu: int
         passive[i] = 0.0
 
 
-# An explicit signature: compiled (or loaded from numba's cache) when this module is imported,
-# with plain int64 addresses, so the cache entry is the same in every process.
-@numba.njit(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
-                        _types.int64, _types.int64, _types.int64), cache=True,
-            error_model="numpy")
+# Compiled into control_entry below (the addresses are plain int64 arguments, so the cache
+# entries are the same in every process); a process that finds control_entry in numba's cache
+# does not load this function's own entry.
+@numba.njit(cache=True, error_model="numpy")
 def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full_m: int,
             fwd_position: int) -> None:  # pragma: no cover - runs in compiled code
     """One control tick for the data ``d``, if it is registered (see the module docstring)."""
@@ -408,6 +417,16 @@ def control(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full
         ctrl[a] = tau[idx[a]]
 
 
+# The interpreter as a C function of its own, cached on disk like it: a process loads it and
+# compiles only the small callback below, which calls it through its address.
+@numba.cfunc(_types.void(_types.voidptr, _types.voidptr, _types.int64, _types.int64,
+                         _types.int64, _types.int64, _types.int64), cache=True,
+             error_model="numpy")
+def control_entry(m: Any, d: Any, reg_address: int, jac_site: int, jac_body: int, full_m: int,
+                  fwd_position: int) -> None:  # pragma: no cover - runs in compiled code
+    control(m, d, reg_address, jac_site, jac_body, full_m, fwd_position)
+
+
 def _libmujoco() -> ctypes.CDLL:
     import mujoco
 
@@ -454,8 +473,10 @@ def compiled() -> tuple[Any, np.ndarray]:
     registry = np.zeros((REGISTRY_SLOTS, 2), dtype=np.int64)
     reg_address = int(registry.ctypes.data)
 
+    entry = int(control_entry.address)
+
     @numba.cfunc(_types.void(_types.voidptr, _types.voidptr), error_model="numpy")
     def callback(m: Any, d: Any) -> None:  # pragma: no cover - runs in compiled code
-        control(m, d, reg_address, jac_site, jac_body, full_m, fwd_position)
+        call_control(entry, m, d, reg_address, jac_site, jac_body, full_m, fwd_position)
 
     return callback, registry
