@@ -29,7 +29,7 @@ from ..eda import (
     TaskImpedance,
     TorqueLimit,
 )
-from ..eda.variable import VariableTaskImpedance, _as_matrices
+from ..eda.variable import VariableTaskImpedance
 from ..errors import ShapeError, UnknownNameError
 from ..trajectory import Trajectory
 from . import _layout as K
@@ -106,7 +106,9 @@ class _Builder:
         self.ops.append([kind, frame[0], frame[1], po, go, -1])
 
     def program(self, saturation: bool, signals: list[Any], width: int) -> Program:
-        cat = lambda parts: np.concatenate(parts) if parts else np.zeros(1)  # noqa: E731
+        # one part (the usual single term) is used as it is: op() made it contiguous
+        cat = lambda parts: (np.concatenate(parts) if len(parts) > 1 else parts[0] if parts  # noqa: E731
+                             else np.zeros(1))
         return Program(np.array(self.ops, dtype=np.int64).reshape(-1, K.OP_WIDTH),
                        cat(self.params), cat(self.grid), saturation, signals, width)
 
@@ -262,24 +264,37 @@ def _variable(b: _Builder, fid: tuple[int, int], w: float, term: VariableTaskImp
     s = term.virtual.sample(times)  # as the Python binding: the samples themselves if on grid
     x0, v0 = s.positions, s.velocities
     Kg, Bg = term.gains(times)  # raises as the Python path's binding does
-    Km = _as_matrices(Kg).reshape(S, 9)
-    parts = [Km.ravel(), x0.ravel(), v0.ravel()]
+    # the grid: K (9 S), p0 (3 S), v0 (3 S), then B (9 S), or c (S) and the held root (9)
+    grid = np.empty(15 * S + (9 * S if Bg is not None else S + 9))
+    _matrices_into(grid[:9 * S].reshape(S, 9), Kg)
+    grid[9 * S:12 * S] = x0.reshape(-1)
+    grid[12 * S:15 * S] = v0.reshape(-1)
     signals: list[Any] = [("stiffness", Kg)]
     if Bg is None:  # c(t) Lambda^(1/2), the root re-evaluated every inertia_every ticks
         mode = K.VAR_INERTIA
-        parts += [2.0 * term.damping_ratio * np.sqrt(Kg), np.zeros(9)]
+        grid[15 * S:16 * S] = 2.0 * term.damping_ratio * np.sqrt(Kg)
+        grid[16 * S:] = 0.0
         signals.append(("damping", (width, (3, 3))))
         column = width
         width += 9
     else:
         mode = K.VAR_GRID
-        parts.append(_as_matrices(Bg).reshape(S, 9).ravel())
+        _matrices_into(grid[15 * S:].reshape(S, 9), Bg)
         signals.append(("damping", Bg))
         column = -1
-    b.op(K.VAR, fid, np.array([w, mode, term.inertia_every], dtype=float),
-         np.concatenate(parts))
+    b.op(K.VAR, fid, np.array([w, mode, term.inertia_every], dtype=float), grid)
     b.ops[-1][5] = column
     return signals, width
+
+
+def _matrices_into(out: np.ndarray, g: np.ndarray) -> None:
+    """Gains (S,), (S, 3) or (S, 3, 3) as row-major 3 x 3 matrices into ``out`` (S, 9)."""
+    if g.ndim == 3:
+        out[:] = g.reshape(-1, 9)
+        return
+    out[:] = 0.0
+    for i in range(3):
+        out[:, 4 * i] = g if g.ndim == 1 else g[:, i]
 
 
 def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.ndarray
