@@ -24,7 +24,7 @@ from primitives.eda import (
     TaskImpedance,
     TorqueLimit,
 )
-from primitives.errors import ControllerError, SimulationDiverged
+from primitives.errors import ControllerError, ShapeError, SimulationDiverged
 
 pytest.importorskip("numba", reason="the native path needs numba (the dev extra installs it)")
 
@@ -125,6 +125,23 @@ def test_a_batch_equals_one_run_per_action_on_any_number_of_threads(planar2):
         np.testing.assert_array_equal(a.q, b.q)  # the thread count changes nothing
         ref = pm.Simulation(planar2, control_model="mujoco").run(actions[e], 0.6, q=starts[e])
         _assert_same(b, ref)
+
+
+def test_an_action_that_cannot_bind_in_a_later_chunk_is_refused_as_on_one_thread(planar2):
+    # the error of episode 6 is the batch's, whatever the thread count, and nothing is left
+    # registered or installed after it
+    good = [JointImpedance(50.0, 5.0, [0.3 * k, 0.2]) for k in range(9)]
+    bad = list(good)
+    bad[6] = JointImpedance(np.eye(3) * 50.0, 5.0, [0.0, 0.0, 0.0])  # 3 joints, the arm has 2
+    messages = []
+    for threads in (1, 2):
+        with pytest.raises(ShapeError) as exc:
+            native.run_batch(planar2, bad, 0.2, threads=threads)
+        messages.append(str(exc.value))
+    assert messages[0] == messages[1]
+    recs = native.run_batch(planar2, good, 0.2, threads=2)  # and the pool is usable after it
+    assert [len(r) for r in recs] == [200] * 9
+    _assert_clean()
 
 
 def test_divergence_stops_at_the_same_step_as_the_python_path(planar2):
