@@ -144,6 +144,27 @@ def test_an_action_that_cannot_bind_in_a_later_chunk_is_refused_as_on_one_thread
     _assert_clean()
 
 
+@pytest.mark.parametrize("profile", ["minimum_jerk", "minimum_snap", "skewed"])
+def test_a_submovements_grid_force_equals_the_one_from_its_samples(profile):
+    # the program's K x0 + B dx0 of a submovement is computed time-last; the truth is the
+    # public sample() of the trajectory, as the Python binding holds it
+    from primitives.native._program import _grid_force
+
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        n = int(rng.integers(1, 8))
+        sub = Submovement(start=rng.normal(size=n), goal=rng.normal(size=n),
+                          duration=float(rng.uniform(0.05, 2.0)),
+                          t0=float(rng.uniform(-0.5, 1.0)), profile=profile)
+        t = np.arange(int(rng.integers(2, 2500))) * float(rng.choice([5e-4, 1e-3, 2e-3]))
+        K, B = 500.0 * rng.normal(size=(n, n)), 30.0 * rng.normal(size=(n, n))
+        s = sub.sample(t)
+        ref = s.positions @ K.T + s.velocities @ B.T
+        got = _grid_force(sub, K, B, t)
+        assert got.shape == ref.shape
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+
+
 def test_divergence_stops_at_the_same_step_as_the_python_path(planar2):
     stiff = JointImpedance(4e6, 0.0, [1.0, 1.0])  # explicit Euler at 1 ms cannot hold this
     with pytest.raises(SimulationDiverged) as nat:
