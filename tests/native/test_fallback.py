@@ -109,3 +109,20 @@ def test_numba_is_imported_by_the_first_native_run_only():
             "native.run(arm, pm.eda.JointDamping(1.0), 0.01); "
             "assert 'numba' in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_a_native_run_with_the_robots_torque_limits_needs_no_pinocchio():
+    # the limits come from MuJoCo's actuators, as the Python path's MuJoCo model reads them;
+    # on the Panda (URDF effort limits) they equal Pinocchio's reading
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np, primitives as pm; from primitives import native; "
+            "arm = pm.robots.load('panda'); "
+            "Z = pm.eda.TorqueLimit(pm.eda.JointImpedance(5e3, 10.0, arm.home + 1.0)); "
+            "rec = native.run(arm, Z, 0.05); "
+            "assert 'pinocchio' not in sys.modules, 'pinocchio imported'; "
+            "lim = np.asarray(arm.model.torque_limits); "
+            "assert np.isfinite(lim).all(); "
+            "assert np.array_equal(np.abs(rec.tau[0]), lim), (rec.tau[0], lim)")  # all saturate
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -42,6 +42,7 @@ __all__ = ["run", "run_batch", "available", "unsupported_reason", "NativeFallbac
 
 def unsupported_reason(arm: RobotArm, action: Action) -> str | None:
     """Why ``action`` cannot run natively on ``arm`` (None when it can)."""
+    from ..robots.mujoco_model import actuator_limits
     from ._program import Unsupported, translate
 
     if not available():
@@ -50,7 +51,7 @@ def unsupported_reason(arm: RobotArm, action: Action) -> str | None:
     if m.nq != m.nv:
         return "the native path supports hinge and slide joints only"
     try:
-        translate(action, m, np.arange(2) * m.opt.timestep, np.asarray(arm.model.torque_limits))
+        translate(action, m, np.arange(2) * m.opt.timestep, actuator_limits(m))
     except Unsupported as exc:
         return str(exc)
     return None

@@ -55,11 +55,12 @@ def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, d
     m = arm.mj_model
     if m.nq != m.nv:
         return None, "the native path supports hinge and slide joints only"
+    from ..robots.mujoco_model import actuator_limits
     from ._program import Unsupported, translate
     from ._runner import CallbackBusy, execute
 
     times = np.arange(steps) * float(m.opt.timestep)
-    limits = np.asarray(arm.model.torque_limits, dtype=float)
+    limits = actuator_limits(m)  # as the Python path's MuJoCo model reads them
     try:
         cm = m if controller is None else controller
         own = cm is not m

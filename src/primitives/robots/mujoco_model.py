@@ -27,6 +27,21 @@ def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple
     return sites, bodies, joints
 
 
+def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
+    """Torque limit per dof [N m] from the actuators' control ranges (inf where unlimited).
+
+    The same as the URDF's effort limits the Pinocchio model reads (the model description
+    writes them as the motors' control ranges); read-only, shape (nv,).
+    """
+    limits = np.full(model.nv, np.inf)
+    for a in range(model.nu):
+        j = model.actuator_trnid[a, 0]
+        if model.actuator_ctrllimited[a]:
+            limits[model.jnt_dofadr[j]] = np.max(np.abs(model.actuator_ctrlrange[a]))
+    limits.setflags(write=False)
+    return limits
+
+
 class MujocoModel(BackendBase):
     """Kinematics and dynamics of a MuJoCo model (hinge or slide joints only).
 
@@ -54,13 +69,7 @@ class MujocoModel(BackendBase):
         self._state = StateCache(n, self._compute)
         self._values = self._state.values
         self._scratch_lock = threading.Lock()
-        limits = np.full(n, np.inf)
-        for a in range(model.nu):
-            j = model.actuator_trnid[a, 0]
-            if model.actuator_ctrllimited[a]:
-                limits[model.jnt_dofadr[j]] = np.max(np.abs(model.actuator_ctrlrange[a]))
-        limits.setflags(write=False)
-        self._torque_limits = limits
+        self._torque_limits = actuator_limits(model)
 
     @property
     def _scratch(self) -> mujoco.MjData:
