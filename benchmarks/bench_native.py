@@ -186,7 +186,7 @@ def batch(quick: bool) -> list[str]:
                          f"({w / steps * 1e6:.2f} us/step)  CPU {c * 1e3:7.1f} ms")
     speed, bare, quiet = ratio["native"], ratio["bare"], ratio["no timers"]
     spread = sorted(a / b for a, b in zip(wall["native", 1], wall["native", 2]))
-    cpu_ratio = {k: med(cpu[k, 2]) / med(cpu[k, 1]) for k in kinds}
+    cpu_ratio = {k: med(a / b for a, b in zip(cpu[k, 2], cpu[k, 1])) for k in kinds}
     lines.append(f"  2 threads / 1 thread (wall, median of the rounds' ratios): native "
                  f"{speed:.2f}x (rounds {spread[0]:.2f}-{spread[-1]:.2f}), pure C {bare:.2f}x, "
                  f"pure C without timers {quiet:.2f}x (native / pure C: {speed / bare:.2f}; CPU "
@@ -204,6 +204,7 @@ def batch(quick: bool) -> list[str]:
 def learning(quick: bool) -> list[str]:
     from primitives.learn.library import make_task
     from primitives.native._program import translate
+    from primitives.robots.mujoco_model import actuator_limits
 
     count, repeats = (3, 3) if quick else (12, 9)
     python = make_task("reach").task  # VariableTaskImpedance on a DMP, planar2, 1.5 s
@@ -215,7 +216,7 @@ def learning(quick: bool) -> list[str]:
               for _ in range(count)]
     fast.episode(theta0)  # compile outside the timing
     arm, times = python.robot, python.times
-    limits = np.asarray(arm.model.torque_limits, dtype=float)
+    limits = actuator_limits(arm.mj_model)  # as the native engine reads them
     acts = [python.policy.with_parameters(th).action(times) for th in thetas]
     cpu, per = _bench.CPU, float(count)
     cases = {

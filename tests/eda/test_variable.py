@@ -48,18 +48,19 @@ def test_schedule_on_long_grids_equals_its_formula_whichever_grid_or_span_came_b
     # grid under another span, must not be served another grid's values
     a = np.arange(1500) * 1e-3
     b = a + 0.0005
-    for t0, dur, grid in ((0.2, 1.0, a), (0.2, 1.0, b), (0.3, 1.0, a), (0.2, 0.8, a),
-                          (0.2, 1.0, a)):
-        s = Schedule(8, bounds=(20.0, 1000.0), weights=np.linspace(50, 900, 8), t0=t0,
+    for n, t0, dur, grid in ((8, 0.2, 1.0, a), (8, 0.2, 1.0, b), (8, 0.3, 1.0, a),
+                             (8, 0.2, 0.8, a), (5, 0.2, 1.0, a), (8, 0.2, 1.0, a)):
+        s = Schedule(n, bounds=(20.0, 1000.0), weights=np.linspace(50, 900, n), t0=t0,
                      duration=dur)
-        expected = _normalised_basis(grid, 8, t0, dur)
+        expected = _normalised_basis(grid, n, t0, dur)
         got = s.activations(grid)
         assert np.allclose(got, expected, rtol=1e-12, atol=1e-15)
         assert np.allclose(s(grid), expected @ s.weights, rtol=1e-12)
         assert not got.flags.writeable  # shared between calls: nobody may change it
     short = np.linspace(0.0, 1.5, 40)
-    assert np.allclose(Schedule(8, t0=0.2).activations(short),
-                       _normalised_basis(short, 8, 0.2, 1.0), rtol=1e-12, atol=1e-15)
+    got = Schedule(8, t0=0.2).activations(short)
+    assert np.allclose(got, _normalised_basis(short, 8, 0.2, 1.0), rtol=1e-12, atol=1e-15)
+    assert not got.flags.writeable  # the same on every path
 
 
 @pytest.mark.parametrize("bad", [(0.0, 10.0), (10.0, 5.0), (-1.0, 1.0), "ab"])

@@ -126,3 +126,17 @@ def test_a_native_run_with_the_robots_torque_limits_needs_no_pinocchio():
             "assert np.isfinite(lim).all(); "
             "assert np.array_equal(np.abs(rec.tau[0]), lim), (rec.tau[0], lim)")  # all saturate
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_a_run_that_falls_back_imports_no_numba():
+    # the fallback is decided while translating, before the compiled part is loaded
+    import subprocess
+    import sys
+
+    code = ("import sys, warnings, primitives as pm; from primitives import native; "
+            "arm = pm.robots.load('planar2'); "
+            "warnings.simplefilter('ignore'); "
+            "rec = native.run(arm, lambda robot, t: [0.0, 0.0], 0.01); "
+            "assert rec.meta['engine'] == 'python', rec.meta; "
+            "assert 'numba' not in sys.modules, 'numba imported by a fallback'")
+    subprocess.run([sys.executable, "-c", code], check=True)

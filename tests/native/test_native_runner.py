@@ -127,7 +127,7 @@ def test_a_batch_equals_one_run_per_action_on_any_number_of_threads(planar2):
         _assert_same(b, ref)
 
 
-def test_an_action_that_cannot_bind_in_a_later_chunk_is_refused_as_on_one_thread(planar2):
+def test_a_batch_whose_seventh_action_cannot_bind_is_refused_whatever_the_threads(planar2):
     # the error of episode 6 is the batch's, whatever the thread count, and nothing is left
     # registered or installed after it
     good = [JointImpedance(50.0, 5.0, [0.3 * k, 0.2]) for k in range(9)]
@@ -163,6 +163,25 @@ def test_a_submovements_grid_force_equals_the_one_from_its_samples(profile):
         got = _grid_force(sub, K, B, t)
         assert got.shape == ref.shape
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+
+
+def test_the_robots_torque_limits_are_mujocos_as_for_the_python_paths_mujoco_model(planar2):
+    # an arm whose Pinocchio model has limits of its own (5 N m) on motors MuJoCo leaves
+    # unlimited: the native run is the "mujoco" control model's run, unclipped; the
+    # "pinocchio" control model clips at 5 N m
+    from primitives.robots.library import RobotArm
+    from primitives.robots.pinocchio_model import PinocchioModel
+
+    own = RobotArm("planar2-own-limits",
+                   PinocchioModel(planar2.model.pinocchio_model, torque_limits=[5.0, 5.0],
+                                  frames=dict(planar2.model._frames)),
+                   planar2.mj_model, planar2.home)
+    Z = TorqueLimit(JointImpedance(500.0, 10.0, planar2.home + 1.0))
+    nat = native.run(own, Z, 0.05)
+    _assert_same(nat, pm.Simulation(own, control_model="mujoco").run(Z, 0.05))
+    assert np.abs(nat.tau[0]).min() > 100.0
+    pin = pm.Simulation(own, control_model="pinocchio").run(Z, 0.05)
+    np.testing.assert_array_equal(np.abs(pin.tau[0]), [5.0, 5.0])
 
 
 def test_divergence_stops_at_the_same_step_as_the_python_path(planar2):

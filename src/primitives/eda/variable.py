@@ -40,9 +40,14 @@ __all__ = ["Schedule", "VariableTaskImpedance", "gain_samples"]
 
 # The normalised basis of recent (schedule span, tick grid) pairs: a learning loop evaluates
 # schedules with new weights on the same grid every episode (see Schedule.activations).
-_ACTIVATIONS: OrderedDict[tuple[object, ...], np.ndarray] = OrderedDict()
+_ACTIVATIONS: OrderedDict[tuple[int, float, float, bytes], np.ndarray] = OrderedDict()
 _ACTIVATIONS_LOCK = threading.Lock()
-_ACTIVATIONS_KEPT = 8
+_ACTIVATIONS_KEPT = 8  # grids
+_ACTIVATIONS_BYTES = 16 * 2**20  # [bytes] at most, the least recently used dropped first
+
+
+def _kept_bytes() -> int:
+    return sum(a.nbytes + len(k[3]) for k, a in _ACTIVATIONS.items())
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -116,13 +121,13 @@ class Schedule:
     def activations(self, t: npt.ArrayLike) -> np.ndarray:
         """Normalised basis values ``phi_i(t) / sum_j phi_j(t)``, shape (m, N); rows sum to 1.
 
-        They depend on the span and the times, not on the weights: those of grids of 256 times
-        or more are kept for the process (the last 8, read-only), so a learning loop that
-        evaluates new weights on the same tick grid skips the exponentials.
+        Read-only. They depend on the span and the times, not on the weights: those of grids
+        of 256 times or more are kept for the process (the last 8 grids, 16 MB at most), so a
+        learning loop that evaluates new weights on the same tick grid skips the exponentials.
         """
         ta = np.atleast_1d(np.asarray(t, dtype=float))
         if ta.shape[0] < 256 or ta.ndim != 1:
-            return self._activations(ta)
+            return readonly(self._activations(ta))
         key = (self.n_basis, self.t0, self.duration, ta.tobytes())
         with _ACTIVATIONS_LOCK:  # schedules may be evaluated in several threads at once
             hit = _ACTIVATIONS.get(key)
@@ -130,10 +135,11 @@ class Schedule:
                 _ACTIVATIONS.move_to_end(key)
                 return hit
         out = readonly(self._activations(ta))
-        with _ACTIVATIONS_LOCK:
-            _ACTIVATIONS[key] = out
-            while len(_ACTIVATIONS) > _ACTIVATIONS_KEPT:
-                _ACTIVATIONS.popitem(last=False)
+        if out.nbytes + len(key[3]) <= _ACTIVATIONS_BYTES // 2:
+            with _ACTIVATIONS_LOCK:
+                _ACTIVATIONS[key] = out
+                while len(_ACTIVATIONS) > _ACTIVATIONS_KEPT or _kept_bytes() > _ACTIVATIONS_BYTES:
+                    _ACTIVATIONS.popitem(last=False)
         return out
 
     def _activations(self, ta: np.ndarray) -> np.ndarray:

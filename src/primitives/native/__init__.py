@@ -22,6 +22,7 @@ compiled on the first native run (about a second), never at import.
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
@@ -170,4 +171,5 @@ def _python(arm: RobotArm, action: Action, duration: float, q: npt.ArrayLike | N
     from ..simulation import Simulation
 
     sim = Simulation(arm, control_model="mujoco", max_velocity=max_velocity)
-    return sim.run(action, duration, q, dq, frames=frames)
+    rec = sim.run(action, duration, q, dq, frames=frames)
+    return dataclasses.replace(rec, meta={**rec.meta, "engine": "python"})  # as documented

@@ -88,6 +88,12 @@ def call_control(typingctx: Any, function: Any, m: Any, d: Any, a: Any, b: Any, 
     """
     from llvmlite import ir
 
+    ints = (function, a, b, c, e, f)
+    if not all(isinstance(x, _types.Integer) and x.bitwidth == 64 for x in ints) \
+            or m != _types.voidptr or d != _types.voidptr:
+        raise TypeError(f"call_control takes (int64, void*, void*, int64 x 5); got "
+                        f"{(function, m, d, a, b, c, e, f)}")
+
     def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
         vp = _cgutils.voidptr_t
         i64 = ir.IntType(64)

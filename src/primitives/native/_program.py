@@ -107,11 +107,22 @@ class _Builder:
         self.ops.append([kind, frame[0], frame[1], po, go, -1])
 
     def program(self, saturation: bool, signals: list[Any], width: int) -> Program:
-        # one part (the usual single term) is used as it is: op() made it contiguous
-        cat = lambda parts: (np.concatenate(parts) if len(parts) > 1 else parts[0] if parts  # noqa: E731
-                             else np.zeros(1))
+        cat = _joined
         return Program(np.array(self.ops, dtype=np.int64).reshape(-1, K.OP_WIDTH),
                        cat(self.params), cat(self.grid), saturation, signals, width)
+
+
+def _joined(parts: list[np.ndarray]) -> np.ndarray:
+    """The parts one after the other: a single part this builder owns is used as it is.
+
+    (The callback writes into a program's grid, e.g. a held inertia root: an array someone
+    else holds is copied.)
+    """
+    if not parts:
+        return np.zeros(1)
+    if len(parts) == 1 and parts[0].flags.owndata and parts[0].flags.writeable:
+        return parts[0]
+    return np.concatenate(parts)
 
 
 def _terms(action: Action) -> tuple[list[tuple[float, Action]], np.ndarray | None]:

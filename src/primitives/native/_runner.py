@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import ctypes
 import threading
+from collections import OrderedDict
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
@@ -24,9 +25,9 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
+from .._validation import as_name
 from ..errors import ControllerError, InvalidParameterError, SimulationDiverged
 from . import _layout as K
-from ._kernel import compiled, no_clock, scratch_size  # numba: imported by a native run
 from ._program import Program, frame_id
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -53,6 +54,8 @@ class _Installed:
     @contextmanager
     def slots(self, contexts: list[tuple[int, int]]) -> Iterator[None]:
         """Register ``(data address, context address)`` rows for the duration of a run."""
+        from ._kernel import compiled, no_clock  # numba: imported by the first native run
+
         rows: list[int] = []
         with self.lock:
             cfunc, registry = compiled()  # under the lock: one callback and registry, ever
@@ -133,9 +136,10 @@ def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
 _RUN_SIZES = [K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]
 _RUN_ARRAYS = [K.R_Q, K.R_DQ, K.R_TAU, K.R_P, K.R_R, K.R_SAT, K.R_SIG, K.R_STATUS, K.R_FRAMES,
                K.R_EPISODES, K.R_CTRLIDX]
-_LAYOUTS: dict[tuple[int, tuple[str, ...]], tuple[mujoco.MjModel, np.ndarray, np.ndarray, int]] \
-    = {}
-_CONTROLS: dict[tuple[int, int, int], np.ndarray] = {}
+_LAYOUTS: OrderedDict[tuple[int, tuple[str, ...]],
+                      tuple[mujoco.MjModel, np.ndarray, np.ndarray, int]] = OrderedDict()
+_CONTROLS: OrderedDict[tuple[int, int, int], np.ndarray] = OrderedDict()
+_CONTROLS_KEPT = 8 * 2**20  # [bytes] the largest row-control array kept for the next run
 _CACHE_LOCK = threading.Lock()
 
 
@@ -147,23 +151,27 @@ def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
                   ) -> tuple[np.ndarray, np.ndarray, int]:
     """The actuated dofs, the frames' ids and the state size of ``m`` (kept for a few models).
 
-    A run's records and the kernel depend on them only through these arrays; the model object
-    is held with them, so its id is not reused while it is kept.
+    The model object is held with them, so its id is not reused while it is kept; they are
+    read from its structure (actuators, names, sizes), which a compiled model does not change
+    unless its arrays are edited in place (then load the model again).
     """
+    for f in frames:
+        as_name(f, "frames", "frame")  # before the key is hashed: a list is refused by name
     key = (id(m), frames)
     with _CACHE_LOCK:
         hit = _LAYOUTS.get(key)
-    if hit is not None and hit[0] is m:
-        return hit[1], hit[2], hit[3]
+        if hit is not None and hit[0] is m:
+            _LAYOUTS.move_to_end(key)
+            return hit[1], hit[2], hit[3]
     ctrl = actuator_dofs(m)
     ids = np.array([frame_id(m, f) for f in frames], dtype=np.int64).reshape(-1, 2)
     nstate = int(mujoco.mj_stateSize(m, _FULL))
     for a in (ctrl, ids):
         a.setflags(write=False)
     with _CACHE_LOCK:
-        if len(_LAYOUTS) >= 16:
-            _LAYOUTS.pop(next(iter(_LAYOUTS)))
         _LAYOUTS[key] = (m, ctrl, ids, nstate)
+        while len(_LAYOUTS) > 16:
+            _LAYOUTS.popitem(last=False)
     return ctrl, ids, nstate
 
 
@@ -171,20 +179,23 @@ def _row_controls(nb: int, steps: int, nu: int) -> np.ndarray:
     """The controls MuJoCo writes into ``ctrl`` before each step: the row's index in column 0.
 
     The callback reads which row of the run it computes from there (and overwrites ``ctrl``);
-    the array is only read, so batches of one shape share it (the last few shapes kept).
+    MuJoCo only reads the array, so batches of one shape share it (read-only; the last few
+    shapes of up to ``_CONTROLS_KEPT`` bytes are kept).
     """
     key = (nb, steps, nu)
     with _CACHE_LOCK:
         hit = _CONTROLS.get(key)
-    if hit is not None:
-        return hit
+        if hit is not None:
+            _CONTROLS.move_to_end(key)
+            return hit
     control = np.zeros((nb, steps, nu))
     control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)
     control.setflags(write=False)
-    with _CACHE_LOCK:
-        if len(_CONTROLS) >= 4:
-            _CONTROLS.pop(next(iter(_CONTROLS)))
-        _CONTROLS[key] = control
+    if control.nbytes <= _CONTROLS_KEPT:
+        with _CACHE_LOCK:
+            _CONTROLS[key] = control
+            while len(_CONTROLS) > 4:
+                _CONTROLS.popitem(last=False)
     return control
 
 
@@ -269,6 +280,8 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     for d in datas:
         mujoco.mj_resetData(m, d)
     control = _row_controls(nb, steps, nu)
+    from ._kernel import scratch_size  # numba: imported here, once an action has compiled
+
     scratch = [np.zeros(scratch_size(n)) for _ in datas]
     ctxs = [_context(d, run, s) for d, s in zip(datas, scratch)]
     vm = m if view_model is None else view_model

@@ -28,16 +28,21 @@ def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple
 
 
 def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
-    """Torque limit per dof [N m] from the actuators' control ranges (inf where unlimited).
+    """Torque limit per dof [N m] from the joint actuators' control ranges (inf where none).
 
-    The same as the URDF's effort limits the Pinocchio model reads (the model description
-    writes them as the motors' control ranges); read-only, shape (nv,).
+    What a controller computing with MuJoCo takes as the robot's limits: for the bundled arms
+    and those from example-robot-data, the motors' control ranges are the description's effort
+    limits, which the Pinocchio model reads too. Read-only, shape (nv,).
     """
     limits = np.full(model.nv, np.inf)
-    for a in range(model.nu):
-        j = model.actuator_trnid[a, 0]
-        if model.actuator_ctrllimited[a]:
-            limits[model.jnt_dofadr[j]] = np.max(np.abs(model.actuator_ctrlrange[a]))
+    joint = int(mujoco.mjtTrn.mjTRN_JOINT)
+    trnid, trntype = model.actuator_trnid, model.actuator_trntype
+    limited, ranges, dofadr = model.actuator_ctrllimited, model.actuator_ctrlrange, \
+        model.jnt_dofadr
+    for a in range(model.nu):  # in order: a later motor on the same joint has the last word
+        if trntype[a] == joint and limited[a]:
+            r = ranges[a]
+            limits[dofadr[trnid[a, 0]]] = max(abs(float(r[0])), abs(float(r[1])))
     limits.setflags(write=False)
     return limits
 
