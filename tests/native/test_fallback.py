@@ -96,6 +96,12 @@ def test_bad_input_raises_as_the_python_path_does(planar2):
         native.run(planar2, JointDamping(1.0), 0.3, q=[0.0, 0.0, 0.0])
     with pytest.raises(ShapeError, match="3 rows for 2 actions"):
         native.run_batch(planar2, [JointDamping(1.0)] * 2, 0.3, q=np.zeros((3, 2)))
+    for frames in ([["ee"]], [None]):  # not names: refused by name, as the Python path does
+        with pytest.raises(pm.InvalidParameterError, match="frames must be a frame name"):
+            native.run(planar2, JointDamping(1.0), 0.01, frames=frames)
+        with pytest.raises(pm.InvalidParameterError, match="frames must be a frame name"):
+            pm.Simulation(planar2, control_model="mujoco").run(JointDamping(1.0), 0.01,
+                                                               frames=frames)
 
 
 def test_numba_is_imported_by_the_first_native_run_only():
