@@ -8,7 +8,7 @@ import pytest
 import scipy.linalg
 
 from primitives.dmp import DMP, TransformationSystem
-from primitives.dmp import rollout as rollout_module
+from primitives.dmp import rollout_plan as plan_module
 from primitives.dmp.recurrence import expm, hold_recurrence, linear_recurrence
 from primitives.errors import InvalidParameterError
 
@@ -133,11 +133,13 @@ def test_a_repeated_rollout_on_the_same_grid_equals_the_first_bit_for_bit(paper_
     e = DMP.discrete(2, n_basis=30).fit(t, y[::-1].copy())  # other weights, same basis
     times = np.arange(0.0, 1.5, 1e-3)
     goal = np.array([2.0, -1.0])
-    rollout_module._BASIS.clear()
+    plan_module._BASIS.clear()
+    plan_module.clear_plans()
     first = d.rollout(times)
     other_first = e.rollout(times, goal=goal)  # from the kept basis values
-    assert len(rollout_module._BASIS) == 1
-    rollout_module._BASIS.clear()
+    assert len(plan_module._BASIS) == 1
+    plan_module._BASIS.clear()
+    plan_module.clear_plans()
     other_fresh = e.rollout(times, goal=goal)
     again = d.rollout(times)
     for name in ("positions", "velocities", "accelerations", "forcing"):

@@ -19,10 +19,11 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["BLOCK", "expm", "hold_recurrence", "linear_recurrence"]
+__all__ = ["BLOCK", "expm", "hold_recurrence", "linear_recurrence", "hold_plan", "run_hold"]
 
 #: Steps per block of :func:`linear_recurrence` (the cost is about ``4 BLOCK`` multiply-adds
 #: per state and step, in one matrix product).
@@ -146,7 +147,7 @@ def linear_recurrence(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndar
         x[:, :, 1:] = _sequential(phi, np.asarray(x0, dtype=float), w)
         return x
     with np.errstate(over="ignore", invalid="ignore"):
-        x[:, :, 1:] = _run(phi, np.asarray(x0, dtype=float), w)
+        x[:, :, 1:] = _run(_plan(phi.tobytes(), k), np.asarray(x0, dtype=float), w)
     if not np.all(np.isfinite(x[:, :, -1])):
         x[:, :, 1:] = _sequential(phi, np.asarray(x0, dtype=float), w)
     return x
@@ -175,6 +176,58 @@ def _sequential(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
     return out
 
 
+class Plan(NamedTuple):
+    """The matrices of a run of ``k`` steps of one step matrix, every level of blocks (internal).
+
+    ``length`` steps per block, ``nb`` blocks; ``h``, ``free`` and ``phi_l`` as
+    :func:`_block_matrices`; ``sub`` the plan of the recurrence of the block starts (``phi_l``,
+    ``nb - 1`` steps), None for one block. Rollouts on one grid reuse it (no look-ups).
+    """
+
+    k: int
+    length: int
+    nb: int
+    h: np.ndarray
+    free: np.ndarray
+    phi_l: np.ndarray
+    sub: Plan | None
+
+
+class HoldPlan(NamedTuple):
+    """A :class:`Plan` of :func:`hold_recurrence`: ``phi``, ``b0``, ``b1`` and the block map."""
+
+    phi: np.ndarray
+    b0: np.ndarray
+    b1: np.ndarray
+    stiff: bool
+    hu: np.ndarray
+    plan: Plan
+
+
+@functools.lru_cache(maxsize=64)
+def _plan(phi_bytes: bytes, k: int) -> Plan:
+    length = min(k, BLOCK)
+    nb = -(-k // length)
+    h, free, phi_l = _block_matrices(phi_bytes, length)
+    sub = _plan(phi_l.tobytes(), nb - 1) if nb > 1 else None
+    return Plan(k, length, nb, h, free, phi_l, sub)
+
+
+@functools.lru_cache(maxsize=64)
+def _hold_plan(phi_bytes: bytes, b_bytes: bytes, k: int) -> HoldPlan:
+    phi = np.frombuffer(phi_bytes).reshape(2, 2)
+    b0, b1 = np.frombuffer(b_bytes).reshape(2, 2)
+    plan = _plan(phi_bytes, k)
+    return HoldPlan(phi, b0, b1, _stiff(phi), _hold_matrix(phi_bytes, b_bytes, plan.length),
+                    plan)
+
+
+def hold_plan(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, k: int) -> HoldPlan:
+    """The plan of :func:`hold_recurrence` for ``k >= 1`` steps (cached; read-only)."""
+    return _hold_plan(np.ascontiguousarray(phi, dtype=float).tobytes(),
+                      np.stack([b0, b1]).astype(float).tobytes(), int(k))
+
+
 def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndarray,
                     u: np.ndarray) -> np.ndarray:
     """States ``x[1..K]`` (2, n, K) of ``x[k+1] = phi x[k] + b0 u[k] + b1 u[k+1]``.
@@ -183,34 +236,38 @@ def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndar
     :func:`linear_recurrence` without forming ``w`` (one product of ``L + 1`` multiply-adds
     per state and step instead of ``2 L``).
     """
+    return run_hold(hold_plan(phi, b0, b1, u.shape[1] - 1), x0, u)
+
+
+def run_hold(hp: HoldPlan, x0: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """:func:`hold_recurrence` with its plan (``u`` of ``hp.plan.k + 1`` samples)."""
     n, k1 = u.shape
     k = k1 - 1
-    length = min(k, BLOCK)
-    nb = -(-k // length)
-    hu = _hold_matrix(phi.tobytes(), np.stack([b0, b1]).tobytes(), length)
+    plan = hp.plan
+    length, nb = plan.length, plan.nb
     up = np.zeros((n, nb * length + 1))
     up[:, :k1] = u
     # overlapping windows u[bL .. bL + L] of every block, one row per (dimension, block)
-    win = np.lib.stride_tricks.as_strided(
-        up, (n, nb, length + 1), (up.strides[0], length * up.strides[1], up.strides[1]),
-        writeable=False).reshape(n * nb, length + 1)
+    st = up.strides[1]
+    win = np.ndarray((n, nb, length + 1), float, up, 0,
+                     (up.strides[0], length * st, st)).reshape(n * nb, length + 1)
     x0 = np.asarray(x0, dtype=float)
-    if not _stiff(phi):
+    phi = hp.phi
+    if not hp.stiff:
         with np.errstate(over="ignore", invalid="ignore"):
-            x = _finish(phi, x0, (win @ hu).reshape(n, nb, 2, length), k)
+            x = _finish(plan, x0, (win @ hp.hu).reshape(n, nb, 2, length), k)
         if np.all(np.isfinite(x[:, :, -1])):
             return x
     # a step matrix far from the identity, or an overflow in the blocks: step by step
+    b0, b1 = hp.b0, hp.b1
     w = b0[:, None, None] * u[None, :, :-1] + b1[:, None, None] * u[None, :, 1:]
     return _sequential(phi, x0, w)
 
 
-def _run(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
+def _run(plan: Plan, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
     """``x[1..K]`` (2, n, K) of the recurrence; blocks of ``BLOCK`` steps, recursively."""
     _, n, k = w.shape
-    length = min(k, BLOCK)
-    nb = -(-k // length)
-    h = _block_matrices(phi.tobytes(), length)[0]
+    length, nb = plan.length, plan.nb
     if nb * length != k:
         wp = np.zeros((2, n, nb * length))
         wp[:, :, :k] = w
@@ -218,22 +275,21 @@ def _run(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
         wp = w
     # (2, n, nb, L) -> rows (dimension, block), columns (component, step)
     wb = wp.reshape(2, n, nb, length).transpose(1, 2, 0, 3).reshape(n * nb, 2 * length)
-    return _finish(phi, x0, (wb @ h).reshape(n, nb, 2, length), k)
+    return _finish(plan, x0, (wb @ plan.h).reshape(n, nb, 2, length), k)
 
 
-def _finish(phi: np.ndarray, x0: np.ndarray, zs: np.ndarray, k: int) -> np.ndarray:
+def _finish(plan: Plan, x0: np.ndarray, zs: np.ndarray, k: int) -> np.ndarray:
     """Add the free response of each block (n, nb, 2, L) to its start state; ``x[1..K]``."""
     n, nb, _, length = zs.shape
-    _, free, phi_l = _block_matrices(phi.tobytes(), length)
-    if nb == 1:
+    if plan.sub is None:
         starts = x0.T  # (n, 2)
     else:
         ends = np.ascontiguousarray(zs[:, :-1, :, -1].transpose(2, 0, 1))  # (2, n, nb - 1)
         s = np.empty((2, n, nb))
         s[:, :, 0] = x0
-        s[:, :, 1:] = _run(phi_l, x0, ends)  # the block starts: the same recurrence
+        s[:, :, 1:] = _run(plan.sub, x0, ends)  # the block starts: the same recurrence
         starts = s.transpose(1, 2, 0).reshape(n * nb, 2)
-    out = zs.reshape(n * nb, 2 * length) + starts @ free
+    out = zs.reshape(n * nb, 2 * length) + starts @ plan.free
     res: np.ndarray = out.reshape(n, nb, 2, length).transpose(2, 0, 1, 3).reshape(
         2, n, nb * length)
     return res[:, :, :k]

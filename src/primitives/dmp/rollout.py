@@ -10,8 +10,6 @@ term the system depends on its own state: :func:`rollout_online` steps a
 from __future__ import annotations
 
 import math
-import threading
-from collections import OrderedDict
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -22,24 +20,25 @@ from .._validation import as_vector, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import SampledTrajectory, Trajectory
 from ._base import Coupling, GoalFilter
+from .canonical_system import CanonicalSystem
+from .forcing_term import ForcingTerm
 from .goal import FilteredGoal, FirstOrderGoal, GoalSchedule, SecondOrderGoal, as_schedule
+from .rollout_plan import (
+    MAX_STEP,
+    MAX_STEP_RHYTHMIC,
+    basis_on,
+    integration_nodes,
+    plan_for,
+    run_constant,
+    with_breakpoints,
+)
+from .transformation_system import TransformationSystem
 
 if TYPE_CHECKING:
     from .dmp import DMP
 
 __all__ = ["DMPRollout", "rollout_dmp", "rollout_online", "integration_nodes", "forcing_on",
            "goal_trajectory", "MAX_STEP", "MAX_STEP_RHYTHMIC"]
-
-#: Largest integration step of :meth:`DMP.rollout`: a fraction of ``tau`` (discrete: the
-#: duration) or of the period ``2 pi tau`` (rhythmic). A coarser output grid, or the stretch
-#: from ``t0`` to a grid that starts later, is integrated on a finer one.
-MAX_STEP = 1.0 / 400.0
-MAX_STEP_RHYTHMIC = 1.0 / 1000.0
-#: Memory kept for the basis values of recent rollout grids (see :func:`basis_on`) [bytes].
-BASIS_BYTES = 16 * 2**20
-_BASIS: OrderedDict[tuple[Any, ...], tuple[list[tuple[slice, np.ndarray, np.ndarray]], int]] \
-    = OrderedDict()
-_BASIS_LOCK = threading.Lock()
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -99,6 +98,13 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
                 forcing_window: bool) -> DMPRollout:
     """The batch rollout of :meth:`DMP.rollout` (no coupling), arguments validated."""
     n = dmp.n_dims
+    g = _constant_goal(dmp, gl, goal_filter)
+    if g is not None and _plain(dmp):  # the parts the grid decides are planned (and kept)
+        plan = plan_for(dmp, ts, tau_, t0, forcing_window)
+        pos, vel, acc, goals, frc = run_constant(dmp, plan, st, g, tau_, v0, amp)
+        if not np.all(np.isfinite(pos[-1])):
+            raise InvalidParameterError("the rollout diverged; check the gains and tau")
+        return DMPRollout._own(ts.copy(), pos, vel, acc, plan.phases.copy(), goals, frc)
     goal_traj = goal_trajectory(n, gl, goal_filter, tau_)
     g_ref = goal_traj.position(t0)
     k0 = int(np.searchsorted(ts, t0, side="left"))
@@ -160,6 +166,27 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
     return DMPRollout._own(ts.copy(), pos, vel, acc, phases, goals, frc)
 
 
+def _constant_goal(dmp: DMP, goal: Any, goal_filter: GoalFilter | None) -> np.ndarray | None:
+    """The goal vector (n,) of a rollout whose goal never changes, validated; else None."""
+    if goal_filter is not None:
+        return None
+    if goal is dmp.demo_goal:  # the DMP's own (validated, read-only)
+        return goal
+    if isinstance(goal, GoalSchedule):
+        if goal.times.shape[0] or goal.n_dims != dmp.n_dims:
+            return None  # jumps, or the wrong size (goal_trajectory says so)
+        return goal.goals[0]
+    if isinstance(goal, Trajectory):
+        return None
+    return as_vector(goal, "goal", dmp.n_dims, broadcast=True)
+
+
+def _plain(dmp: DMP) -> bool:
+    """Whether the DMP's parts are this library's own classes (whose plans are keyed)."""
+    return (type(dmp.canonical) is CanonicalSystem and type(dmp.forcing_term) is ForcingTerm
+            and type(dmp.transformation) is TransformationSystem)
+
+
 def forcing_on(dmp: DMP, ta: np.ndarray, start: np.ndarray, goal_ref: np.ndarray, tau: float,
                t0: float, amplitude: np.ndarray, window: bool) -> np.ndarray:
     """The forcing term (m, n) at increasing times ``ta``: zero outside its window."""
@@ -181,39 +208,6 @@ def forcing_on(dmp: DMP, ta: np.ndarray, start: np.ndarray, goal_ref: np.ndarray
     out[sl] = dmp.forcing_term.evaluate_fast(s, wz, basis_on(dmp, s, ta[sl], tau, t0))
     out[sl][~active[sl]] = 0.0
     return out
-
-
-def basis_on(dmp: DMP, s: np.ndarray, ta: np.ndarray, tau: float, t0: float
-             ) -> list[tuple[slice, np.ndarray, np.ndarray]]:
-    """The basis values of the forcing term at the times ``ta`` (phases ``s``; internal).
-
-    They depend on the basis, the phase, ``tau``, ``t0`` and the times, not on the weights,
-    start or goal, so those of grids of 256 times or more are kept for the process (8 grids
-    and ``BASIS_BYTES`` at most, the least recently used dropped first): rolling out again
-    on the same times (new weights in a learning loop, a new start or goal) skips the
-    exponentials, with the same result bit for bit (``ForcingTerm.evaluate_fast`` does the
-    same arithmetic either way).
-    """
-    ft, cs = dmp.forcing_term, dmp.canonical
-    if ta.shape[0] < 256:  # a few samples (an ODE solver's calls): nothing worth keeping
-        return ft.exponentials(s)
-    key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s, tau, t0,
-           ta.tobytes())
-    with _BASIS_LOCK:  # rollouts may run in several threads at once
-        hit = _BASIS.get(key)
-        if hit is not None:
-            _BASIS.move_to_end(key)
-            return hit[0]
-    blocks = ft.exponentials(s)
-    for _, _, e in blocks:
-        e.setflags(write=False)
-    size = sum(e.nbytes + i.nbytes for _, i, e in blocks) + len(key[-1])
-    if size <= BASIS_BYTES // 2:
-        with _BASIS_LOCK:
-            _BASIS[key] = (blocks, size)
-            while len(_BASIS) > 8 or sum(v[1] for v in _BASIS.values()) > BASIS_BYTES:
-                _BASIS.popitem(last=False)
-    return blocks
 
 
 def goal_trajectory(n: int, goal: Any, goal_filter: GoalFilter | None, tau: float
@@ -274,69 +268,3 @@ def rollout_online(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau: float
                 break
     return DMPRollout(ts, pos, vel, acc, phases=dmp.canonical.phase(ts, tau, t0),
                       goals=goals, forcing=frc)
-
-
-def integration_nodes(grid: np.ndarray, t0: float, h_max: float
-                      ) -> tuple[np.ndarray, np.ndarray | slice | None]:
-    """Integration nodes for output times ``grid`` (all ``>= t0``) and each one's index.
-
-    The nodes run from ``t0`` to ``grid[-1]``, hold every time of ``grid`` and are at most
-    ``h_max`` apart (up to one part in 1000). A grid that is already that fine, starting at
-    most ``h_max`` after ``t0``, is used as it is, ``t0`` prepended (the fast path; the
-    index is None when the grid starts at ``t0``). Otherwise a uniform grid is refined
-    uniformly and the stretch from ``t0`` to ``grid[0]`` filled with steps of the same size
-    (the first one, from ``t0``, shorter), so the recurrence stays one filter pass; a
-    non-uniform grid has each interval split into equal steps.
-    """
-    m = grid.shape[0]
-    gap = float(grid[0]) - t0
-    d = np.diff(grid)
-    fine = h_max * (1.0 + 1e-3)
-    if gap <= fine and (m == 1 or float(d.max()) <= fine):
-        if gap > 0:
-            return np.concatenate(([t0], grid)), slice(1, None)
-        return grid, None
-    if m == 1:
-        h, uniform = h_max, True
-    else:
-        h = float(grid[-1] - grid[0]) / (m - 1)
-        uniform = float(np.max(np.abs(d - h))) <= 1e-9 * h + 1e-13 * float(np.abs(grid).max())
-    if uniform:
-        r = max(math.ceil(h / h_max - 1e-3), 1)
-        hs = h / r
-        body = float(grid[0]) + hs * np.arange((m - 1) * r + 1)
-        body[::r] = grid
-        out = np.arange(0, (m - 1) * r + 1, r)
-    else:
-        nsub = np.maximum(np.ceil(d / h_max - 1e-3).astype(int), 1)
-        ends = np.cumsum(nsub)
-        steps = np.repeat(d / nsub, nsub)
-        k = np.arange(ends[-1]) - np.repeat(ends - nsub, nsub)
-        body = np.append(np.repeat(grid[:-1], nsub) + steps * k, grid[-1])
-        body[ends] = grid[1:]
-        out = np.concatenate(([0], ends))
-        hs = min(h_max, float(d[0]))
-    if gap <= 0:
-        return body, out
-    j = max(math.ceil(gap / hs - 1e-3), 1)
-    pre = np.concatenate(([t0], float(grid[0]) - hs * np.arange(j - 1, 0, -1)))
-    return np.concatenate((pre, body)), out + pre.shape[0]
-
-
-
-def with_breakpoints(grid: np.ndarray, out: np.ndarray | slice | None, breaks: np.ndarray
-                     ) -> tuple[np.ndarray, np.ndarray | slice | None]:
-    """Integration nodes with the times ``breaks`` inside ``(grid[0], grid[-1])`` added.
-
-    ``out`` (the node index of each output time, or None / a slice as returned by
-    :func:`integration_nodes`) is remapped to the new nodes. A few breaks: no sort.
-    """
-    pos = np.searchsorted(grid, breaks)
-    keep = (breaks > grid[0]) & (breaks < grid[-1])
-    keep[keep] = grid[pos[keep]] != breaks[keep]
-    if not np.any(keep):
-        return grid, out
-    b, at = breaks[keep], pos[keep]
-    idx = np.arange(grid.shape[0]) if out is None else np.arange(grid.shape[0])[out]
-    shift = np.searchsorted(at, idx, side="right")  # breaks inserted before each node
-    return np.insert(grid, at, b), idx + shift
