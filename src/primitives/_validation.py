@@ -91,7 +91,7 @@ def as_real_array(x: npt.ArrayLike, name: str, *, finite: bool = True) -> np.nda
 
 
 def _check_finite(a: np.ndarray, name: str) -> None:
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         bad = np.argwhere(~np.isfinite(a))
         where = tuple(int(i) for i in bad[0]) if a.ndim else ()
         raise InvalidParameterError(
@@ -265,7 +265,7 @@ def as_times(t: npt.ArrayLike, name: str = "t", *, min_len: int = 1,
     _check_finite(a, name)
     if strictly_increasing and a.shape[0] > 1:
         d = np.diff(a)
-        if np.any(d <= 0):
+        if (d <= 0).any():
             i = int(np.argmax(d <= 0))
             raise InvalidParameterError(
                 f"{name} must be strictly increasing; {name}[{i + 1}] = {a[i + 1]!r} "

@@ -194,7 +194,12 @@ class ForcingTerm:
             num = e @ weights_with_ones[idx]
             den = num[:, -1]
             if self.kind == "discrete":
-                np.multiply(num[:, :-1], (s[sl] / den)[:, None], out=out[sl])
+                sd = s[sl] / den
+                if n <= 8:  # column by column: a broadcast over n columns is slower
+                    for j in range(n):
+                        np.multiply(num[:, j], sd, out=out[sl, j])
+                else:
+                    np.multiply(num[:, :-1], sd[:, None], out=out[sl])
             else:
                 np.divide(num[:, :-1], den[:, None], out=out[sl])
         return out

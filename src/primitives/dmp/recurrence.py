@@ -256,7 +256,7 @@ def run_hold(hp: HoldPlan, x0: np.ndarray, u: np.ndarray) -> np.ndarray:
     if not hp.stiff:
         with np.errstate(over="ignore", invalid="ignore"):
             x = _finish(plan, x0, (win @ hp.hu).reshape(n, nb, 2, length), k)
-        if np.all(np.isfinite(x[:, :, -1])):
+        if np.isfinite(x[:, :, -1]).all():
             return x
     # a step matrix far from the identity, or an overflow in the blocks: step by step
     b0, b1 = hp.b0, hp.b1

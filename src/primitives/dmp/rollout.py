@@ -87,10 +87,23 @@ class DMPRollout(SampledTrajectory):
             object.__setattr__(obj, name, readonly(a))
         return obj
 
+    @classmethod
+    def _fresh(cls, *arrays: np.ndarray) -> DMPRollout:
+        """:meth:`_own` of arrays that own their data and nothing else refers to."""
+        obj = object.__new__(cls)
+        for a in arrays:
+            a.setflags(write=False)
+        obj.__dict__.update(zip(_ARRAYS, arrays))
+        return obj
+
     def __repr__(self) -> str:
         return (f"DMPRollout({self.times.shape[0]} samples, {self.n_dims} dims, "
                 f"t in [{self.times[0]:g}, {self.times[-1]:g}] s)")
 
+
+
+#: The arrays of a rollout, in the order of :meth:`DMPRollout._own`.
+_ARRAYS = ("times", "positions", "velocities", "accelerations", "phases", "goals", "forcing")
 
 
 def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, t0: float,
@@ -102,9 +115,9 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
     if g is not None and _plain(dmp):  # the parts the grid decides are planned (and kept)
         plan = plan_for(dmp, ts, tau_, t0, forcing_window)
         pos, vel, acc, goals, frc = run_constant(dmp, plan, st, g, tau_, v0, amp)
-        if not np.all(np.isfinite(pos[-1])):
+        if not all(map(math.isfinite, pos[-1].tolist())):
             raise InvalidParameterError("the rollout diverged; check the gains and tau")
-        return DMPRollout._own(ts.copy(), pos, vel, acc, plan.phases.copy(), goals, frc)
+        return DMPRollout._fresh(ts.copy(), pos, vel, acc, plan.phases.copy(), goals, frc)
     goal_traj = goal_trajectory(n, gl, goal_filter, tau_)
     g_ref = goal_traj.position(t0)
     k0 = int(np.searchsorted(ts, t0, side="left"))

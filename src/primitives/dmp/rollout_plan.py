@@ -305,12 +305,15 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
     vel = np.zeros((m, n))
     acc = np.zeros((m, n))
     pos[:k0] = st
-    goals = np.empty((m, n))
-    goals[:] = g
     frc = np.zeros((m, n))
     grid = plan.nodes
+    rows = m if grid is None else max(m, grid.shape[0])
+    # the goal repeated on every row (contiguous: elementwise operations with it stream)
+    gr = np.array(np.broadcast_to(g, (rows, n)))
+    goals = gr if rows == m else gr[:m].copy()
     if grid is None:
         return pos, vel, acc, goals, frc
+    gg = gr[:grid.shape[0]]
     # the forcing term on the nodes (forcing_on)
     f = np.zeros((grid.shape[0], n))
     sl = plan.active
@@ -328,22 +331,22 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
     k = tr.stiffness
     end = plan.end
     runs = plan.runs
-    if end is not None and np.any(f[end] != 0.0):
+    if end is not None and any(f[end].tolist()):
         runs = plan.runs_cut  # the forcing term jumps to zero at the end of its window
     y, v = np.empty(f.shape), np.empty(f.shape)
     y[0], v[0] = st, v0
     u = f / k
-    u += g
+    u += gg
     for run in runs:
         a, b = run.a, run.b
         ur = u[a:b + 1]
         if a == end:  # the run starts from the right limit: no forcing term
             ur = ur.copy()
             ur[0] = 0.0 / k + g
-        x = run_hold(run.hold, np.stack([y[a], v[a]]), ur.T)
+        x = run_hold(run.hold, np.array([y[a], v[a]]), ur.T)
         y[a + 1:b + 1] = x[0].T
         v[a + 1:b + 1] = x[1].T
-    a_ = (k * (g + f / k - y) - dmp.alpha_z * tau * v) / (tau * tau)
+    a_ = (k * (gg + f / k - y) - dmp.alpha_z * tau * v) / (tau * tau)
     out = plan.out
     if out is not None:
         y, v, a_, f = y[out], v[out], a_[out], f[out]

@@ -24,6 +24,7 @@ stores the DMP in absolute units (``scaled`` all false: its forcing term no long
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -155,23 +156,41 @@ class ImpedancePolicy:
     def with_parameters(self, theta: npt.ArrayLike) -> ImpedancePolicy:
         """The policy at ``theta`` (log-stiffness clipped to the bounds)."""
         th = as_vector(theta, "theta", self.n_parameters)
-        n_w = self.virtual.weights.size
         d = self.virtual
+        n_w = d.weights.size
         w = th[:n_w].reshape(d.weights.shape) * self._w_scale
         k: Schedule | float = self.stiffness
         i = n_w
         if isinstance(k, Schedule):
-            lo, hi = self.bounds
-            k = k.with_weights(np.exp(np.clip(th[i:i + k.n_basis], lo[i:i + k.n_basis],
-                                              hi[i:i + k.n_basis])))
-            i += k.n_basis
-        goal = th[i:i + 3] if self.learn_goal else self.goal
-        dmp = DMP(d.canonical, d.forcing_term, d.transformation, w, self.duration, self.start,
-                  goal, scaled=np.zeros(3, bool))
+            n_k = k.n_basis
+            a, b = k.bounds  # those of the log-weights, as in ``bounds``
+            lo = math.log(a) if a > 0 else -np.inf
+            hi = math.log(b) if math.isfinite(b) else np.inf
+            k = k.with_weights(np.exp(np.clip(th[i:i + n_k], lo, hi)))
+            i += n_k
+        goal = readonly(th[i:i + 3].copy()) if self.learn_goal else self.goal
+        if not np.isfinite(w).all():  # overflowing weights: the constructors say so
+            return self._rebuilt(w, goal, k)
+        # every other part was validated when this policy was made: a copy with the new
+        # weights, goal and stiffness is what the constructors would make (tested)
+        dmp = d._copy_with(weights=w, demo_goal=goal)
+        return self._copy_with(virtual=dmp, goal=goal, stiffness=k)
+
+    def _rebuilt(self, w: np.ndarray, goal: np.ndarray, k: Schedule | float) -> ImpedancePolicy:
+        """:meth:`with_parameters` through the public constructors (validating everything)."""
+        dmp = DMP(self.virtual.canonical, self.virtual.forcing_term, self.virtual.transformation,
+                  w, self.duration, self.start, goal, scaled=np.zeros(3, bool))
         return ImpedancePolicy(dmp, self.start, goal, self.duration, t0=self.t0, stiffness=k,
                                damping_ratio=self.damping_ratio, mass=self.mass,
                                frame=self.frame, learn_goal=self.learn_goal,
                                exploration=self.exploration_scales)
+
+    def _copy_with(self, **fields: object) -> ImpedancePolicy:
+        """A copy with fields replaced by already validated values (no checks)."""
+        obj = object.__new__(type(self))
+        for name in _FIELDS:
+            object.__setattr__(obj, name, fields.get(name, getattr(self, name)))
+        return obj
 
     # --- the primitives -------------------------------------------------------------------
     def virtual_trajectory(self, times: npt.ArrayLike):  # noqa: ANN201 - a DMPRollout
@@ -215,3 +234,7 @@ class ImpedancePolicy:
     def __repr__(self) -> str:
         return (f"ImpedancePolicy(n_parameters={self.n_parameters}, duration={self.duration:g}, "
                 f"t0={self.t0:g}, stiffness={self.stiffness!r}, frame={self.frame!r})")
+
+
+#: The fields of a policy, in order (what :meth:`ImpedancePolicy._copy_with` copies).
+_FIELDS = tuple(f.name for f in dataclasses.fields(ImpedancePolicy))
