@@ -119,14 +119,15 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
             raise InvalidParameterError("the rollout diverged; check the gains and tau")
         return DMPRollout._fresh(ts.copy(), pos, vel, acc, plan.phases.copy(), goals, frc)
     goal_traj = goal_trajectory(n, gl, goal_filter, tau_)
-    g_ref = goal_traj.position(t0)
+    # validated times: the trajectory's own evaluation (position() would check them again)
+    g_ref = goal_traj._evaluate(np.array([t0]), 0)[0]
     k0 = int(np.searchsorted(ts, t0, side="left"))
     m = ts.shape[0]
     pos = np.empty((m, n))
     vel = np.zeros((m, n))
     acc = np.zeros((m, n))
     pos[:k0] = st
-    goals = goal_traj.position(ts)
+    goals = goal_traj._evaluate(ts, 0)
     frc = np.zeros((m, n))
     phases = dmp.canonical.phase(ts, tau_, t0)
     if k0 < m:
@@ -156,17 +157,17 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
         filt = goal_traj.filter if schedule is not None and isinstance(goal_traj, FilteredGoal) \
             else None
         if schedule is None:
-            gg = goals[k0:] if out is None else goal_traj.position(grid)
+            gg = goals[k0:] if out is None else goal_traj._evaluate(grid, 0)
             gin = gg
         else:
             gin = schedule.value(grid)  # right-continuous: the goal held over each step
-            gg = gin if filt is None else goal_traj.position(grid)
+            gg = gin if filt is None else goal_traj._evaluate(grid, 0)
         states = None
         if filt is not None:
             assert isinstance(goal_traj, FilteredGoal)
-            states = goal_traj.position(grid)[:, None, :]
+            states = goal_traj._evaluate(grid, 0)[:, None, :]
             if filt.n_states == 2:
-                states = np.stack([states[:, 0], goal_traj.velocity(grid)], axis=1)
+                states = np.stack([states[:, 0], goal_traj._evaluate(grid, 1)], axis=1)
         tr = dmp.transformation
         y, v = tr.propagate(grid, f, st, v0, tau_, gin, hold, filt, states, f_start)
         k = tr.stiffness
