@@ -2,9 +2,10 @@
 
 Given the forcing term the transformation system is linear, so :func:`rollout_dmp`
 integrates it exactly (:meth:`TransformationSystem.propagate`) on nodes that hold the output
-times and are fine enough for the forcing term (:func:`integration_nodes`). With a coupling
-term the system depends on its own state: :func:`rollout_online` steps a
-:class:`~primitives.dmp.DMPRunner` instead.
+times and are fine enough for the forcing term (:func:`integration_nodes`); with a constant
+goal it runs on the plan of what the grid alone decides (:mod:`~primitives.dmp.rollout_plan`),
+kept for the next rollout on the same grid. With a coupling term the system depends on its
+own state: :func:`rollout_online` steps a :class:`~primitives.dmp.DMPRunner` instead.
 """
 
 from __future__ import annotations
@@ -99,7 +100,6 @@ class DMPRollout(SampledTrajectory):
     def __repr__(self) -> str:
         return (f"DMPRollout({self.times.shape[0]} samples, {self.n_dims} dims, "
                 f"t in [{self.times[0]:g}, {self.times[-1]:g}] s)")
-
 
 
 #: The arrays of a rollout, in the order of :meth:`DMPRollout._own`.

@@ -53,7 +53,7 @@ Blocks = list[tuple[slice, np.ndarray, np.ndarray]]
 
 
 class Run(NamedTuple):
-    """Steps ``a .. b - 1`` of the integration nodes, all of length ``dt``."""
+    """Steps ``a .. b - 1`` of the integration nodes, all of one length: their recurrence."""
 
     a: int
     b: int
