@@ -24,6 +24,7 @@ def _same(a, b):
         x, y = getattr(a, name), getattr(b, name)
         assert x.shape == y.shape and np.array_equal(x, y), name
         assert np.array_equal(np.signbit(x), np.signbit(y)), name
+        assert x.flags.c_contiguous == y.flags.c_contiguous and not x.flags.writeable, name
 
 
 def _grids():
