@@ -367,24 +367,30 @@ def throughput(quick: bool) -> None:
     ray.shutdown()
     med = {k: statistics.median(v) for k, v in rate.items()}
     mcpu = {k: statistics.median(v) for k, v in cpu.items()}
-    seq_e, seq_c = med["sequential", "episodes"], med["sequential", "control"]
+
+    def ratio(a: str, b: str, job: str) -> float:  # median of the rounds' ratios
+        return statistics.median(x / y for x, y in zip(rate[a, job], rate[b, job]))
+
     print(f"\nthroughput, the docs' 1.5 s planar2 episode ({episode_cpu * 1e3:.0f} ms CPU here), "
           f"{n} per map, median of {repeats} interleaved rounds; the control job is a Python "
           f"loop of the same CPU time on the same executor (what the cores give right now):")
     print(f"  {'':24s} {'episodes/s':>10s} {'x seq':>6s} {'CPU ms/ep':>9s}   "
           f"{'control/s':>9s} {'x seq':>6s}   {'x ideal':>7s}")
     for k in executors:
-        e, c = med[k, "episodes"], med[k, "control"]
-        print(f"  {k:24s} {e:10.2f} {e / seq_e:6.2f} {mcpu[k, 'episodes'] * 1e3:9.0f}   "
-              f"{c:9.2f} {c / seq_c:6.2f}   {(e / seq_e) / (c / seq_c):7.2f}")
-    ray_e = med["ray, 2 CPUs", "episodes"] / med["2 processes", "episodes"]
-    ray_c = med["ray, 2 CPUs", "control"] / med["2 processes", "control"]
+        xe, xc = ratio(k, "sequential", "episodes"), ratio(k, "sequential", "control")
+        print(f"  {k:24s} {med[k, 'episodes']:10.2f} {xe:6.2f} "
+              f"{mcpu[k, 'episodes'] * 1e3:9.0f}   {med[k, 'control']:9.2f} {xc:6.2f}   "
+              f"{xe / xc:7.2f}")
+    ray_e = ratio("ray, 2 CPUs", "2 processes", "episodes")
+    ray_c = ratio("ray, 2 CPUs", "2 processes", "control")
     print(f"  ray / processes: episodes {ray_e:.2f}, control {ray_c:.2f}")
     if others:
         print(f"  other processes on this machine kept {statistics.median(others):.2f} of "
               f"{os.cpu_count()} cores busy during the maps (median; min "
               f"{min(others):.2f}, max {max(others):.2f})")
-    print("  (x seq: episodes/s over sequential; x ideal: that over the control job's x seq; "
+    print("  (x seq: episodes/s over sequential, the median of each round's ratio (the rounds "
+          "run every executor in turn, so the machine's drift between rounds cancels); x ideal: "
+          "that over the control job's x seq; "
           "CPU ms/ep: this process and its children, Ray's own daemons included; '2 batches': "
           "one half of the map per worker, the split before batches were taken as workers "
           "free up)")
