@@ -159,6 +159,7 @@ def batch(quick: bool) -> list[str]:
         "bare": lambda th: _bare_batch(arm, count, 1500, th),
         "no timers": lambda th: _bare_batch(arm, count, 1500, th, False),
     }
+    native.run_batch(arm, acts[:2], 0.01, q=q0, threads=2)  # compiled outside the timing
     # every round runs each kind on 1 and on 2 threads back to back (the order alternating),
     # so a ratio is taken between calls a fraction of a second apart: on a shared machine the
     # speed of the cores drifts over seconds, which a ratio of separate medians would carry

@@ -144,7 +144,7 @@ _CACHE_LOCK = threading.Lock()
 
 
 def _address(a: np.ndarray) -> int:
-    return int(a.__array_interface__["data"][0])
+    return int(a.ctypes.data)
 
 
 def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
@@ -272,7 +272,13 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     datas = DATA.take(m, threads)
     d0 = datas[0]
     init = np.empty((nb, nstate))
+    made: dict[bytes, int] = {}  # episodes that start alike share the computation
     for e in range(nb):
+        key = q0[e].tobytes() + dq0[e].tobytes()
+        if key in made:
+            init[e] = init[made[key]]
+            continue
+        made[key] = e
         mujoco.mj_resetData(m, d0)
         d0.qpos[:], d0.qvel[:] = q0[e], dq0[e]
         mujoco.mj_forward(m, d0)
