@@ -165,6 +165,20 @@ def test_a_submovements_grid_force_equals_the_one_from_its_samples(profile):
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
 
 
+def test_episodes_that_start_alike_share_their_start_and_only_those(planar2):
+    # starts 0 and 2 are equal, 3 differs from them only in its velocity: each episode's
+    # record equals its own run
+    Z = JointImpedance(200.0, 5.0, [0.6, 0.9])
+    q = np.array([[0.3, 1.2], [0.1, 1.0], [0.3, 1.2], [0.3, 1.2]])
+    dq = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.5]])
+    batch = native.run_batch(planar2, [Z] * 4, 0.2, q=q, dq=dq, threads=1)
+    for e in range(4):
+        one = native.run(planar2, Z, 0.2, q=q[e], dq=dq[e])
+        np.testing.assert_array_equal(batch[e].q, one.q)
+        np.testing.assert_array_equal(batch[e].dq, one.dq)
+    assert not np.array_equal(batch[0].q, batch[3].q)
+
+
 def test_the_robots_torque_limits_are_mujocos_as_for_the_python_paths_mujoco_model(planar2):
     # an arm whose Pinocchio model has limits of its own (5 N m) on motors MuJoCo leaves
     # unlimited: the native run is the "mujoco" control model's run, unclipped; the
