@@ -104,45 +104,43 @@ def test_bad_input_raises_as_the_python_path_does(planar2):
                                                                frames=frames)
 
 
-def test_numba_is_imported_by_the_first_native_run_only():
+def _in_a_fresh_interpreter(*statements: str) -> None:
+    """Run ``statements`` (each a line) in a new Python, after the imports every case needs."""
     import subprocess
     import sys
 
-    code = ("import sys, primitives as pm; from primitives import native; "
-            "arm = pm.robots.load('planar2'); "
-            "assert native.unsupported_reason(arm, pm.eda.JointDamping(1.0)) is None; "
-            "assert 'numba' not in sys.modules, 'numba imported early'; "
-            "native.run(arm, pm.eda.JointDamping(1.0), 0.01); "
-            "assert 'numba' in sys.modules")
+    code = "\n".join(("import sys, warnings", "import numpy as np", "import primitives as pm",
+                      "from primitives import native") + statements)
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_numba_is_imported_by_the_first_native_run_only():
+    _in_a_fresh_interpreter(
+        "arm = pm.robots.load('planar2')",
+        "assert native.unsupported_reason(arm, pm.eda.JointDamping(1.0)) is None",
+        "assert 'numba' not in sys.modules, 'numba imported early'",
+        "native.run(arm, pm.eda.JointDamping(1.0), 0.01)",
+        "assert 'numba' in sys.modules")
 
 
 def test_a_native_run_with_the_robots_torque_limits_needs_no_pinocchio():
     # the limits come from MuJoCo's actuators, as the Python path's MuJoCo model reads them;
     # on the Panda (URDF effort limits) they equal Pinocchio's reading
-    import subprocess
-    import sys
-
-    code = ("import sys, numpy as np, primitives as pm; from primitives import native; "
-            "arm = pm.robots.load('panda'); "
-            "Z = pm.eda.TorqueLimit(pm.eda.JointImpedance(5e3, 10.0, arm.home + 1.0)); "
-            "rec = native.run(arm, Z, 0.05); "
-            "assert 'pinocchio' not in sys.modules, 'pinocchio imported'; "
-            "lim = np.asarray(arm.model.torque_limits); "
-            "assert np.isfinite(lim).all(); "
-            "assert np.array_equal(np.abs(rec.tau[0]), lim), (rec.tau[0], lim)")  # all saturate
-    subprocess.run([sys.executable, "-c", code], check=True)
+    _in_a_fresh_interpreter(
+        "arm = pm.robots.load('panda')",
+        "Z = pm.eda.TorqueLimit(pm.eda.JointImpedance(5e3, 10.0, arm.home + 1.0))",
+        "rec = native.run(arm, Z, 0.05)",
+        "assert 'pinocchio' not in sys.modules, 'pinocchio imported'",
+        "lim = np.asarray(arm.model.torque_limits)",
+        "assert np.isfinite(lim).all()",
+        "assert np.array_equal(np.abs(rec.tau[0]), lim), (rec.tau[0], lim)")  # all saturate
 
 
 def test_a_run_that_falls_back_imports_no_numba():
     # the fallback is decided while translating, before the compiled part is loaded
-    import subprocess
-    import sys
-
-    code = ("import sys, warnings, primitives as pm; from primitives import native; "
-            "arm = pm.robots.load('planar2'); "
-            "warnings.simplefilter('ignore'); "
-            "rec = native.run(arm, lambda robot, t: [0.0, 0.0], 0.01); "
-            "assert rec.meta['engine'] == 'python', rec.meta; "
-            "assert 'numba' not in sys.modules, 'numba imported by a fallback'")
-    subprocess.run([sys.executable, "-c", code], check=True)
+    _in_a_fresh_interpreter(
+        "arm = pm.robots.load('planar2')",
+        "warnings.simplefilter('ignore')",
+        "rec = native.run(arm, lambda robot, t: [0.0, 0.0], 0.01)",
+        "assert rec.meta['engine'] == 'python', rec.meta",
+        "assert 'numba' not in sys.modules, 'numba imported by a fallback'")
