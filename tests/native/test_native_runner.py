@@ -289,3 +289,20 @@ def test_concurrent_runs_in_threads_each_get_their_own_result(planar2):
         np.testing.assert_array_equal(results[c].tau, serial[c].tau)
     np.testing.assert_array_equal(results["python"].q, python.q)
     _assert_clean()
+
+
+def test_the_cached_kernel_names_the_digest_of_the_modules_compiled_into_it():
+    # numba re-compiles the cached interpreter when _kernel.py changes, not when the layout
+    # or the intrinsics it compiles in do; the digest ties them to _kernel.py's text
+    import hashlib
+    from pathlib import Path
+
+    from primitives.native import _kernel
+
+    folder = Path(_kernel.__file__).parent
+    h = hashlib.blake2b(digest_size=8)
+    for name in ("_layout.py", "_linalg.py", "_intrinsics.py"):
+        h.update((folder / name).read_bytes())
+    assert _kernel.SOURCES_DIGEST == h.hexdigest(), (
+        "a module compiled into the native kernel changed: set SOURCES_DIGEST in "
+        f"native/_kernel.py to {h.hexdigest()!r} (numba then compiles the kernel again)")

@@ -102,6 +102,11 @@ from ._layout import (
 )
 from ._linalg import inertia_sqrt
 
+#: The digest of the modules compiled into the cached interpreter with it (``_layout``,
+#: ``_linalg``, ``_intrinsics``). numba invalidates its cache when this file changes, not when
+#: they do: a test keeps this in step with them, so editing one of them edits this file too.
+SOURCES_DIGEST = "935e45c4358c0e9a"
+
 # numba's decorators confuse type checkers; everything below is typed by numba itself
 numba: Any = importlib.import_module("numba")
 _types: Any = numba.types
