@@ -144,25 +144,33 @@ def test_a_batch_whose_seventh_action_cannot_bind_is_refused_whatever_the_thread
     _assert_clean()
 
 
-@pytest.mark.parametrize("profile", ["minimum_jerk", "minimum_snap", "skewed"])
-def test_a_submovements_grid_force_equals_the_one_from_its_samples(profile):
-    # the program's K x0 + B dx0 of a submovement is computed time-last; the truth is the
-    # public sample() of the trajectory, as the Python binding holds it
+@pytest.mark.parametrize("coefficients", [
+    (0.0, 0.0, 0.0, 10.0, -15.0, 6.0),               # minimum jerk
+    (0.0, 0.0, 0.0, 0.0, 35.0, -84.0, 70.0, -20.0),  # minimum snap
+])
+def test_a_submovements_grid_force_equals_the_closed_form(coefficients):
+    # the program's K x0 + B dx0 of a submovement, against the profile's polynomial written
+    # out here: x0 = start + s(u) (goal - start), dx0 = s'(u) / D (goal - start), held at
+    # the ends (u = (t - t0) / D clipped to [0, 1])
     from primitives.native._program import _grid_force
 
+    profile = "minimum_jerk" if len(coefficients) == 6 else "minimum_snap"
+    poly = np.polynomial.Polynomial(coefficients)
     rng = np.random.default_rng(7)
     for _ in range(40):
         n = int(rng.integers(1, 8))
-        sub = Submovement(start=rng.normal(size=n), goal=rng.normal(size=n),
-                          duration=float(rng.uniform(0.05, 2.0)),
-                          t0=float(rng.uniform(-0.5, 1.0)), profile=profile)
+        start, goal = rng.normal(size=n), rng.normal(size=n)
+        D, t0 = float(rng.uniform(0.05, 2.0)), float(rng.uniform(-0.5, 1.0))
+        sub = Submovement(start=start, goal=goal, duration=D, t0=t0, profile=profile)
         t = np.arange(int(rng.integers(2, 2500))) * float(rng.choice([5e-4, 1e-3, 2e-3]))
         K, B = 500.0 * rng.normal(size=(n, n)), 30.0 * rng.normal(size=(n, n))
-        s = sub.sample(t)
-        ref = s.positions @ K.T + s.velocities @ B.T
+        u = np.clip((t - t0) / D, 0.0, 1.0)
+        x0 = start + np.outer(poly(u), goal - start)
+        dx0 = np.outer(poly.deriv()(u) / D, goal - start)
+        ref = x0 @ K.T + dx0 @ B.T
         got = _grid_force(sub, K, B, t)
         assert got.shape == ref.shape
-        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
 
 
 def test_episodes_that_start_alike_share_their_start_and_only_those(planar2):

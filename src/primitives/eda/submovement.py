@@ -274,17 +274,26 @@ class Submovement(Trajectory):
         return self.t0 + self.duration
 
     def _evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
+        return np.ascontiguousarray(self._rows(t, order).T)
+
+    def _rows(self, t: np.ndarray, order: int) -> np.ndarray:
+        """:meth:`_evaluate` time-last, shape (n, m).
+
+        NumPy then streams rows of ``m`` samples, about twice as fast as rows of ``n``; the
+        values are the same.
+        """
         D = self.duration
         u = np.clip((t - self.t0) / D, 0.0, 1.0)
         s = self.profile.evaluate(u, order)
+        d = self.goal - self.start
         if order == 0:
-            out = self.start + np.multiply.outer(s, self.goal - self.start)
+            out = self.start[:, None] + d[:, None] * s[None, :]
             # Exactly at the goal once finished (start + (goal - start) * 1 may round off).
-            out[t >= self.t_end] = self.goal
+            out[:, t >= self.t_end] = self.goal[:, None]
             return out
         s = s / D**order
         s[(t <= self.t0) | (t >= self.t_end)] = 0.0  # finite support, also for user profiles
-        return np.multiply.outer(s, self.goal - self.start)
+        return d[:, None] * s[None, :]
 
     def __repr__(self) -> str:
         return (f"Submovement(start={_fmt(self.start)}, goal={_fmt(self.goal)}, "

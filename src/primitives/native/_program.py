@@ -312,27 +312,9 @@ def _matrices_into(out: np.ndarray, g: np.ndarray) -> None:
 def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.ndarray
                 ) -> np.ndarray:
     # the Python binding's K x0 + B dx0 on the grid, from the values its sample() would hold
-    if type(virtual) is Submovement:
-        return _submovement_force(virtual, K, B, times)
+    if type(virtual) is Submovement:  # its samples time-last: no transposing copies
+        return (K @ virtual._rows(times, 0) + B @ virtual._rows(times, 1)).T
     return virtual._evaluate(times, 0) @ K.T + virtual._evaluate(times, 1) @ B.T
-
-
-def _submovement_force(sub: Submovement, K: np.ndarray, B: np.ndarray, times: np.ndarray
-                       ) -> np.ndarray:
-    """:func:`_grid_force` of a submovement, its samples as ``Submovement._evaluate`` makes them.
-
-    The same values (the profile at the same phases, ``start + s (goal - start)``, the goal
-    from ``t_end`` on, no speed outside the movement), laid out time-last: NumPy then streams
-    rows of ``m`` samples instead of stepping through rows of 3, about twice as fast.
-    """
-    D = sub.duration
-    u = np.clip((times - sub.t0) / D, 0.0, 1.0)
-    d = sub.goal - sub.start
-    x = sub.start[:, None] + d[:, None] * sub.profile.evaluate(u, 0)[None, :]
-    x[:, times >= sub.t_end] = sub.goal[:, None]
-    s = sub.profile.evaluate(u, 1) / D
-    s[(times <= sub.t0) | (times >= sub.t_end)] = 0.0
-    return (K @ x + B @ (d[:, None] * s[None, :])).T
 
 
 def _gravity_params(model: mujoco.MjModel, w: float) -> np.ndarray:

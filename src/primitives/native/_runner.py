@@ -143,10 +143,6 @@ _CONTROLS_KEPT = 8 * 2**20  # [bytes] the largest row-control array kept for the
 _CACHE_LOCK = threading.Lock()
 
 
-def _address(a: np.ndarray) -> int:
-    return int(a.ctypes.data)
-
-
 def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
                   ) -> tuple[np.ndarray, np.ndarray, int]:
     """The actuated dofs, the frames' ids and the state size of ``m`` (kept for a few models).
@@ -258,13 +254,13 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
     nsig = max([1] + [p.width for p in programs])
     SIG = np.zeros((nb * steps, nsig))
     status = np.zeros((nb, 2), dtype=np.int64)
-    episodes = np.array([[_address(p.ops), p.ops.shape[0], _address(p.params), _address(p.grid),
-                          0 if p.noise is None else _address(p.noise), int(p.view)]
-                         for p in programs], dtype=np.int64)
+    episodes = np.array([[p.ops.ctypes.data, p.ops.shape[0], p.params.ctypes.data,
+                          p.grid.ctypes.data, 0 if p.noise is None else p.noise.ctypes.data,
+                          int(p.view)] for p in programs], dtype=np.int64)
     run = np.zeros(K.RUN_SIZE, dtype=np.int64)
     run[_RUN_SIZES] = n, steps, nb, nf, nu, nsig
-    run[_RUN_ARRAYS] = [_address(a) for a in (Q, DQ, TAU, P, R, SAT, SIG, status, frame_ids,
-                                              episodes, ctrl_index)]
+    run[_RUN_ARRAYS] = [a.ctypes.data for a in (Q, DQ, TAU, P, R, SAT, SIG, status, frame_ids,
+                                               episodes, ctrl_index)]
     run.view(np.float64)[K.R_VMAX2] = min(max_velocity, 1e150) ** 2
 
     # initial states as Simulation.run makes them: reset, set q and dq, forward
