@@ -43,8 +43,9 @@ def expm(a: np.ndarray) -> np.ndarray:
     estimates square fewer times.
     """
     a = np.asarray(a, dtype=float)
-    if a.size and float(np.abs(a).sum(axis=0).max()) <= 16.0 * _THETA13:  # <= 4 squarings
-        r = _pade13(a)
+    norm = float(np.abs(a).sum(axis=0).max()) if a.size else math.inf
+    if norm <= 16.0 * _THETA13:  # <= 4 squarings
+        r = _pade13(a, norm)
         if np.all(np.isfinite(r)):
             return r
     import scipy.linalg  # many squarings of a stiff step lose digits: SciPy's estimates
@@ -53,8 +54,8 @@ def expm(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _pade13(a: np.ndarray) -> np.ndarray:
-    norm = float(np.abs(a).sum(axis=0).max()) if a.size else 0.0
+def _pade13(a: np.ndarray, norm: float) -> np.ndarray:
+    # norm: the 1-norm of a, which expm has checked
     s = max(0, math.ceil(math.log2(norm / _THETA13))) if norm > _THETA13 else 0
     if s:
         a = a / 2.0**s
@@ -177,14 +178,13 @@ def _sequential(phi: np.ndarray, x0: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 
 class Plan(NamedTuple):
-    """The matrices of a run of ``k`` steps of one step matrix, every level of blocks (internal).
+    """The matrices of a run of steps of one step matrix, every level of blocks (internal).
 
     ``length`` steps per block, ``nb`` blocks; ``h``, ``free`` and ``phi_l`` as
     :func:`_block_matrices`; ``sub`` the plan of the recurrence of the block starts (``phi_l``,
     ``nb - 1`` steps), None for one block. Rollouts on one grid reuse it (no look-ups).
     """
 
-    k: int
     length: int
     nb: int
     h: np.ndarray
@@ -210,7 +210,7 @@ def _plan(phi_bytes: bytes, k: int) -> Plan:
     nb = -(-k // length)
     h, free, phi_l = _block_matrices(phi_bytes, length)
     sub = _plan(phi_l.tobytes(), nb - 1) if nb > 1 else None
-    return Plan(k, length, nb, h, free, phi_l, sub)
+    return Plan(length, nb, h, free, phi_l, sub)
 
 
 @functools.lru_cache(maxsize=64)
@@ -240,7 +240,7 @@ def hold_recurrence(phi: np.ndarray, b0: np.ndarray, b1: np.ndarray, x0: np.ndar
 
 
 def run_hold(hp: HoldPlan, x0: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """:func:`hold_recurrence` with its plan (``u`` of ``hp.plan.k + 1`` samples)."""
+    """:func:`hold_recurrence` with its plan (``u`` of one more sample than its steps)."""
     n, k1 = u.shape
     k = k1 - 1
     plan = hp.plan

@@ -78,23 +78,13 @@ class DMPRollout(SampledTrajectory):
     def _own(cls, times: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
              accelerations: np.ndarray, phases: np.ndarray, goals: np.ndarray,
              forcing: np.ndarray) -> DMPRollout:
-        """Wrap arrays this module just computed (no copies, no re-validation)."""
+        """Wrap arrays this module just computed (no re-validation; a view is copied)."""
         obj = object.__new__(cls)
-        for name, a in (("times", times), ("positions", positions), ("velocities", velocities),
-                        ("accelerations", accelerations), ("phases", phases), ("goals", goals),
-                        ("forcing", forcing)):
-            if a.base is not None or not a.flags.owndata:
-                a = np.array(a)
-            object.__setattr__(obj, name, readonly(a))
-        return obj
-
-    @classmethod
-    def _fresh(cls, *arrays: np.ndarray) -> DMPRollout:
-        """:meth:`_own` of arrays that own their data and nothing else refers to."""
-        obj = object.__new__(cls)
-        for a in arrays:
+        arrays = (times, positions, velocities, accelerations, phases, goals, forcing)
+        kept = [np.array(a) if a.base is not None or not a.flags.owndata else a for a in arrays]
+        for a in kept:
             a.setflags(write=False)
-        obj.__dict__.update(zip(_ARRAYS, arrays))
+        obj.__dict__.update(zip(_ARRAYS, kept))
         return obj
 
     def __repr__(self) -> str:
@@ -117,7 +107,7 @@ def rollout_dmp(dmp: DMP, ts: np.ndarray, st: np.ndarray, gl: Any, tau_: float, 
         pos, vel, acc, goals, frc = run_constant(dmp, plan, st, g, tau_, v0, amp)
         if not all(map(math.isfinite, pos[-1].tolist())):
             raise InvalidParameterError("the rollout diverged; check the gains and tau")
-        return DMPRollout._fresh(ts.copy(), pos, vel, acc, plan.phases.copy(), goals, frc)
+        return DMPRollout._own(ts.copy(), pos, vel, acc, plan.phases.copy(), goals, frc)
     goal_traj = goal_trajectory(n, gl, goal_filter, tau_)
     # validated times: the trajectory's own evaluation (position() would check them again)
     g_ref = goal_traj._evaluate(np.array([t0]), 0)[0]

@@ -309,7 +309,8 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
     grid = plan.nodes
     rows = m if grid is None else max(m, grid.shape[0])
     # the goal repeated on every row (contiguous: elementwise operations with it stream)
-    gr = np.tile(g, (rows, 1))  # C order, as the goals of the general path
+    gr = np.empty((rows, n))  # C order, as the goals of the general path, and its own data
+    gr[:] = g
     goals = gr if rows == m else gr[:m].copy()
     if grid is None:
         return pos, vel, acc, goals, frc

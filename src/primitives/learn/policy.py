@@ -138,9 +138,7 @@ class ImpedancePolicy:
         lo, hi = np.full(self.n_parameters, -np.inf), np.full(self.n_parameters, np.inf)
         if isinstance(self.stiffness, Schedule):
             n_k = self.stiffness.n_basis
-            a, b = self.stiffness.bounds
-            lo[n_w:n_w + n_k] = math.log(a) if a > 0 else -np.inf
-            hi[n_w:n_w + n_k] = math.log(b) if math.isfinite(b) else np.inf
+            lo[n_w:n_w + n_k], hi[n_w:n_w + n_k] = _log_bounds(self.stiffness)
         return lo, hi
 
     @property
@@ -163,9 +161,7 @@ class ImpedancePolicy:
         i = n_w
         if isinstance(k, Schedule):
             n_k = k.n_basis
-            a, b = k.bounds  # those of the log-weights, as in ``bounds``
-            lo = math.log(a) if a > 0 else -np.inf
-            hi = math.log(b) if math.isfinite(b) else np.inf
+            lo, hi = _log_bounds(k)
             k = k.with_weights(np.exp(np.clip(th[i:i + n_k], lo, hi)))
             i += n_k
         goal = readonly(th[i:i + 3].copy()) if self.learn_goal else self.goal
@@ -238,3 +234,9 @@ class ImpedancePolicy:
 
 #: The fields of a policy, in order (what :meth:`ImpedancePolicy._copy_with` copies).
 _FIELDS = tuple(f.name for f in dataclasses.fields(ImpedancePolicy))
+
+
+def _log_bounds(schedule: Schedule) -> tuple[float, float]:
+    """The bounds of a schedule's log-weights (``-inf``/``inf`` where it has none)."""
+    a, b = schedule.bounds
+    return (math.log(a) if a > 0 else -math.inf), (math.log(b) if math.isfinite(b) else math.inf)
