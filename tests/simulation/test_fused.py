@@ -110,6 +110,27 @@ def test_after_a_run_the_robot_holds_the_last_tick_as_without_fusion(
     np.testing.assert_array_equal(after[1], sim.robot.jacobian("ee"))
 
 
+@pytest.mark.parametrize("every", [1, 3])
+def test_after_a_run_that_stops_the_robot_holds_what_it_holds_without_fusion(
+        every: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    # a torque MuJoCo refuses stops the run on its warning; the robot then holds the last
+    # tick's state, as the unfused loop leaves it
+    arm = pm.robots.load("planar2")
+    p0 = arm.forward_kinematics(Q_PLANAR)
+    Z = eda.TaskImpedance(1e150, 0.0, virtual=p0 + [0.0, 0.1, 0.0])
+    held = []
+    for fuse in (True, False):
+        if not fuse:
+            monkeypatch.setattr(fused, "fuse", lambda *a: None)
+        sim = arm.simulation(control_model="mujoco")
+        with pytest.raises(pm.PrimitivesError):
+            sim.run(Z, 0.2, q=Q_PLANAR, record_every=every)
+        held.append((np.array(sim.robot.q), np.array(sim.robot.dq)))
+    assert held[0][0].shape == held[0][1].shape == (2,)
+    np.testing.assert_array_equal(held[0][0], held[1][0])
+    np.testing.assert_array_equal(held[0][1], held[1][1])
+
+
 def test_what_cannot_be_fused_runs_the_actions_own_torque() -> None:
     # a term of the user's, a frame only Pinocchio has, a term with signals, another robot
     arm = pm.robots.load("panda")

@@ -178,9 +178,9 @@ class _Loop:
                     ctrl[:] = tau[index] if scale is None else tau[index] / scale
                 step2(m, d)
                 if warn.tobytes() != clean:
-                    last = buf[max(self.done - 1, 0)]  # MuJoCo may have reset the data
-                    err0, _ = checks.warning_error(np.array(warn), t, tau, last[:n],
-                                                   last[n:2 * n])
+                    good = buf[max(self.done - 1, 0)]  # MuJoCo may have reset the data
+                    err0, _ = checks.warning_error(np.array(warn), t, tau, good[:n],
+                                                   good[n:2 * n])
                     raise _Stop(err0, self.done)
                 if rec:
                     tau_rows[r] = qfrc
