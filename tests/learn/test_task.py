@@ -79,6 +79,27 @@ def test_a_payload_changes_the_simulated_arm_only() -> None:
     assert np.abs(a.p - b.p).max() > 1e-3  # the heavier arm lags its virtual trajectory
 
 
+def test_a_payload_arm_builds_no_pinocchio_model_until_read_and_then_its_own() -> None:
+    # the controller of a payload it does not know computes with the nominal description; a
+    # MuJoCo-only episode (control_model="mujoco", the native engine) needs no Pinocchio
+    import subprocess
+    import sys
+
+    code = "\n".join((
+        "import sys, numpy as np, primitives as pm",
+        "from primitives.learn.task import _with_payload",
+        "arm = pm.robots.load('planar2')",
+        "heavy = _with_payload(arm, 'ee', 0.3)",
+        "assert 'pinocchio' not in sys.modules, 'pinocchio imported by the payload'",
+        "m0, m1 = arm.mj_model.body_mass.sum(), heavy.mj_model.body_mass.sum()",
+        "assert abs(m1 - m0 - 0.3) < 1e-12, (m0, m1)",
+        "q = np.array([0.3, 1.2])",
+        "assert heavy.model is not arm.model  # a state of its own",
+        "assert np.array_equal(heavy.forward_kinematics(q), arm.forward_kinematics(q))",
+    ))
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
 def test_task_refuses_bad_arguments() -> None:
     task = small_task()
     with pytest.raises(InvalidParameterError, match="repeats"):

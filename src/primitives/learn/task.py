@@ -15,7 +15,6 @@ the record is the record of a fresh simulation, bit for bit).
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 import threading
 from collections.abc import Callable, Sequence
@@ -134,6 +133,8 @@ def _with_payload(arm: RobotArm, site: str, mass: float) -> RobotArm:
     """The arm with a point mass at ``site`` in its MuJoCo model only (a copy)."""
     import mujoco
 
+    from ..robots.library import with_mujoco_model
+
     m = copy.copy(arm.mj_model)
     as_name(site, "payload frame", "site")  # mj_name2id crashes on None
     sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site)
@@ -155,7 +156,7 @@ def _with_payload(arm: RobotArm, site: str, mass: float) -> RobotArm:
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, V.ravel())
     m.body_mass[b], m.body_ipos[b], m.body_inertia[b], m.body_iquat[b] = m1, c1, w, q
-    return dataclasses.replace(arm, _mj_model=m)
+    return with_mujoco_model(arm, m)
 
 
 def _pulse(sim: Simulation, site: str, force: np.ndarray, t0: float, t1: float) -> None:

@@ -9,6 +9,7 @@ model (and the import of Pinocchio) waits for the first read of ``arm.model``.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.metadata
 import importlib.resources
 import re
@@ -119,6 +120,18 @@ class RobotArm:
         return f"RobotArm({self.name!r}, dof={self.dof})"
 
 
+def with_mujoco_model(arm: RobotArm, mj_model: mujoco.MjModel) -> RobotArm:
+    """``arm`` simulated with another compiled MuJoCo model of the same joints (internal).
+
+    Its ``model`` has a state of its own, and an arm from :func:`load` still builds it only on
+    first read (a payload the controller does not know, e.g., needs no Pinocchio model).
+    """
+    source = arm.__dict__.get("_source")
+    if source is None:
+        return dataclasses.replace(arm, model=arm.model.fresh(), _mj_model=mj_model)
+    return source.arm(arm.home, mj_model)
+
+
 def _home(home: npt.ArrayLike, dof: int) -> np.ndarray:
     from .._validation import as_vector  # local: the module's imports are arranged elsewhere
 
@@ -146,16 +159,20 @@ class _Description:
         self._base: PinocchioModel | None = None
         self._lock = threading.Lock()
 
-    def arm(self, home: npt.ArrayLike | None = None) -> RobotArm:
-        """A new arm of this description (at its own ``home``), without its model yet."""
+    def arm(self, home: npt.ArrayLike | None = None,
+            mj_model: mujoco.MjModel | None = None) -> RobotArm:
+        """A new arm of this description (at its own ``home``), without its model yet.
+
+        ``mj_model`` replaces the description's compiled model (the same joints, other masses).
+        """
         if home is None:
             own = self.home.copy()
             own.setflags(write=False)
         else:
             own = _home(home, len(self.home))
         arm = object.__new__(RobotArm)
-        for k, v in (("name", self.name), ("_mj_model", self.mj_model), ("home", own),
-                     ("_source", self)):
+        for k, v in (("name", self.name), ("_mj_model", mj_model or self.mj_model),
+                     ("home", own), ("_source", self)):
             object.__setattr__(arm, k, v)
         return arm
 
