@@ -36,7 +36,7 @@ SRC = Path(__file__).resolve().parent.parent / "src"
 
 FLOORS = {
     "errors": 0, "_validation": 0, "_io": 0, "_algebra": 0, "_factories": 0, "_version": 0,
-    "_deprecation": 0, "_startup": 0,
+    "_deprecation": 0, "_startup": 0, "_cache": 0,
     "robots": 1,
     "trajectory": 2, "actions": 2, "orientation": 2, "rotations": 2,
     "dmp": 3, "eda": 3, "promp": 3, "demonstrations": 3,

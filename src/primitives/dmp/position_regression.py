@@ -49,11 +49,9 @@ within the sensor noise of the true goal.
 
 from __future__ import annotations
 
-from collections import OrderedDict
-from typing import Any
-
 import numpy as np
 
+from .._cache import BoundedCache
 from .forcing_term import ForcingTerm
 from .transformation_system import TransformationSystem
 
@@ -65,8 +63,8 @@ DEFAULT_RIDGE = 1e-6
 MIN_NODES = 400
 #: Operators kept for the whole process (least recently used dropped first).
 SHARED_SIZE = 8
-_SHARED: OrderedDict[Any, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]] = \
-    OrderedDict()
+_SHARED: BoundedCache[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]] = \
+    BoundedCache(SHARED_SIZE, 2**30)
 
 
 def shared_position_operator(forcing_term: ForcingTerm, transformation: TransformationSystem,
@@ -83,16 +81,13 @@ def shared_position_operator(forcing_term: ForcingTerm, transformation: Transfor
     key = (forcing_term.centers.tobytes(), forcing_term.widths.tobytes(),
            transformation.alpha_z, transformation.beta_z, float(alpha_s), t0.tobytes(),
            float(ridge))
-    hit = _SHARED.get(key)
+    hit = _SHARED.get(key)  # fits may run in several threads at once: the cache locks
     if hit is not None:
-        _SHARED.move_to_end(key)
         return hit
     out = position_operator(forcing_term, transformation, alpha_s, t0, ridge)
     for a in out[:4]:
         a.setflags(write=False)  # type: ignore[union-attr]
-    _SHARED[key] = out
-    if len(_SHARED) > SHARED_SIZE:
-        _SHARED.popitem(last=False)
+    _SHARED.put(key, out, sum(a.nbytes for a in out[:4]))  # type: ignore[union-attr]
     return out
 
 

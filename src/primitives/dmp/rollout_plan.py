@@ -16,12 +16,12 @@ for bit (the tests compare both on many grids).
 from __future__ import annotations
 
 import math
-import threading
-from collections import OrderedDict
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from .._cache import BoundedCache
+from .forcing_term import Blocks
 from .recurrence import HoldPlan, hold_plan, run_hold
 from .transformation_system import _foh
 
@@ -39,17 +39,12 @@ MAX_STEP = 1.0 / 400.0
 MAX_STEP_RHYTHMIC = 1.0 / 1000.0
 #: Memory kept for the basis values of recent rollout grids (see :func:`basis_on`) [bytes].
 BASIS_BYTES = 16 * 2**20
-_BASIS: OrderedDict[tuple[Any, ...], tuple[list[tuple[slice, np.ndarray, np.ndarray]], int]] \
-    = OrderedDict()
-_BASIS_LOCK = threading.Lock()
 #: Memory kept for the plans of recent rollout grids [bytes].
 PLAN_BYTES = 16 * 2**20
 #: Output grids shorter than this are planned for each rollout, not kept.
 MIN_KEPT = 256
-_PLANS: OrderedDict[tuple[Any, ...], tuple[bytes, RolloutPlan]] = OrderedDict()
-_PLANS_LOCK = threading.Lock()
-
-Blocks = list[tuple[slice, np.ndarray, np.ndarray]]
+_BASIS: BoundedCache[Blocks] = BoundedCache(8, BASIS_BYTES)
+_PLANS: BoundedCache[RolloutPlan] = BoundedCache(8, PLAN_BYTES)
 
 
 class Run(NamedTuple):
@@ -88,7 +83,7 @@ class RolloutPlan(NamedTuple):
 
 
 def basis_on(dmp: DMP, s: np.ndarray, ta: np.ndarray, tau: float, t0: float
-             ) -> list[tuple[slice, np.ndarray, np.ndarray]]:
+             ) -> Blocks:
     """The basis values of the forcing term at the times ``ta`` (phases ``s``; internal).
 
     They depend on the basis, the phase, ``tau``, ``t0`` and the times, not on the weights,
@@ -99,24 +94,17 @@ def basis_on(dmp: DMP, s: np.ndarray, ta: np.ndarray, tau: float, t0: float
     same arithmetic either way).
     """
     ft, cs = dmp.forcing_term, dmp.canonical
-    if ta.shape[0] < 256:  # a few samples (an ODE solver's calls): nothing worth keeping
+    if ta.shape[0] < MIN_KEPT:  # a few samples (an ODE solver's calls): nothing worth keeping
         return ft.exponentials(s)
-    key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s, tau, t0,
-           ta.tobytes())
-    with _BASIS_LOCK:  # rollouts may run in several threads at once
-        hit = _BASIS.get(key)
-        if hit is not None:
-            _BASIS.move_to_end(key)
-            return hit[0]
+    tb = ta.tobytes()
+    key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s, tau, t0, tb)
+    hit = _BASIS.get(key)  # rollouts may run in several threads at once: the cache locks
+    if hit is not None:
+        return hit
     blocks = ft.exponentials(s)
     for _, _, e in blocks:
         e.setflags(write=False)
-    size = sum(e.nbytes + i.nbytes for _, i, e in blocks) + len(key[-1])
-    if size <= BASIS_BYTES // 2:
-        with _BASIS_LOCK:
-            _BASIS[key] = (blocks, size)
-            while len(_BASIS) > 8 or sum(v[1] for v in _BASIS.values()) > BASIS_BYTES:
-                _BASIS.popitem(last=False)
+    _BASIS.put(key, blocks, sum(e.nbytes + i.nbytes for _, i, e in blocks) + len(tb))
     return blocks
 
 
@@ -188,8 +176,7 @@ def with_breakpoints(grid: np.ndarray, out: np.ndarray | slice | None, breaks: n
 
 def clear_plans() -> None:
     """Forget every kept plan (for tests and memory measurements)."""
-    with _PLANS_LOCK:
-        _PLANS.clear()
+    _PLANS.clear()
 
 
 def plan_for(dmp: DMP, ts: np.ndarray, tau: float, t0: float, window: bool) -> RolloutPlan:
@@ -198,23 +185,14 @@ def plan_for(dmp: DMP, ts: np.ndarray, tau: float, t0: float, window: bool) -> R
     m = ts.shape[0]
     if m < MIN_KEPT:
         return _build(dmp, ts, tau, t0, window)
-    # small, hashable values; the times themselves are compared byte for byte on a hit
-    key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s,
-           tr.alpha_z, tr.beta_z, tau, t0, math.copysign(1.0, t0), bool(window), m,
-           float(ts[0]), float(ts[-1]))
     tb = ts.tobytes()
-    with _PLANS_LOCK:
-        hit = _PLANS.get(key)
-        if hit is not None and hit[0] == tb:
-            _PLANS.move_to_end(key)
-            return hit[1]
+    key = (ft.kind, ft.centers.tobytes(), ft.widths.tobytes(), cs.kind, cs.alpha_s,
+           tr.alpha_z, tr.beta_z, tau, t0, math.copysign(1.0, t0), bool(window), tb)
+    hit = _PLANS.get(key)
+    if hit is not None:
+        return hit
     plan = _build(dmp, ts, tau, t0, window)
-    if plan.nbytes <= PLAN_BYTES // 2:
-        with _PLANS_LOCK:
-            _PLANS[key] = (tb, plan)
-            _PLANS.move_to_end(key)
-            while len(_PLANS) > 8 or sum(p.nbytes for _, p in _PLANS.values()) > PLAN_BYTES:
-                _PLANS.popitem(last=False)
+    _PLANS.put(key, plan, plan.nbytes + len(tb))
     return plan
 
 

@@ -21,14 +21,13 @@ current gains as the signals ``"stiffness"`` and ``"damping"``.
 from __future__ import annotations
 
 import math
-import threading
-from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
+from .._cache import BoundedCache
 from .._validation import as_vector, positive, readonly
 from ..actions import BoundTaskAction, TaskSpaceAction
 from ..errors import InvalidParameterError, ShapeError
@@ -40,14 +39,7 @@ __all__ = ["Schedule", "VariableTaskImpedance", "gain_samples"]
 
 # The normalised basis of recent (schedule span, tick grid) pairs: a learning loop evaluates
 # schedules with new weights on the same grid every episode (see Schedule.activations).
-_ACTIVATIONS: OrderedDict[tuple[int, float, float, bytes], np.ndarray] = OrderedDict()
-_ACTIVATIONS_LOCK = threading.Lock()
-_ACTIVATIONS_KEPT = 8  # grids
-_ACTIVATIONS_BYTES = 16 * 2**20  # [bytes] at most, the least recently used dropped first
-
-
-def _kept_bytes() -> int:
-    return sum(a.nbytes + len(k[3]) for k, a in _ACTIVATIONS.items())
+_ACTIVATIONS: BoundedCache[np.ndarray] = BoundedCache(8, 16 * 2**20)
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -128,18 +120,13 @@ class Schedule:
         ta = np.atleast_1d(np.asarray(t, dtype=float))
         if ta.shape[0] < 256 or ta.ndim != 1:
             return readonly(self._activations(ta))
-        key = (self.n_basis, self.t0, self.duration, ta.tobytes())
-        with _ACTIVATIONS_LOCK:  # schedules may be evaluated in several threads at once
-            hit = _ACTIVATIONS.get(key)
-            if hit is not None:
-                _ACTIVATIONS.move_to_end(key)
-                return hit
+        tb = ta.tobytes()
+        key = (self.n_basis, self.t0, self.duration, tb)
+        hit = _ACTIVATIONS.get(key)  # schedules may be evaluated in several threads at once
+        if hit is not None:
+            return hit
         out = readonly(self._activations(ta))
-        if out.nbytes + len(key[3]) <= _ACTIVATIONS_BYTES // 2:
-            with _ACTIVATIONS_LOCK:
-                _ACTIVATIONS[key] = out
-                while len(_ACTIVATIONS) > _ACTIVATIONS_KEPT or _kept_bytes() > _ACTIVATIONS_BYTES:
-                    _ACTIVATIONS.popitem(last=False)
+        _ACTIVATIONS.put(key, out, out.nbytes + len(tb))
         return out
 
     def _activations(self, ta: np.ndarray) -> np.ndarray:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import ctypes
 import threading
-from collections import OrderedDict
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
@@ -25,6 +24,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
+from .._cache import BoundedCache
 from .._validation import as_name
 from ..errors import ControllerError, InvalidParameterError, SimulationDiverged
 from . import _layout as K
@@ -136,11 +136,9 @@ def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
 _RUN_SIZES = [K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]
 _RUN_ARRAYS = [K.R_Q, K.R_DQ, K.R_TAU, K.R_P, K.R_R, K.R_SAT, K.R_SIG, K.R_STATUS, K.R_FRAMES,
                K.R_EPISODES, K.R_CTRLIDX]
-_LAYOUTS: OrderedDict[tuple[int, tuple[str, ...]],
-                      tuple[mujoco.MjModel, np.ndarray, np.ndarray, int]] = OrderedDict()
-_CONTROLS: OrderedDict[tuple[int, int, int], np.ndarray] = OrderedDict()
-_CONTROLS_KEPT = 8 * 2**20  # [bytes] the largest row-control array kept for the next run
-_CACHE_LOCK = threading.Lock()
+_LAYOUTS: BoundedCache[tuple[mujoco.MjModel, np.ndarray, np.ndarray, int]] = \
+    BoundedCache(16, 2**20)
+_CONTROLS: BoundedCache[np.ndarray] = BoundedCache(4, 16 * 2**20)  # arrays of 8 MB at most
 
 
 def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
@@ -154,20 +152,15 @@ def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
     for f in frames:
         as_name(f, "frames", "frame")  # before the key is hashed: a list is refused by name
     key = (id(m), frames)
-    with _CACHE_LOCK:
-        hit = _LAYOUTS.get(key)
-        if hit is not None and hit[0] is m:
-            _LAYOUTS.move_to_end(key)
-            return hit[1], hit[2], hit[3]
+    hit = _LAYOUTS.get(key)
+    if hit is not None and hit[0] is m:
+        return hit[1], hit[2], hit[3]
     ctrl = actuator_dofs(m)
     ids = np.array([frame_id(m, f) for f in frames], dtype=np.int64).reshape(-1, 2)
     nstate = int(mujoco.mj_stateSize(m, _FULL))
     for a in (ctrl, ids):
         a.setflags(write=False)
-    with _CACHE_LOCK:
-        _LAYOUTS[key] = (m, ctrl, ids, nstate)
-        while len(_LAYOUTS) > 16:
-            _LAYOUTS.popitem(last=False)
+    _LAYOUTS.put(key, (m, ctrl, ids, nstate), ctrl.nbytes + ids.nbytes)
     return ctrl, ids, nstate
 
 
@@ -175,23 +168,17 @@ def _row_controls(nb: int, steps: int, nu: int) -> np.ndarray:
     """The controls MuJoCo writes into ``ctrl`` before each step: the row's index in column 0.
 
     The callback reads which row of the run it computes from there (and overwrites ``ctrl``);
-    MuJoCo only reads the array, so batches of one shape share it (read-only; the last few
-    shapes of up to ``_CONTROLS_KEPT`` bytes are kept).
+    MuJoCo only reads the array, so batches of one shape share it (read-only; those of the
+    last few shapes, up to 8 MB each, are kept).
     """
     key = (nb, steps, nu)
-    with _CACHE_LOCK:
-        hit = _CONTROLS.get(key)
-        if hit is not None:
-            _CONTROLS.move_to_end(key)
-            return hit
+    hit = _CONTROLS.get(key)
+    if hit is not None:
+        return hit
     control = np.zeros((nb, steps, nu))
     control[:, :, 0] = np.arange(nb * steps, dtype=float).reshape(nb, steps)
     control.setflags(write=False)
-    if control.nbytes <= _CONTROLS_KEPT:
-        with _CACHE_LOCK:
-            _CONTROLS[key] = control
-            while len(_CONTROLS) > 4:
-                _CONTROLS.popitem(last=False)
+    _CONTROLS.put(key, control, control.nbytes)
     return control
 
 
