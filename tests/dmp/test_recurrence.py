@@ -61,14 +61,24 @@ def test_expm_agrees_with_scipy(scale):
     assert np.abs(expm(a) - ref).max() <= 1e-12 * np.abs(ref).max()
 
 
-@pytest.mark.parametrize("a", [
-    np.diag([-200.0, 1.0]),                                   # a large norm: handed to SciPy
-    np.array([[0.0, 1.0], [-25.0, -10.0]]) / 1e-3 * 0.1,      # tau 1 ms, dt 0.1 s
-    np.array([[0.0, 1.0], [-25.0, -10.0]]) / 100.0 * 1e-4,    # tau 100 s, dt 0.1 ms
+def _critically_damped_exp(scale):
+    # exp(A) of A = scale [[0, 1], [-25, -10]]: a double eigenvalue l = -5 scale, so
+    # exp(A) = e^l (I + A - l I), written out independently of any expm
+    a = scale * np.array([[0.0, 1.0], [-25.0, -10.0]])
+    lam = -5.0 * scale
+    return a, np.exp(lam) * (np.eye(2) + a - lam * np.eye(2))
+
+
+@pytest.mark.parametrize("case", [
+    (*(np.diag([-200.0, 1.0]), np.diag([np.exp(-200.0), np.e])), 1e-12),  # SciPy's part
+    (*_critically_damped_exp(1.0 / 1e-3 * 0.1), 1e-9),     # tau 1 ms, dt 0.1 s: many squarings
+    (*_critically_damped_exp(1.0 / 100.0 * 1e-4), 1e-12),  # tau 100 s, dt 0.1 ms
 ], ids=["large-norm", "stiff-dmp-step", "slow-dmp-step"])
-def test_expm_agrees_with_scipy_at_the_extremes(a):
-    ref = scipy.linalg.expm(a)
-    assert np.abs(expm(a) - ref).max() <= 1e-12 * max(np.abs(ref).max(), 1e-300)
+def test_expm_equals_the_closed_form_at_the_extremes(case):
+    # the stiff step (a norm of 1000, handed to SciPy) is within 2.2e-10 of the closed form,
+    # as SciPy's own expm is: its squarings lose digits; the others to rounding
+    a, ref, tol = case
+    assert np.abs(expm(a) - ref).max() <= tol * max(np.abs(ref).max(), 1e-300)
 
 
 def test_a_long_fine_rollout_matches_a_long_double_recurrence():
