@@ -21,8 +21,8 @@ from .._deprecation import renamed_keyword
 from .._validation import as_matrix, as_times, as_vector, positive, readonly
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
+from . import _learning
 from ._base import Coupling, DMPBase, GoalFilter, _count, discrete_parts
-from ._learning import DMPLearning
 from ._renamed import OldDemoNames
 from .canonical_system import CanonicalSystem
 from .forcing_term import ForcingTerm
@@ -35,7 +35,7 @@ __all__ = ["DMP", "DMPRollout", "DMPRunner"]
 
 
 @dataclass(frozen=True, eq=False, init=False)
-class DMP(DMPBase, DMPLearning, OldDemoNames):
+class DMP(DMPBase, OldDemoNames):
     r"""A Dynamic Movement Primitive: one canonical system driving ``n`` transformation systems.
 
     .. math::
@@ -219,6 +219,12 @@ class DMP(DMPBase, DMPLearning, OldDemoNames):
     def n_dims(self) -> int:
         """Number of dimensions ``n``."""
         return int(self.weights.shape[0])
+
+    # --- learning (dmp/_learning.py) -----------------------------------------------------
+    fit_report = property(_learning.fit_report)
+    fit = _learning.fit
+    fit_batch = _learning.fit_batch
+    fit_many = _learning.fit_many
 
     # --- generation -----------------------------------------------------------------------
     def _scale(self, start: np.ndarray, goal_ref: np.ndarray, amplitude: np.ndarray
