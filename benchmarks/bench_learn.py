@@ -32,9 +32,9 @@ demos' plots, which fail on matplotlib 3.11, are skipped.
 
 Printed: the cost of the mean at a few updates, and the first update whose mean is within 10 %
 of the worst final cost of all methods (a cost every curve reaches) and of the best one. Then
-episodes per second, sequential against two worker processes and a local Ray with two CPUs
-(interleaved, medians), next to a pure-CPU control job of the same length on the same
-executors: what the cores give right now on a shared machine.
+episodes per second, sequential against two worker processes (with no Ray running) and then
+against a local Ray with two CPUs (interleaved, medians), next to a pure-CPU control job of the
+same length on the same executors: what the cores give right now on a shared machine.
 """
 
 from __future__ import annotations
@@ -311,43 +311,26 @@ def _cpu_ticks() -> tuple[int, int]:
         return 0, 0
 
 
-def throughput(quick: bool) -> None:
-    """Episodes per second on each executor, next to a pure-CPU job of the same length."""
-    import math
+GOALS = {"processes": 1.8, "ray": 0.8}  # 2 processes / sequential; Ray / the process pool
 
-    import ray
 
-    from primitives.learn.executors import ProcessExecutor, RayExecutor, SequentialExecutor
-    from primitives.learn.optimize import _Evaluate
+def _rounds(executors: dict[str, tuple[Any, int | None]], fn: Any, task: pm.learn.Task,
+            n: int, loops: int, repeats: int, hz: int) -> tuple[dict, dict, list[float]]:
+    """Every executor in turn, each round; the order reversed every other round.
 
-    task = snippet_task()
-    fn = _Evaluate(task, None)
-    n, repeats = (8, 2) if quick else (24, 7)
-    # the control job: as many loop iterations as take one episode's CPU time here
-    warm = _episodes(task, 4, 99)
-    for job in warm[:2]:  # the first episodes of a process are slower
-        fn(job)
-    c0 = time.process_time()
-    for job in warm:
-        fn(job)
-    episode_cpu = (time.process_time() - c0) / len(warm)
-    c0 = time.process_time()
-    spin(300_000)
-    loops = int(300_000 * episode_cpu / (time.process_time() - c0))
-    hz = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    executors = {"sequential": (SequentialExecutor(), None),
-                 "2 processes": (ProcessExecutor(2), None),
-                 "2 processes, 2 batches": (ProcessExecutor(2), math.ceil(n / 2)),
-                 "ray, 2 CPUs": (RayExecutor(), None)}
+    Returns the episodes (and control jobs) per second of every map, the CPU seconds per item
+    of this process and its children, and how busy the machine's other processes kept it.
+    """
     for ex, _ in executors.values():  # warm up: workers started, robot loaded
         ex.map(fn, _episodes(task, 4, 0))
         ex.map(spin, [loops // 10] * 4)
     rate: dict[tuple[str, str], list[float]] = {}
     cpu: dict[tuple[str, str], list[float]] = {}
     others: list[float] = []
+    names = list(executors)
     for r in range(repeats):
-        for k, (ex, batch) in executors.items():
+        for k in names if r % 2 == 0 else names[::-1]:  # a drift within a round cancels
+            ex, batch = executors[k]
             for job, f, items in (("episodes", fn, _episodes(task, n, r)),
                                   ("control", spin, [loops] * n)):
                 ours0, busy0 = _cpu_ticks()
@@ -364,36 +347,89 @@ def throughput(quick: bool) -> None:
                     others.append(max(0.0, (busy1 - busy0) - (ours1 - ours0)) / hz / wall)
     for ex, _ in executors.values():
         ex.close()
-    ray.shutdown()
-    med = {k: statistics.median(v) for k, v in rate.items()}
-    mcpu = {k: statistics.median(v) for k, v in cpu.items()}
+    return rate, cpu, others
 
-    def ratio(a: str, b: str, job: str) -> float:  # median of the rounds' ratios
-        return statistics.median(x / y for x, y in zip(rate[a, job], rate[b, job]))
+
+def throughput(quick: bool) -> None:
+    """Episodes per second on each executor, next to a pure-CPU job of the same length.
+
+    Two parts, each interleaved: the process pools against sequential with no Ray running (as
+    a user of the pool has it), then Ray against sequential (and the pool again, now beside
+    Ray's idle daemons). Ray's goal compares its ``x seq`` with the pool's of the first part:
+    each executor in its own user's conditions, each against the sequential runs of its part.
+    """
+    import math
+
+    import ray
+
+    from primitives.learn.executors import ProcessExecutor, RayExecutor, SequentialExecutor
+    from primitives.learn.optimize import _Evaluate
+
+    task = snippet_task()
+    fn = _Evaluate(task, None)
+    n, repeats = (8, 2) if quick else (24, 9)
+    # the control job: as many loop iterations as take one episode's CPU time here
+    warm = _episodes(task, 4, 99)
+    for job in warm[:2]:  # the first episodes of a process are slower
+        fn(job)
+    c0 = time.process_time()
+    for job in warm:
+        fn(job)
+    episode_cpu = (time.process_time() - c0) / len(warm)
+    c0 = time.process_time()
+    spin(300_000)
+    loops = int(300_000 * episode_cpu / (time.process_time() - c0))
+    hz = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+    pools = {"sequential": (SequentialExecutor(), None),
+             "2 processes": (ProcessExecutor(2), None),
+             "2 processes, 2 batches": (ProcessExecutor(2), math.ceil(n / 2))}
+    rate, cpu, others = _rounds(pools, fn, task, n, loops, repeats, hz)
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    rays = {"sequential": (SequentialExecutor(), None),
+            "ray, 2 CPUs": (RayExecutor(), None),
+            "2 processes": (ProcessExecutor(2), None)}
+    rate2, cpu2, others2 = _rounds(rays, fn, task, n, loops, repeats, hz)
+    ray.shutdown()
+
+    def ratio(r: dict, a: str, b: str, job: str) -> float:  # median of the rounds' ratios
+        return statistics.median(x / y for x, y in zip(r[a, job], r[b, job]))
 
     print(f"\nthroughput, the docs' 1.5 s planar2 episode ({episode_cpu * 1e3:.0f} ms CPU here), "
           f"{n} per map, median of {repeats} interleaved rounds; the control job is a Python "
           f"loop of the same CPU time on the same executor (what the cores give right now):")
-    print(f"  {'':24s} {'episodes/s':>10s} {'x seq':>6s} {'CPU ms/ep':>9s}   "
+    print(f"  {'':34s} {'episodes/s':>10s} {'x seq':>6s} {'CPU ms/ep':>9s}   "
           f"{'control/s':>9s} {'x seq':>6s}   {'x ideal':>7s}")
-    for k in executors:
-        xe, xc = ratio(k, "sequential", "episodes"), ratio(k, "sequential", "control")
-        print(f"  {k:24s} {med[k, 'episodes']:10.2f} {xe:6.2f} "
-              f"{mcpu[k, 'episodes'] * 1e3:9.0f}   {med[k, 'control']:9.2f} {xc:6.2f}   "
-              f"{xe / xc:7.2f}")
-    ray_e = ratio("ray, 2 CPUs", "2 processes", "episodes")
-    ray_c = ratio("ray, 2 CPUs", "2 processes", "control")
-    print(f"  ray / processes: episodes {ray_e:.2f}, control {ray_c:.2f}")
-    if others:
-        print(f"  other processes on this machine kept {statistics.median(others):.2f} of "
+    xseq: dict[str, float] = {}
+    for part, (r, c, names) in (("no Ray running", (rate, cpu, pools)),
+                                ("Ray started", (rate2, cpu2, rays))):
+        print(f"  {part}:")
+        for k in names:
+            xe, xc = ratio(r, k, "sequential", "episodes"), ratio(r, k, "sequential", "control")
+            xseq[f"{k} ({part})"] = xe
+            print(f"    {k:32s} {statistics.median(r[k, 'episodes']):10.2f} {xe:6.2f} "
+                  f"{statistics.median(c[k, 'episodes']) * 1e3:9.0f}   "
+                  f"{statistics.median(r[k, 'control']):9.2f} {xc:6.2f}   {xe / xc:7.2f}")
+    procs = xseq["2 processes (no Ray running)"]
+    ray_x = xseq["ray, 2 CPUs (Ray started)"]
+    beside = ratio(rate2, "ray, 2 CPUs", "2 processes", "episodes")
+    print(f"  ray / processes: {ray_x / procs:.2f} (their x seq, each in its own part); "
+          f"{beside:.2f} against the pool beside Ray's daemons; control "
+          f"{ratio(rate2, 'ray, 2 CPUs', '2 processes', 'control'):.2f}")
+    busy = others + others2
+    if busy:
+        print(f"  other processes on this machine kept {statistics.median(busy):.2f} of "
               f"{os.cpu_count()} cores busy during the maps (median; min "
-              f"{min(others):.2f}, max {max(others):.2f})")
-    print("  (x seq: episodes/s over sequential, the median of each round's ratio (the rounds "
-          "run every executor in turn, so the machine's drift between rounds cancels); x ideal: "
-          "that over the control job's x seq; "
-          "CPU ms/ep: this process and its children, Ray's own daemons included; '2 batches': "
-          "one half of the map per worker, the split before batches were taken as workers "
-          "free up)")
+              f"{min(busy):.2f}, max {max(busy):.2f})")
+    met = {k: "met" if v >= GOALS[k] else "NOT met"
+           for k, v in (("processes", procs), ("ray", ray_x / procs))}
+    print(f"  goal: 2 processes >= {GOALS['processes']}x sequential: {procs:.2f}x "
+          f"({met['processes']}); Ray within 20 % of the process pool: {ray_x / procs:.2f} "
+          f"({met['ray']})")
+    print("  (x seq: episodes/s over sequential, the median of each round's ratio (every "
+          "executor runs in each round, in reverse order every other round, so the machine's "
+          "drift cancels); x ideal: that over the control job's x seq; CPU ms/ep: this process "
+          "and its children, Ray's own daemons included; '2 batches': one half of the map per "
+          "worker, against the default batches, which shrink as the map goes on)")
 
 
 def main() -> None:

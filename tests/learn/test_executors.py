@@ -11,7 +11,13 @@ from learn_support import small_task
 
 import primitives as pm
 from primitives.errors import UnknownNameError
-from primitives.learn.executors import ProcessExecutor, SequentialExecutor, as_executor
+from primitives.learn.executors import (
+    BATCH_SHARE,
+    ProcessExecutor,
+    SequentialExecutor,
+    as_executor,
+    batch_sizes,
+)
 
 
 def _square_or_fail(x: int) -> int:
@@ -68,6 +74,34 @@ def test_batch_must_be_a_positive_integer(make) -> None:
         for bad in (0, 1.5, True):
             with pytest.raises(pm.errors.InvalidParameterError, match="batch"):
                 ex.map(abs, [1], batch=bad)
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 7, 24, 100, 1001])
+@pytest.mark.parametrize("workers", [1, 2, 3, 8])
+def test_default_batches_shrink_to_single_items_and_cover_every_item(n, workers) -> None:
+    sizes = batch_sizes(n, workers)
+    assert sum(sizes) == n and all(s >= 1 for s in sizes)
+    assert sizes == sorted(sizes, reverse=True)  # large first, few calls shipped
+    left = n
+    for s in sizes:  # each takes its share of what is left, rounded up
+        assert s == -(-left // (BATCH_SHARE * workers))
+        left -= s
+    if n >= BATCH_SHARE * workers:  # the workers finish on single items, not on a big batch
+        assert sizes[-workers:] == [1] * workers
+    assert len(sizes) <= max(n, 1) and len(sizes) < 12 * workers * (1 + np.log(max(n, 1)))
+
+
+def test_a_given_batch_size_splits_evenly_with_the_rest_last() -> None:
+    assert batch_sizes(9, 2, 2) == [2, 2, 2, 2, 1]
+    assert batch_sizes(4, 8, 10) == [4]
+    with pytest.raises(pm.errors.InvalidParameterError, match="batch"):
+        batch_sizes(4, 2, 0)
+
+
+def test_default_batches_keep_the_order_of_many_items_on_processes() -> None:
+    with ProcessExecutor(2) as ex:
+        out = ex.map(_square_or_fail, list(range(50)))
+    assert [o.value for o in out] == [x * x if x % 3 != 2 else None for x in range(50)]
 
 
 def _die_once(arg: tuple[str, int]) -> int:
