@@ -25,6 +25,19 @@ def test_minimum_jerk_matches_the_setup_formula() -> None:
                                rtol=0, atol=1e-14)
 
 
+def test_minimum_jerk_derivatives_are_its_polynomial_s_and_leave_the_input_alone() -> None:
+    mj = pm.eda.PROFILES["minimum_jerk"]
+    poly = np.polynomial.Polynomial([0, 0, 0, 10, -15, 6])
+    u = np.linspace(0.0, 1.0, 1001)
+    kept = u.copy()
+    for order in range(3):
+        np.testing.assert_allclose(mj.evaluate(u, order), poly.deriv(order)(u), rtol=0,
+                                   atol=1e-12)
+        for x in (0.3, np.float64(0.7), np.array(0.2)):  # scalars and 0-d arrays too
+            assert np.isclose(mj.evaluate(x, order), poly.deriv(order)(float(x)), atol=1e-12)
+    assert np.array_equal(u, kept)
+
+
 @pytest.mark.parametrize("profile", PROFILES, ids=str)
 def test_derivatives_match_finite_differences(profile) -> None:
     sub = Submovement(start=[0.1, 2.0, -1.0], goal=[1.0, -0.5, 0.0], duration=0.8, t0=0.25,

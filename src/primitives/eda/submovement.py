@@ -88,11 +88,27 @@ class MinimumJerk(_Polynomial):
     def evaluate(self, u: np.ndarray, order: int) -> np.ndarray:
         """Return ``s``, ``s'`` or ``s''`` at ``u`` in [0, 1]."""
         # Horner forms, written out: these are the hot path of every paper example.
+        # In place, in the order of u * u * u * (10 - 15 u + 6 u^2), 30 u^2 (1 - u)^2 and
+        # 60 u (1 - u) (1 - 2 u): the same values, two temporaries instead of seven.
         if order == 0:
-            return u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+            p = 6.0 * u
+            p -= 15.0
+            p *= u
+            p += 10.0
+            c = u * u
+            c *= u
+            c *= p
+            return c
+        w = 1.0 - u
+        c = (30.0 if order == 1 else 60.0) * u
         if order == 1:
-            return 30.0 * u * u * (1.0 - u) ** 2
-        return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
+            c *= u
+            w *= w
+            c *= w
+            return c
+        c *= w
+        c *= 1.0 - 2.0 * u
+        return c
 
 
 class MinimumSnap(_Polynomial):
@@ -283,13 +299,17 @@ class Submovement(Trajectory):
         values are the same.
         """
         D = self.duration
-        u = np.clip((t - self.t0) / D, 0.0, 1.0)
+        u = t - self.t0
+        u /= D
+        np.maximum(u, 0.0, out=u)  # np.clip's values, without its wrapper's cost
+        np.minimum(u, 1.0, out=u)
         s = self.profile.evaluate(u, order)
         d = self.goal - self.start
         if order == 0:
-            out = self.start[:, None] + d[:, None] * s[None, :]
+            out = np.multiply.outer(d, s)
+            out += self.start[:, None]
             # Exactly at the goal once finished (start + (goal - start) * 1 may round off).
-            out[:, t >= self.t_end] = self.goal[:, None]
+            np.copyto(out, self.goal[:, None], where=t >= self.t_end)
             return out
         s = s / D**order
         s[(t <= self.t0) | (t >= self.t_end)] = 0.0  # finite support, also for user profiles
