@@ -38,6 +38,55 @@ def test_minimum_jerk_derivatives_are_its_polynomial_s_and_leave_the_input_alone
     assert np.array_equal(u, kept)
 
 
+def _formula(u, order):
+    """Minimum jerk and its derivatives as written in the setup, evaluated plainly."""
+    if order == 0:
+        return u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+    if order == 1:
+        return 30.0 * u * u * (1.0 - u) ** 2
+    return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
+
+
+def _same_bits(a, b) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+def test_minimum_jerk_gives_the_formula_s_bits_for_any_input() -> None:
+    mj = pm.eda.PROFILES["minimum_jerk"]
+    rng = np.random.default_rng(3)
+    edge = [0.0, -0.0, 1.0, 0.5, -0.25, 1.5, np.nan, np.inf, -np.inf, 5e-324, 1 - 2**-53]
+    inputs = [np.concatenate([rng.random(500), edge]), np.array(edge, dtype=np.float32),
+              np.arange(-2, 3), np.array([True, False]), 0.3, -0.0, 2, np.float64(0.7),
+              np.float32(0.7), np.array(0.2)]
+    with np.errstate(all="ignore"):
+        for u in inputs:
+            kept = np.array(u, copy=True)
+            for order in range(3):
+                got, want = mj.evaluate(u, order), _formula(u, order)
+                assert _same_bits(got, want) and type(got) is type(want), (u, order)
+            assert _same_bits(u, kept)  # the caller's array is left alone
+
+
+@pytest.mark.parametrize("profile", PROFILES, ids=str)
+def test_sampling_gives_the_plain_formula_s_bits(profile) -> None:
+    prof = pm.eda.PROFILES[profile] if isinstance(profile, str) else profile
+    sub = Submovement(start=[-0.0, 0.3, -1.0], goal=[1.0, 0.3, -2.5], duration=0.7, t0=0.0,
+                      profile=prof)
+    t = np.concatenate([[-0.0, -0.3, 0.0, 0.7, 0.7 + 1e-12], np.linspace(-0.5, 1.5, 997)])
+    kept = t.copy()
+    u = np.clip((t - sub.t0) / sub.duration, 0.0, 1.0)
+    d = sub.goal - sub.start
+    pos = sub.start[:, None] + d[:, None] * prof.evaluate(u, 0)[None, :]
+    pos[:, t >= sub.t_end] = sub.goal[:, None]
+    assert _same_bits(sub._rows(t, 0), pos)
+    for order in (1, 2):
+        s = prof.evaluate(u, order) / sub.duration**order
+        s[(t <= sub.t0) | (t >= sub.t_end)] = 0.0
+        assert _same_bits(sub._rows(t, order), d[:, None] * s[None, :])
+    assert _same_bits(t, kept)
+
+
 @pytest.mark.parametrize("profile", PROFILES, ids=str)
 def test_derivatives_match_finite_differences(profile) -> None:
     sub = Submovement(start=[0.1, 2.0, -1.0], goal=[1.0, -0.5, 0.0], duration=0.8, t0=0.25,

@@ -97,8 +97,10 @@ class MinimumJerk(_Polynomial):
             p += 10.0
             c = u * u
             c *= u
-            c *= p
-            return c
+            if isinstance(c, np.ndarray) and c.dtype == p.dtype:
+                c *= p
+                return c
+            return c * p  # an integer or boolean u: promoted to float as in the formula
         w = 1.0 - u
         c = (30.0 if order == 1 else 60.0) * u
         if order == 1:
@@ -301,8 +303,7 @@ class Submovement(Trajectory):
         D = self.duration
         u = t - self.t0
         u /= D
-        np.maximum(u, 0.0, out=u)  # np.clip's values, without its wrapper's cost
-        np.minimum(u, 1.0, out=u)
+        np.clip(u, 0.0, 1.0, out=u)
         s = self.profile.evaluate(u, order)
         d = self.goal - self.start
         if order == 0:
