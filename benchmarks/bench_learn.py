@@ -350,13 +350,44 @@ def _rounds(executors: dict[str, tuple[Any, int | None]], fn: Any, task: pm.lear
     return rate, cpu, others
 
 
+class _Timed:
+    """The episode function, returning where and when it ran (for the workers' idle time)."""
+
+    def __init__(self, fn: Any) -> None:
+        self.fn = fn
+
+    def __call__(self, job: Any) -> tuple[int, float, float]:
+        t0 = time.perf_counter()
+        self.fn(job)
+        return os.getpid(), t0, time.perf_counter()
+
+
+def _idle(fn: Any, task: pm.learn.Task, n: int, equal: int, repeats: int
+          ) -> dict[str, list[float]]:
+    """The share of a map's wall time that 2 worker processes sat idle, by batching."""
+    from primitives.learn.executors import ProcessExecutor
+
+    timed = _Timed(fn)
+    out: dict[str, list[float]] = {"guided": [], "equal": []}
+    with ProcessExecutor(2) as ex:
+        ex.map(timed, _episodes(task, 4, 0))
+        for r in range(repeats):
+            kinds = [("guided", None), ("equal", equal)]
+            for name, batch in kinds if r % 2 == 0 else kinds[::-1]:
+                t0 = time.perf_counter()
+                res = ex.map(timed, _episodes(task, n, r), batch=batch)
+                wall = time.perf_counter() - t0
+                busy = sum(o.value[2] - o.value[1] for o in res)
+                out[name].append(1.0 - busy / (ex.workers * wall))
+    return out
+
+
 def throughput(quick: bool) -> None:
     """Episodes per second on each executor, next to a pure-CPU job of the same length.
 
     Two parts, each interleaved: the process pools against sequential with no Ray running (as
-    a user of the pool has it), then Ray against sequential (and the pool again, now beside
-    Ray's idle daemons). Ray's goal compares its ``x seq`` with the pool's of the first part:
-    each executor in its own user's conditions, each against the sequential runs of its part.
+    a user of the pool has it), then Ray against sequential and against the pool, which now
+    runs beside Ray's idle daemons: Ray's goal is that paired ratio.
     """
     import math
 
@@ -367,7 +398,7 @@ def throughput(quick: bool) -> None:
 
     task = snippet_task()
     fn = _Evaluate(task, None)
-    n, repeats = (8, 2) if quick else (24, 9)
+    n, repeats = (8, 2) if quick else (24, 10)  # an even number: each order as often
     # the control job: as many loop iterations as take one episode's CPU time here
     warm = _episodes(task, 4, 99)
     for job in warm[:2]:  # the first episodes of a process are slower
@@ -380,15 +411,21 @@ def throughput(quick: bool) -> None:
     spin(300_000)
     loops = int(300_000 * episode_cpu / (time.process_time() - c0))
     hz = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+    equal = math.ceil(n / (2 * 4))  # equal batches, a quarter of each worker's share
     pools = {"sequential": (SequentialExecutor(), None),
              "2 processes": (ProcessExecutor(2), None),
-             "2 processes, 2 batches": (ProcessExecutor(2), math.ceil(n / 2))}
+             "2 processes, equal batches": (ProcessExecutor(2), equal)}
     rate, cpu, others = _rounds(pools, fn, task, n, loops, repeats, hz)
+    idle = _idle(fn, task, n, equal, repeats)
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     rays = {"sequential": (SequentialExecutor(), None),
             "ray, 2 CPUs": (RayExecutor(), None),
             "2 processes": (ProcessExecutor(2), None)}
     rate2, cpu2, others2 = _rounds(rays, fn, task, n, loops, repeats, hz)
+    ours0, _ = _cpu_ticks()  # Ray's daemons and idle workers, with nothing to do
+    t0 = time.perf_counter()
+    time.sleep(1.0 if quick else 3.0)
+    daemons = (_cpu_ticks()[0] - ours0) / hz / (time.perf_counter() - t0)
     ray.shutdown()
 
     def ratio(r: dict, a: str, b: str, job: str) -> float:  # median of the rounds' ratios
@@ -410,26 +447,30 @@ def throughput(quick: bool) -> None:
                   f"{statistics.median(c[k, 'episodes']) * 1e3:9.0f}   "
                   f"{statistics.median(r[k, 'control']):9.2f} {xc:6.2f}   {xe / xc:7.2f}")
     procs = xseq["2 processes (no Ray running)"]
-    ray_x = xseq["ray, 2 CPUs (Ray started)"]
     beside = ratio(rate2, "ray, 2 CPUs", "2 processes", "episodes")
-    print(f"  ray / processes: {ray_x / procs:.2f} (their x seq, each in its own part); "
-          f"{beside:.2f} against the pool beside Ray's daemons; control "
-          f"{ratio(rate2, 'ray, 2 CPUs', '2 processes', 'control'):.2f}")
+    print(f"  ray / processes (median of the rounds' ratios): episodes {beside:.2f}, control "
+          f"{ratio(rate2, 'ray, 2 CPUs', '2 processes', 'control'):.2f}; Ray's daemons and "
+          f"idle workers took {daemons:.3f} of a core with nothing to do (their x seq over "
+          f"the pool's with no Ray running: "
+          f"{xseq['ray, 2 CPUs (Ray started)'] / procs:.2f})")
+    print(f"  2 workers idle during a map (median of {repeats}): "
+          f"{statistics.median(idle['guided']):.1%} with the default batches, which shrink as "
+          f"the map goes on, {statistics.median(idle['equal']):.1%} with equal batches of "
+          f"{equal} (a quarter of each worker's share)")
     busy = others + others2
     if busy:
         print(f"  other processes on this machine kept {statistics.median(busy):.2f} of "
               f"{os.cpu_count()} cores busy during the maps (median; min "
               f"{min(busy):.2f}, max {max(busy):.2f})")
     met = {k: "met" if v >= GOALS[k] else "NOT met"
-           for k, v in (("processes", procs), ("ray", ray_x / procs))}
+           for k, v in (("processes", procs), ("ray", beside))}
     print(f"  goal: 2 processes >= {GOALS['processes']}x sequential: {procs:.2f}x "
-          f"({met['processes']}); Ray within 20 % of the process pool: {ray_x / procs:.2f} "
+          f"({met['processes']}); Ray within 20 % of the process pool: {beside:.2f} "
           f"({met['ray']})")
     print("  (x seq: episodes/s over sequential, the median of each round's ratio (every "
-          "executor runs in each round, in reverse order every other round, so the machine's "
-          "drift cancels); x ideal: that over the control job's x seq; CPU ms/ep: this process "
-          "and its children, Ray's own daemons included; '2 batches': one half of the map per "
-          "worker, against the default batches, which shrink as the map goes on)")
+          "executor runs once in each round, in reverse order every other round, so the "
+          "machine's drift cancels); x ideal: that over the control job's x seq; CPU ms/ep: "
+          "this process and its children, Ray's own daemons included)")
 
 
 def main() -> None:

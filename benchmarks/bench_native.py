@@ -149,7 +149,7 @@ def _bare_batch(arm: pm.robots.RobotArm, count: int, steps: int, threads: int,
 
 
 def batch(quick: bool) -> list[str]:
-    count, repeats = (8, 3) if quick else (32, 25)
+    count, repeats = (8, 2) if quick else (32, 24)
     arm = pm.robots.load("planar2")
     acts = _task_episodes(arm, count)
     q0 = [0.3, 1.2]

@@ -76,7 +76,7 @@ def test_batch_must_be_a_positive_integer(make) -> None:
                 ex.map(abs, [1], batch=bad)
 
 
-@pytest.mark.parametrize("n", [0, 1, 2, 7, 24, 100, 1001])
+@pytest.mark.parametrize("n", [0, 1, 2, 7, 24, 100, 1001, 10**18 + 3])
 @pytest.mark.parametrize("workers", [1, 2, 3, 8])
 def test_default_batches_shrink_to_single_items_and_cover_every_item(n, workers) -> None:
     sizes = batch_sizes(n, workers)
@@ -88,7 +88,10 @@ def test_default_batches_shrink_to_single_items_and_cover_every_item(n, workers)
         left -= s
     if n >= BATCH_SHARE * workers:  # the workers finish on single items, not on a big batch
         assert sizes[-workers:] == [1] * workers
-    assert len(sizes) <= max(n, 1) and len(sizes) < 12 * workers * (1 + np.log(max(n, 1)))
+    # what is left shrinks by a factor (1 - 1/share) a batch until below share, then one a
+    # batch: few calls for many items, not one per item
+    share = BATCH_SHARE * workers
+    assert len(sizes) <= share * np.log(max(n / share, 1.0)) + share + 1
 
 
 def test_a_given_batch_size_splits_evenly_with_the_rest_last() -> None:

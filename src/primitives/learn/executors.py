@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import abc
 import hashlib
-import math
 import os
 from collections import OrderedDict
 from collections.abc import Callable, Sequence
@@ -137,7 +136,7 @@ def batch_sizes(n: int, workers: int, batch: int | None = None) -> list[int]:
     sizes: list[int] = []
     left = n
     while left > 0:
-        sizes.append(max(1, math.ceil(left / share)))
+        sizes.append(max(1, -(-left // share)))  # ceil in integers: exact for any n
         left -= sizes[-1]
     return sizes
 
