@@ -7,8 +7,9 @@ more to ship than to run), which workers take as they become free. By default th
 shrink as the map goes on (guided scheduling): each takes ``1 / (BATCH_SHARE * workers)`` of the
 items not yet sent, at least one. The first batches are large, so few calls are shipped; the
 last hold one item each, so the workers finish together instead of one waiting for the other's
-last batch (with equal batches of a quarter of each worker's share, that wait cost about 9 % of
-the workers' time on the docs' 1.5 s episodes; guided, about 2.5 %). On a shared machine, a
+last batch (``benchmarks/bench_learn.py`` measures it on the docs' 1.5 s episodes: two workers
+sat idle for about 10 % of a map with equal batches of a quarter of each worker's share, about
+3.5 % with these). On a shared machine, a
 worker that is descheduled for a while takes fewer batches.
 
 The function and its items travel by value (cloudpickle), so a lambda or a function defined in
