@@ -351,15 +351,15 @@ def _rounds(executors: dict[str, tuple[Any, int | None]], fn: Any, task: pm.lear
 
 
 class _Timed:
-    """The episode function, returning where and when it ran (for the workers' idle time)."""
+    """The episode function, returning when it ran (for the workers' idle time)."""
 
     def __init__(self, fn: Any) -> None:
         self.fn = fn
 
-    def __call__(self, job: Any) -> tuple[int, float, float]:
+    def __call__(self, job: Any) -> tuple[float, float]:
         t0 = time.perf_counter()
         self.fn(job)
-        return os.getpid(), t0, time.perf_counter()
+        return t0, time.perf_counter()
 
 
 def _idle(fn: Any, task: pm.learn.Task, n: int, equal: int, repeats: int
@@ -377,7 +377,11 @@ def _idle(fn: Any, task: pm.learn.Task, n: int, equal: int, repeats: int
                 t0 = time.perf_counter()
                 res = ex.map(timed, _episodes(task, n, r), batch=batch)
                 wall = time.perf_counter() - t0
-                busy = sum(o.value[2] - o.value[1] for o in res)
+                failed = [o.error for o in res if o.error is not None]
+                if failed:
+                    raise RuntimeError(f"idle time, {name}: {len(failed)} items failed: "
+                                       f"{failed[0]}")
+                busy = sum(o.value[1] - o.value[0] for o in res)
                 out[name].append(1.0 - busy / (ex.workers * wall))
     return out
 
