@@ -52,7 +52,28 @@ def test_a_constant_goal_on_a_plan_is_the_general_path_bit_for_bit(kind, grid, t
             kw = dict(t0=t0, start=y0, start_velocity=v0, forcing_window=window)
             fast = d.rollout(ts, goal=g, **kw)
             _same(fast, d.rollout(ts, goal=Constant(g), **kw))
-            _same(fast, d.rollout(ts, goal=GoalSchedule.constant(g), **kw))
+
+
+@pytest.mark.parametrize("t0", [0.0, 0.2])
+def test_a_plan_with_zero_weights_is_the_critically_damped_closed_form(t0):
+    # tau z' = alpha (beta (g - y) - z), tau y' = z with beta = alpha / 4, from rest at y0:
+    # y(t) = g + (y0 - g) (1 + w s) e^(-w s), w = alpha / (2 tau), s = t - t0
+    d = DMP.discrete(2, 8)
+    ts = np.arange(1500) * 1e-3
+    g, y0 = np.array([1.0, -0.5]), np.array([0.2, 0.3])
+    w = d.alpha_z / (2 * d.tau)
+    s = np.clip(ts - t0, 0.0, None)[:, None]
+    for _ in range(2):  # built, then on the kept plan
+        r = d.rollout(ts, goal=g, start=y0, t0=t0)
+        np.testing.assert_allclose(r.positions, g + (y0 - g) * (1 + w * s) * np.exp(-w * s),
+                                   rtol=0, atol=1e-12)
+
+
+def test_a_goal_schedule_of_one_constant_goal_rolls_out_as_that_goal():
+    d = _dmp(np.random.default_rng(2))
+    ts = np.arange(1500) * 1e-3
+    g = np.array([0.3, -1.0, 2.0])
+    _same(d.rollout(ts, goal=g, t0=0.2), d.rollout(ts, goal=GoalSchedule.constant(g), t0=0.2))
 
 
 def test_zero_weights_end_the_window_without_a_jump():

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 
 from .._cache import BoundedCache
+from .._validation import readonly
 from .forcing_term import Blocks
 from .recurrence import HoldPlan, hold_plan, run_hold
 from .transformation_system import _foh
@@ -196,16 +197,11 @@ def plan_for(dmp: DMP, ts: np.ndarray, tau: float, t0: float, window: bool) -> R
     return plan
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
-    return a
-
-
 def _build(dmp: DMP, ts: np.ndarray, tau: float, t0: float, window: bool) -> RolloutPlan:
     """The parts of :func:`~primitives.dmp.rollout.rollout_dmp` that only the grid decides."""
     k0 = int(np.searchsorted(ts, t0, side="left"))
     m = ts.shape[0]
-    phases = _readonly(dmp.canonical.phase(ts, tau, t0))
+    phases = readonly(dmp.canonical.phase(ts, tau, t0))
     nbytes = ts.nbytes + phases.nbytes
     if k0 >= m:
         return RolloutPlan(k0, phases, None, None, None, None, None, None, None, (), (), nbytes)
@@ -215,9 +211,9 @@ def _build(dmp: DMP, ts: np.ndarray, tau: float, t0: float, window: bool) -> Rol
     t_end = t0 + tau if (window and dmp.kind == "discrete") else math.inf
     if math.isfinite(t_end):
         grid, out = with_breakpoints(grid, out, np.array([t_end]))
-    grid = _readonly(np.array(grid))
+    grid = readonly(np.array(grid))
     if isinstance(out, np.ndarray):
-        out = _readonly(out.copy())
+        out = readonly(out.copy())
     nbytes += grid.nbytes + (out.nbytes if isinstance(out, np.ndarray) else 0)
     # the forcing term's window (as forcing_on)
     active = grid >= t0
@@ -228,13 +224,13 @@ def _build(dmp: DMP, ts: np.ndarray, tau: float, t0: float, window: bool) -> Rol
         i0 = int(np.argmax(active))
         i1 = grid.shape[0] - int(np.argmax(active[::-1]))
         sl = slice(i0, i1)
-        s = _readonly(dmp.canonical.phase(grid[sl], tau, t0))
+        s = readonly(dmp.canonical.phase(grid[sl], tau, t0))
         blocks = basis_on(dmp, s, grid[sl], tau, t0)
         for _, idx, e in blocks:
             idx.setflags(write=False)
             e.setflags(write=False)
         if not np.all(active[sl]):
-            inactive = _readonly(~active[sl])
+            inactive = readonly(~active[sl])
         nbytes += s.nbytes + sum(e.nbytes + i.nbytes for _, i, e in blocks)
     end = None
     if math.isfinite(t_end) and np.any(grid == t_end):
