@@ -7,11 +7,15 @@ expected and what came in.
 from __future__ import annotations
 
 import numbers
+from collections.abc import Mapping
+from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
 from .errors import InvalidParameterError, ShapeError
+
+T = TypeVar("T")
 
 __all__ = [
     "as_real_array",
@@ -25,6 +29,7 @@ __all__ = [
     "integer",
     "name_string",
     "readonly",
+    "unchecked",
 ]
 
 #: Largest magnitude accepted in a gain: products of two such numbers stay finite.
@@ -35,6 +40,20 @@ def readonly(a: np.ndarray) -> np.ndarray:
     """Return ``a`` with its write flag cleared (the caller owns a copy)."""
     a.setflags(write=False)
     return a
+
+
+def unchecked(cls: type[T], values: Mapping[str, object]) -> T:
+    """An instance of the frozen dataclass ``cls`` holding ``values``, which are already valid.
+
+    Its ``__init__`` and checks are skipped (a copy of a validated object with validated parts
+    replaced); arrays are made read-only, as the checks would leave them.
+    """
+    obj = object.__new__(cls)
+    for name, value in values.items():
+        if isinstance(value, np.ndarray) and value.flags.writeable:
+            value.setflags(write=False)
+        object.__setattr__(obj, name, value)
+    return obj
 
 
 def _describe(x: object) -> str:

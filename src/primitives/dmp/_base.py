@@ -8,6 +8,7 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 import numpy.typing as npt
 
+from .._validation import unchecked
 from ..errors import InvalidParameterError
 from .canonical_system import CanonicalSystem
 from .forcing_term import ForcingTerm
@@ -50,14 +51,8 @@ class DMPBase:
 
     def _copy_with(self: T, **fields: Any) -> T:
         """Copy with fields replaced, trusting already validated arrays (made read-only)."""
-        obj = object.__new__(type(self))
-        for k in self._FIELDS:
-            v = fields.get(k, getattr(self, k))
-            if isinstance(v, np.ndarray) and v.flags.writeable:
-                v.setflags(write=False)
-            object.__setattr__(obj, k, v)
-        object.__setattr__(obj, "_cache", {})
-        return obj
+        values = {k: fields.get(k, getattr(self, k)) for k in self._FIELDS}
+        return unchecked(type(self), {**values, "_cache": {}})
 
 
 _PLAIN = (int, float, type(None))

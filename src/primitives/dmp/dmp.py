@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._deprecation import renamed_keyword
-from .._validation import as_matrix, as_times, as_vector, positive, readonly
+from .._validation import as_matrix, as_times, as_vector, positive, readonly, unchecked
 from ..errors import InvalidParameterError, ShapeError
 from ..trajectory import Trajectory
 from . import _learning
@@ -177,13 +177,10 @@ class DMP(DMPBase, OldDemoNames):
     def _zero(cls, canonical: CanonicalSystem, forcing_term: ForcingTerm,
               transformation: TransformationSystem, n: int, tau: float) -> DMP:
         """``cls(canonical, forcing_term, transformation, zeros, tau)``, validating nothing."""
-        obj = object.__new__(cls)
-        for k, v in zip(cls._FIELDS, (canonical, forcing_term, transformation,
-                                      np.zeros((n, forcing_term.n_basis)), tau, np.zeros(n),
-                                      np.zeros(n), np.ones(n), np.ones(n, dtype=bool))):
-            object.__setattr__(obj, k, readonly(v) if isinstance(v, np.ndarray) else v)
-        object.__setattr__(obj, "_cache", {})
-        return obj
+        values = zip(cls._FIELDS, (canonical, forcing_term, transformation,
+                                   np.zeros((n, forcing_term.n_basis)), tau, np.zeros(n),
+                                   np.zeros(n), np.ones(n), np.ones(n, dtype=bool)))
+        return unchecked(cls, {**dict(values), "_cache": {}})
 
     @classmethod
     def rhythmic(cls, n_dims: int, n_basis: int = 50, alpha_z: float = 10.0,

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_vector, positive, readonly
+from .._validation import as_vector, positive, readonly, unchecked
 from ..dmp import DMP
 from ..eda.variable import Schedule, VariableTaskImpedance
 from ..errors import InvalidParameterError, ShapeError
@@ -183,10 +183,8 @@ class ImpedancePolicy:
 
     def _copy_with(self, **fields: object) -> ImpedancePolicy:
         """A copy with fields replaced by already validated values (no checks)."""
-        obj = object.__new__(type(self))
-        for name in _FIELDS:
-            object.__setattr__(obj, name, fields.get(name, getattr(self, name)))
-        return obj
+        return unchecked(type(self), {name: fields.get(name, getattr(self, name))
+                                      for name in _FIELDS})
 
     # --- the primitives -------------------------------------------------------------------
     def virtual_trajectory(self, times: npt.ArrayLike):  # noqa: ANN201 - a DMPRollout
