@@ -69,7 +69,7 @@ def replay(arm: pm.robots.RobotArm, tau: np.ndarray, q0: np.ndarray) -> Callable
     bare ``mj_step`` loop's does), so native over this is what the callback costs.
     """
     from primitives.native._kernel import no_clock
-    from primitives.native._runner import actuator_dofs
+    from primitives.robots.mujoco_model import torque_motors
 
     m = arm.mj_model
     d = mujoco.MjData(m)
@@ -78,7 +78,7 @@ def replay(arm: pm.robots.RobotArm, tau: np.ndarray, q0: np.ndarray) -> Callable
     full = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.empty((1, mujoco.mj_stateSize(m, full)))
     mujoco.mj_getState(m, d, state[0], full)
-    control = np.ascontiguousarray(tau[:, actuator_dofs(m)])[None]
+    control = np.ascontiguousarray(tau[:, torque_motors(m)[0]])[None]
     clock = no_clock()
 
     def run() -> None:

@@ -144,3 +144,25 @@ def test_a_run_that_falls_back_imports_no_numba():
         "rec = native.run(arm, lambda robot, t: [0.0, 0.0], 0.01)",
         "assert rec.meta['engine'] == 'python', rec.meta",
         "assert 'numba' not in sys.modules, 'numba imported by a fallback'")
+
+
+def test_a_geared_motor_falls_back_and_moves_the_arm_as_the_python_path(planar2):
+    import copy
+
+    from primitives.eda import JointImpedance
+    from primitives.robots.library import with_mujoco_model
+
+    m = copy.deepcopy(planar2.mj_model)
+    m.actuator_gear[:, 0] = 2.0  # a control of 1 is 2 N m: MuJoCo scales what it is given
+    geared = with_mujoco_model(planar2, m)
+    Z = JointImpedance(50.0, 5.0, planar2.home + 0.3)
+    assert "gear" in native.unsupported_reason(geared, Z)
+    with pytest.warns(NativeFallbackWarning, match="gear"):
+        rec = native.run(geared, Z, 0.2)
+    np.testing.assert_array_equal(rec.q, _python(geared, Z, 0.2).q)
+    # the torque asked for is the torque applied, whatever the gear: the arm moves as the
+    # unit-gear arm does (writing the torque as the control would double it: 0.05 rad off)
+    np.testing.assert_allclose(rec.q, _python(planar2, Z, 0.2).q, rtol=0, atol=1e-12)
+    m.actuator_dyntype[0] = mujoco.mjtDyn.mjDYN_FILTER  # not a plain motor: refused by name
+    with pytest.raises(pm.errors.InvalidParameterError, match="plain motor"):
+        native.run(with_mujoco_model(planar2, m), Z, 0.2)

@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._validation import as_vector, positive
-from ._engine import NativeFallbackWarning, _native, available
+from ._engine import NativeFallbackWarning, _native, available, model_reason
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..actions import Action
@@ -49,8 +49,9 @@ def unsupported_reason(arm: RobotArm, action: Action) -> str | None:
     if not available():
         return "numba is not installed (pip install primitives[native])"
     m = arm.mj_model
-    if m.nq != m.nv:
-        return "the native path supports hinge and slide joints only"
+    reason = model_reason(m)
+    if reason is not None:
+        return reason
     try:
         translate(action, m, np.arange(2) * m.opt.timestep, actuator_limits(m))
     except Unsupported as exc:

@@ -36,6 +36,21 @@ def _numba_found() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
+def model_reason(m: mujoco.MjModel) -> str | None:
+    """Why the native path cannot simulate ``m`` (None when it can).
+
+    Raises InvalidParameterError, as the Python path does, for actuators that are not one
+    plain torque motor per joint.
+    """
+    from ..robots.mujoco_model import torque_motors
+
+    if m.nq != m.nv:
+        return "the native path supports hinge and slide joints only"
+    if not np.all(torque_motors(m)[1] == 1.0):
+        return "the native path writes torques as controls: every motor needs a gear and gain of 1"
+    return None
+
+
 def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, dq0: np.ndarray,
             frames: tuple[str, ...], threads: int, vmax: float,
             pushes: Sequence[Sequence[Push]] | None = None,
@@ -53,8 +68,9 @@ def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, d
     if not available():
         return None, "numba is not installed (pip install primitives[native])"
     m = arm.mj_model
-    if m.nq != m.nv:
-        return None, "the native path supports hinge and slide joints only"
+    reason = model_reason(m)
+    if reason is not None:
+        return None, reason
     from ..robots.mujoco_model import actuator_limits
     from ._program import Unsupported, translate
     from ._runner import CallbackBusy, execute

@@ -26,7 +26,8 @@ from mujoco import rollout
 
 from .._cache import BoundedCache
 from .._validation import as_name
-from ..errors import ControllerError, InvalidParameterError, SimulationDiverged
+from ..errors import ControllerError, SimulationDiverged
+from ..robots.mujoco_model import torque_motors
 from . import _layout as K
 from ._program import Program, frame_id
 
@@ -124,15 +125,6 @@ class _DataPool:
 DATA = _DataPool()
 
 
-def actuator_dofs(model: mujoco.MjModel) -> np.ndarray:
-    """The dof each actuator drives; every dof needs exactly one torque motor."""
-    idx = np.array([model.jnt_dofadr[model.actuator_trnid[a, 0]] for a in range(model.nu)],
-                   dtype=np.int64)
-    if sorted(idx.tolist()) != list(range(model.nv)):
-        raise InvalidParameterError("every joint needs exactly one torque motor")
-    return idx
-
-
 _RUN_SIZES = [K.R_NV, K.R_NSTEP, K.R_NBATCH, K.R_NFRAME, K.R_NU, K.R_NSIG]
 _RUN_ARRAYS = [K.R_Q, K.R_DQ, K.R_TAU, K.R_P, K.R_R, K.R_SAT, K.R_SIG, K.R_STATUS, K.R_FRAMES,
                K.R_EPISODES, K.R_CTRLIDX]
@@ -155,7 +147,7 @@ def _model_layout(m: mujoco.MjModel, frames: tuple[str, ...]
     hit = _LAYOUTS.get(key)
     if hit is not None and hit[0] is m:
         return hit[1], hit[2], hit[3]
-    ctrl = actuator_dofs(m)
+    ctrl = torque_motors(m)[0]
     ids = np.array([frame_id(m, f) for f in frames], dtype=np.int64).reshape(-1, 2)
     nstate = int(mujoco.mj_stateSize(m, _FULL))
     for a in (ctrl, ids):

@@ -13,7 +13,7 @@ from .._validation import as_vector
 from ..errors import InvalidParameterError
 from ._frames import BackendBase, StateCache, check_frame, readonly_result
 
-__all__ = ["MujocoModel"]
+__all__ = ["MujocoModel", "actuator_limits", "torque_motors"]
 
 
 def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple[str, ...]]:
@@ -25,6 +25,29 @@ def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple
     bodies = {x: i for i in range(model.nbody) if (x := name(model, body, i))}
     joints = tuple(name(model, joint, int(model.dof_jntid[i])) or "" for i in range(model.nv))
     return sites, bodies, joints
+
+
+def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """The dof each actuator drives and its torque per unit of control, shapes (nu,).
+
+    Raises
+    ------
+    InvalidParameterError
+        An actuator drives no joint, a joint has no motor or two, or an actuator is not a plain
+        motor (activation dynamics, a gain that is not fixed, a bias).
+    """
+    if np.any(model.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT):
+        raise InvalidParameterError("every actuator must drive a joint (torque motors)")
+    dof = np.array([model.jnt_dofadr[model.actuator_trnid[a, 0]] for a in range(model.nu)],
+                   dtype=np.int64)
+    if sorted(dof.tolist()) != list(range(model.nv)):
+        raise InvalidParameterError("every joint needs exactly one torque motor")
+    if (np.any(model.actuator_dyntype != mujoco.mjtDyn.mjDYN_NONE)
+            or np.any(model.actuator_gaintype != mujoco.mjtGain.mjGAIN_FIXED)
+            or np.any(model.actuator_biastype != mujoco.mjtBias.mjBIAS_NONE)):
+        raise InvalidParameterError("every actuator must be a plain motor (no dynamics, "
+                                    "fixed gain, no bias)")
+    return dof, model.actuator_gear[:, 0] * model.actuator_gainprm[:, 0]
 
 
 def actuator_limits(model: mujoco.MjModel) -> np.ndarray:

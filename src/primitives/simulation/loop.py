@@ -36,6 +36,7 @@ import numpy.typing as npt
 from .._validation import as_name, as_vector, positive, readonly
 from ..actions import Action, as_action
 from ..errors import InvalidParameterError, UnknownNameError
+from ..robots.mujoco_model import torque_motors
 from . import checks
 from .events import Event, Push
 from .record import Record
@@ -94,17 +95,7 @@ class Simulation:
     def _actuators(self) -> None:
         m = self.mj_model
         # ctrl[a] drives dof actuator_dof[a]; the controller's tau is indexed by dof.
-        if np.any(m.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT):
-            raise InvalidParameterError("every actuator must drive a joint (torque motors)")
-        dof = np.array([m.jnt_dofadr[m.actuator_trnid[a, 0]] for a in range(m.nu)], dtype=int)
-        if sorted(dof.tolist()) != list(range(m.nv)):
-            raise InvalidParameterError("every joint needs exactly one torque motor")
-        if (np.any(m.actuator_dyntype != mujoco.mjtDyn.mjDYN_NONE)
-                or np.any(m.actuator_gaintype != mujoco.mjtGain.mjGAIN_FIXED)
-                or np.any(m.actuator_biastype != mujoco.mjtBias.mjBIAS_NONE)):
-            raise InvalidParameterError("every actuator must be a plain motor (no dynamics, "
-                                        "fixed gain, no bias)")
-        scale = m.actuator_gear[:, 0] * m.actuator_gainprm[:, 0]  # torque per unit control
+        dof, scale = torque_motors(m)  # and the torque per unit control
         self._actuator_dof = dof
         self._ctrl_scale = None if np.all(scale == 1.0) else scale
         self._identity = bool(np.array_equal(dof, np.arange(m.nv)))
