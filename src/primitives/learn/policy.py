@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_vector, positive, readonly, unchecked
+from .._validation import _check_finite, as_vector, positive, readonly, unchecked
 from ..dmp import DMP
 from ..eda.variable import Schedule, VariableTaskImpedance
 from ..errors import InvalidParameterError, ShapeError
@@ -165,21 +165,11 @@ class ImpedancePolicy:
             k = k.with_weights(np.exp(np.clip(th[i:i + n_k], lo, hi)))
             i += n_k
         goal = readonly(th[i:i + 3].copy()) if self.learn_goal else self.goal
-        if not np.isfinite(w).all():  # overflowing weights: the constructors say so
-            return self._rebuilt(w, goal, k)
+        _check_finite(w, "weights")  # overflowing weights, refused as the DMP's constructor does
         # every other part was validated when this policy was made: a copy with the new
         # weights, goal and stiffness is what the constructors would make (tested)
         dmp = d._copy_with(weights=w, demo_goal=goal)
         return self._copy_with(virtual=dmp, goal=goal, stiffness=k)
-
-    def _rebuilt(self, w: np.ndarray, goal: np.ndarray, k: Schedule | float) -> ImpedancePolicy:
-        """:meth:`with_parameters` through the public constructors (validating everything)."""
-        dmp = DMP(self.virtual.canonical, self.virtual.forcing_term, self.virtual.transformation,
-                  w, self.duration, self.start, goal, scaled=np.zeros(3, bool))
-        return ImpedancePolicy(dmp, self.start, goal, self.duration, t0=self.t0, stiffness=k,
-                               damping_ratio=self.damping_ratio, mass=self.mass,
-                               frame=self.frame, learn_goal=self.learn_goal,
-                               exploration=self.exploration_scales)
 
     def _copy_with(self, **fields: object) -> ImpedancePolicy:
         """A copy with fields replaced by already validated values (no checks)."""
