@@ -82,16 +82,21 @@ def test_default_batches_shrink_to_single_items_and_cover_every_item(n, workers)
     sizes = batch_sizes(n, workers)
     assert sum(sizes) == n and all(s >= 1 for s in sizes)
     assert sizes == sorted(sizes, reverse=True)  # large first, few calls shipped
-    left = n
-    for s in sizes:  # each takes its share of what is left, rounded up
-        assert s == -(-left // (BATCH_SHARE * workers))
-        left -= s
     if n >= BATCH_SHARE * workers:  # the workers finish on single items, not on a big batch
         assert sizes[-workers:] == [1] * workers
     # what is left shrinks by a factor (1 - 1/share) a batch until below share, then one a
     # batch: few calls for many items, not one per item
     share = BATCH_SHARE * workers
     assert len(sizes) <= share * np.log(max(n / share, 1.0)) + share + 1
+
+
+def test_default_batches_of_small_maps_worked_by_hand() -> None:
+    # each batch a quarter (2 workers), a half (1) or a sixth (3) of what is left, rounded up
+    assert BATCH_SHARE == 2
+    assert batch_sizes(24, 2) == [6, 5, 4, 3, 2, 1, 1, 1, 1]
+    assert batch_sizes(7, 1) == [4, 2, 1]
+    assert batch_sizes(10, 3) == [2, 2, 1, 1, 1, 1, 1, 1]
+    assert batch_sizes(0, 2) == [] and batch_sizes(1, 8) == [1]
 
 
 def test_a_given_batch_size_splits_evenly_with_the_rest_last() -> None:
