@@ -195,7 +195,10 @@ class ForcingTerm:
             den = num[:, -1]
             if self.kind == "discrete":
                 sd = s[sl] / den
-                if n <= 8:  # column by column: a broadcast over n columns is slower
+                # column by column up to 6 columns: a broadcast over the strided columns is
+                # slower there (1500 rows: 3.4 against 15 us at 2, 15 against 17 at 6; at 7
+                # and 8 the broadcast wins, 17 against 19 and 22 against 23 us)
+                if n <= 6:
                     for j in range(n):
                         np.multiply(num[:, j], sd, out=out[sl, j])
                 else:
