@@ -87,9 +87,11 @@ CPU = time.process_time
 
 
 def cold(code: str, repeats: int) -> tuple[float, float]:
-    """Median wall and CPU time [s] of ``python -c code`` in a fresh interpreter, each minus a
-    bare interpreter's (CPU time counts the child and what it waits for; it is less sensitive
-    than wall time to other work on a shared machine)."""
+    """Wall and CPU time [s] of ``python -c code`` in a fresh interpreter over a bare one's: the
+    median of ``repeats`` paired differences, each round starting a bare interpreter and then
+    one running ``code``, so that a slow spell of the machine falls on both sides of a pair
+    (CPU time counts the child and what it waits for; it is less sensitive than wall time to
+    other work on a shared machine)."""
     import resource
 
     def once(src: str) -> tuple[float, float]:
@@ -100,12 +102,10 @@ def cold(code: str, repeats: int) -> tuple[float, float]:
         r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         return wall, r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
 
-    walls: dict[str, list[float]] = {"bare": [], "code": []}
-    cpus: dict[str, list[float]] = {"bare": [], "code": []}
+    walls, cpus = [], []
     for _ in range(repeats):
-        for key, src in (("bare", "pass"), ("code", code)):
-            w, c = once(src)
-            walls[key].append(w)
-            cpus[key].append(c)
-    med = statistics.median
-    return (med(walls["code"]) - med(walls["bare"]), med(cpus["code"]) - med(cpus["bare"]))
+        bare_wall, bare_cpu = once("pass")
+        wall, cpu = once(code)
+        walls.append(wall - bare_wall)
+        cpus.append(cpu - bare_cpu)
+    return statistics.median(walls), statistics.median(cpus)

@@ -3,15 +3,15 @@
     python benchmarks/bench_coldstart.py [--quick]
 
 Rows: ``import primitives``; the floor of any robot load (``import numpy, mujoco``, not
-ours); loading planar2 and the Panda; importing, constructing, fitting and
-rolling out a first DMP; a first native run. Each is the median over fresh processes minus a
-bare interpreter's start. The processes run as after ``pip install`` (which compiles every
-module to bytecode): our modules' bytecode is cached in a temporary folder, also when
-``PYTHONDONTWRITEBYTECODE`` is set; the last column is the CPU time with it unset (every module
-of ours compiled from source in every process, as in an editable install that writes no
-bytecode). Then the modules that dominate a cold ``robots.load("planar2")``, from
-``python -X importtime`` (self time, one run), and whether it imported Pinocchio, SciPy,
-matplotlib, cffi or ran pyGLFW.
+ours); loading planar2 and the Panda; importing, constructing, fitting and rolling out a first
+DMP; a first native run. Each is the median, over 9 pairs of fresh processes started one after
+the other, of the time over a bare interpreter's start. The processes run as after ``pip
+install`` (which compiles every module to bytecode): our modules' bytecode is cached in a
+temporary folder, also when ``PYTHONDONTWRITEBYTECODE`` is set; the last column is the CPU time
+with it unset (every module of ours compiled from source in every process, as in an editable
+install that writes no bytecode). Then the modules that dominate a cold
+``robots.load("planar2")``, from ``python -X importtime`` (self time, one run), and whether it
+imported Pinocchio, SciPy, matplotlib, cffi or ran pyGLFW.
 """
 
 from __future__ import annotations
@@ -86,7 +86,7 @@ CHECK = ("import sys; from primitives import _startup; print(sorted(m for m in (
 
 def main() -> None:
     args = _bench.arguments(__doc__.splitlines()[0])
-    repeats = 1 if args.quick else 5
+    repeats = 1 if args.quick else 9
     print(_bench.machine())
     print(f"{'cold start':46s} {'wall [s]':>9s} {'CPU [s]':>8s} {'goal [s]':>9s} "
           f"{'':7s} {'CPU, no bytecode [s]':>20s}")
