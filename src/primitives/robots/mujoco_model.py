@@ -51,21 +51,39 @@ def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
-    """Torque limit per dof [N m] from the joint actuators' control ranges (inf where none).
+    """Torque limit per dof [N m] that MuJoCo applies through the joints' motors (inf where none).
 
-    What a controller computing with MuJoCo takes as the robot's limits: for the bundled arms
-    and those from example-robot-data, the motors' control ranges are the description's effort
-    limits, which the Pinocchio model reads too. Read-only, shape (nv,).
+    What a controller computing with MuJoCo takes as the robot's limits. A motor on a joint
+    applies at most its gear times its gain times its largest control (when the control is
+    limited), and at most its gear times its largest force (when the force is limited); the
+    motors of a joint add up, and the joint's own actuator force range bounds their sum. For
+    the bundled arms and those from example-robot-data these are the description's effort
+    limits, which the Pinocchio model reads too. A motor whose force is not a fixed gain times
+    its control (a bias, a gain that varies) leaves its joint unlimited. Read-only, shape (nv,).
     """
-    limits = np.full(model.nv, np.inf)
+    limits = np.zeros(model.nv)
     joint = int(mujoco.mjtTrn.mjTRN_JOINT)
-    trnid, trntype = model.actuator_trnid, model.actuator_trntype
-    limited, ranges, dofadr = model.actuator_ctrllimited, model.actuator_ctrlrange, \
-        model.jnt_dofadr
-    for a in range(model.nu):  # in order: a later motor on the same joint has the last word
-        if trntype[a] == joint and limited[a]:
-            r = ranges[a]
-            limits[dofadr[trnid[a, 0]]] = max(abs(float(r[0])), abs(float(r[1])))
+    plain = ((model.actuator_gaintype == mujoco.mjtGain.mjGAIN_FIXED)
+             & (model.actuator_biastype == mujoco.mjtBias.mjBIAS_NONE))
+    driven = np.zeros(model.nv, dtype=bool)
+    for a in range(model.nu):
+        if model.actuator_trntype[a] != joint:
+            continue
+        gear = abs(float(model.actuator_gear[a, 0]))
+        most = np.inf
+        if model.actuator_ctrllimited[a] and plain[a]:
+            gain = abs(float(model.actuator_gainprm[a, 0]))
+            most = gain * float(np.abs(model.actuator_ctrlrange[a]).max())
+        if model.actuator_forcelimited[a]:
+            most = min(most, float(np.abs(model.actuator_forcerange[a]).max()))
+        dof = model.jnt_dofadr[model.actuator_trnid[a, 0]]
+        limits[dof] += gear * most if gear > 0 else 0.0
+        driven[dof] = True
+    limits[~driven] = np.inf  # no motor: nothing to limit (the protocol's inf)
+    for j in range(model.njnt):
+        if model.jnt_actfrclimited[j]:
+            dof = model.jnt_dofadr[j]
+            limits[dof] = min(limits[dof], float(np.abs(model.jnt_actfrcrange[j]).max()))
     limits.setflags(write=False)
     return limits
 

@@ -1,0 +1,76 @@
+"""The MuJoCo backend's own readings of a model: the torque its motors can apply."""
+
+from __future__ import annotations
+
+import copy
+
+import mujoco
+import numpy as np
+import pytest
+
+import primitives as pm
+from primitives.eda import JointImpedance, TorqueLimit
+from primitives.robots.library import with_mujoco_model
+from primitives.robots.mujoco_model import actuator_limits
+
+
+def _applied(model: mujoco.MjModel, sign: float) -> np.ndarray:
+    """The joint torque MuJoCo applies for a control far beyond any range (its truth)."""
+    data = mujoco.MjData(model)
+    data.ctrl[:] = sign * 1e9
+    mujoco.mj_forward(model, data)
+    return data.qfrc_actuator.copy()
+
+
+def _motors(gear: float = 1.0, gain: float = 1.0, ctrl: float | None = None,
+            force: float | None = None, joint: float | None = None) -> mujoco.MjModel:
+    m = copy.deepcopy(pm.robots.load("planar2").mj_model)
+    m.actuator_gear[:, 0] = gear
+    m.actuator_gainprm[:, 0] = gain
+    if ctrl is not None:
+        m.actuator_ctrllimited[:] = 1
+        m.actuator_ctrlrange[:] = [-ctrl, ctrl]
+    if force is not None:
+        m.actuator_forcelimited[:] = 1
+        m.actuator_forcerange[:] = [-force, force]
+    if joint is not None:  # the first joint only
+        m.jnt_actfrclimited[0] = 1
+        m.jnt_actfrcrange[0] = [-joint, joint]
+    return m
+
+
+@pytest.mark.parametrize(("motors", "expected"), [
+    (dict(gear=2.0, ctrl=10.0), [20.0, 20.0]),  # a control of 10 is 20 N m
+    (dict(gear=2.0, gain=3.0, ctrl=1.0), [6.0, 6.0]),
+    (dict(gear=2.0, ctrl=10.0, force=6.0), [12.0, 12.0]),  # the force range binds first
+    (dict(gear=2.0, ctrl=10.0, force=6.0, joint=9.0), [9.0, 12.0]),  # then the joint's
+    (dict(gear=0.5, force=4.0), [2.0, 2.0]),  # no control range: the force range alone
+])
+def test_the_limits_are_the_torque_mujoco_applies_at_saturation(motors, expected) -> None:
+    m = _motors(**motors)
+    limits = actuator_limits(m)
+    np.testing.assert_allclose(limits, expected, rtol=1e-12)  # worked out by hand
+    np.testing.assert_allclose(_applied(m, +1.0), limits, rtol=1e-12)
+    np.testing.assert_allclose(_applied(m, -1.0), -limits, rtol=1e-12)
+
+
+def test_motors_without_ranges_leave_the_joints_unlimited() -> None:
+    m = _motors(gear=2.0)
+    assert np.all(np.isinf(actuator_limits(m)))
+    assert np.all(np.abs(_applied(m, 1.0)) == pytest.approx(2e9))
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5"])
+def test_the_loaded_arms_limits_are_their_descriptions_efforts(name: str) -> None:
+    arm = pm.robots.load(name)
+    np.testing.assert_array_equal(actuator_limits(arm.mj_model), arm.model.torque_limits)
+    np.testing.assert_allclose(_applied(arm.mj_model, 1.0), arm.model.torque_limits)
+
+
+def test_a_torque_limit_on_a_geared_arm_uses_the_whole_range_of_its_motors() -> None:
+    planar2 = pm.robots.load("planar2")
+    geared = with_mujoco_model(planar2, _motors(gear=2.0, ctrl=10.0))
+    Z = TorqueLimit(JointImpedance(2000.0, 10.0, planar2.home + 1.0))  # asks for ~2000 N m
+    run = pm.Simulation(geared, control_model="mujoco").run(Z, 0.01)
+    # the motors give 20 N m; a limit read off the control range alone would stop at 10
+    np.testing.assert_allclose(np.abs(run.tau[0]), [20.0, 20.0], rtol=1e-12)
