@@ -36,7 +36,7 @@ def test_an_unsupported_part_falls_back_with_a_warning_naming_it(planar2, make, 
     action = make(planar2.forward_kinematics(planar2.home))
     with pytest.warns(NativeFallbackWarning, match=part):
         rec = native.run(planar2, action, 0.3)
-    assert rec.meta.get("engine") != "native"
+    assert rec.meta["engine"] == "python"
     np.testing.assert_array_equal(rec.q, _python(planar2, action).q)
     assert native.unsupported_reason(planar2, action) is not None
     with pytest.warns(NativeFallbackWarning, match=part):

@@ -50,7 +50,7 @@ def test_the_native_engine_equals_the_python_loop(name):
         warnings.simplefilter("error", NativeFallbackWarning)  # it must not fall back
         nat = sim.run(action, 0.5, q=q0, engine="native")
     ref = sim.run(action, 0.5, q=q0)
-    assert nat.meta["engine"] == "native" and "engine" not in ref.meta
+    assert nat.meta["engine"] == "native" and ref.meta["engine"] == "python"
     _assert_same(nat, ref)
     assert np.abs(nat.q[-1] - nat.q[0]).max() > 1e-3  # the arm moved: not a trivial match
 

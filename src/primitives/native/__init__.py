@@ -22,7 +22,6 @@ compiled on the first native run (about a second), never at import.
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
@@ -172,5 +171,4 @@ def _python(arm: RobotArm, action: Action, duration: float, q: npt.ArrayLike | N
     from ..simulation import Simulation
 
     sim = Simulation(arm, control_model="mujoco", max_velocity=max_velocity)
-    rec = sim.run(action, duration, q, dq, frames=frames)
-    return dataclasses.replace(rec, meta={**rec.meta, "engine": "python"})  # as documented
+    return sim.run(action, duration, q, dq, frames=frames)  # meta["engine"]: "python"

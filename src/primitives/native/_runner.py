@@ -334,7 +334,8 @@ def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ
         sl = slice(e * steps, e * steps + keep)
         error = None if code == K.OK else _error(code, keep, dt, Q[sl], DQ[sl])
         meta = {"robot": arm.name, "dt": dt, "control_model": "mujoco",
-                "stopped": None if error is None else str(error), "engine": "native"}
+                "record_every": 1, "stopped": None if error is None else str(error),
+                "engine": "native"}
         signals = _signals(program, SIG, SAT, sl, keep)
         rec = Record(_ro(times[:keep]), _ro(Q[sl]), _ro(DQ[sl]), _ro(TAU[sl]),
                      {f: _ro(P[sl, i]) for i, f in enumerate(frames)},

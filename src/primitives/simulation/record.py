@@ -52,8 +52,9 @@ class Record:
         What the controller reported every tick (e.g. ``"lambda"``, ``"energy"``), the requested
         torque where it was clipped (``"tau_requested"``), external pushes (``"push_force"``).
     meta : dict
-        Robot name, time step ``dt``, ``record_every``, and ``stopped`` (None, or why the run
-        stopped early).
+        Robot name, time step ``dt``, ``control_model``, ``record_every``, ``stopped`` (None, or
+        why the run stopped early) and ``engine`` (``"python"``, or ``"native"`` for a run
+        compiled into MuJoCo's step).
     """
 
     t: np.ndarray

@@ -327,7 +327,8 @@ class _Loop:
             signals.update({k: readonly(v) for k, v in
                             push_signals(list(sim._pushes), masks, rows).items()})
         meta = {"robot": sim.arm.name, "dt": float(sim.mj_model.opt.timestep),
-                "control_model": sim.control_model, "record_every": every, "stopped": stopped}
+                "control_model": sim.control_model, "record_every": every, "stopped": stopped,
+                "engine": "python"}
         return Record(readonly(t), readonly(np.ascontiguousarray(buf[:, :n])),
                       readonly(np.ascontiguousarray(buf[:, n:2 * n])), readonly(tau.copy()),
                       frames, rotations, signals, meta)
