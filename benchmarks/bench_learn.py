@@ -468,6 +468,10 @@ def throughput(quick: bool) -> None:
               f"{min(busy):.2f}, max {max(busy):.2f})")
     met = {k: "met" if v >= GOALS[k] else "NOT met"
            for k, v in (("processes", procs), ("ray", beside))}
+    control = ratio(rate, "2 processes", "sequential", "control")
+    if procs < GOALS["processes"] and control < GOALS["processes"]:
+        met["processes"] += (f": the control job got {control:.2f}x on the same 2 processes, "
+                             f"so the cores gave less than {GOALS['processes']}x")
     print(f"  goal: 2 processes >= {GOALS['processes']}x sequential: {procs:.2f}x "
           f"({met['processes']}); Ray within 20 % of the process pool: {beside:.2f} "
           f"({met['ray']})")
