@@ -74,3 +74,40 @@ def test_a_torque_limit_on_a_geared_arm_uses_the_whole_range_of_its_motors() -> 
     run = pm.Simulation(geared, control_model="mujoco").run(Z, 0.01)
     # the motors give 20 N m; a limit read off the control range alone would stop at 10
     np.testing.assert_allclose(np.abs(run.tau[0]), [20.0, 20.0], rtol=1e-12)
+
+
+def test_inverse_dynamics_counts_the_armature_as_mujocos_own_inverse_does(rng) -> None:
+    from primitives.robots import MujocoModel
+
+    m = _motors()
+    m.dof_armature[:] = [0.5, 0.3]  # rotor inertia: in M, and in the torque ddq needs
+    model = MujocoModel(m)
+    data = mujoco.MjData(m)
+    for _ in range(3):
+        q, dq, ddq = rng.standard_normal((3, 2))
+        data.qpos[:], data.qvel[:], data.qacc[:] = q, dq, ddq
+        mujoco.mj_inverse(m, data)  # no damping, springs or contacts: M ddq + b exactly
+        np.testing.assert_allclose(model.inverse_dynamics(q, dq, ddq), data.qfrc_inverse,
+                                   rtol=1e-12, atol=1e-12)
+        model.update(q, dq)
+        np.testing.assert_allclose(model.mass_matrix() @ ddq + model.bias_forces(),
+                                   data.qfrc_inverse, rtol=1e-12, atol=1e-12)
+
+
+def test_an_uneven_range_limits_both_directions_to_its_smaller_side() -> None:
+    m = _motors(ctrl=5.0)
+    m.actuator_ctrlrange[0] = [-1.0, 5.0]  # MuJoCo applies -1 .. 5 N m on the first joint
+    limits = actuator_limits(m)
+    np.testing.assert_allclose(limits, [1.0, 5.0], rtol=1e-12)
+    np.testing.assert_allclose(_applied(m, -1.0), [-1.0, -5.0], rtol=1e-12)
+    np.testing.assert_allclose(_applied(m, +1.0), [5.0, 5.0], rtol=1e-12)
+    assert np.all(np.abs(_applied(m, -1.0)) >= limits) and np.all(_applied(m, 1.0) >= limits)
+
+
+def test_a_model_that_does_not_clamp_controls_is_limited_by_its_force_range_only() -> None:
+    m = _motors(ctrl=2.0, force=7.0)
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL  # the control range is ignored
+    np.testing.assert_allclose(actuator_limits(m), [7.0, 7.0], rtol=1e-12)
+    np.testing.assert_allclose(_applied(m, 1.0), [7.0, 7.0], rtol=1e-12)
+    m.actuator_forcelimited[:] = 0
+    assert np.all(np.isinf(actuator_limits(m))) and np.all(_applied(m, 1.0) == 1e9)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -137,3 +138,68 @@ def test_a_record_prints_as_a_summary_and_stores_each_array_once(tmp_path: Path)
     assert stored == expected
     back = pm.Record.load(path)
     assert np.array_equal(back.p, run.p) and back.signals.keys() == run.signals.keys()
+
+
+def _edited(edit) -> pm.robots.RobotArm:
+    """planar2 simulated with a model ``edit`` changes (a copy, or one it compiles itself)."""
+    import copy
+
+    from primitives.robots.library import with_mujoco_model
+
+    arm = pm.robots.load("planar2")
+    m = copy.deepcopy(arm.mj_model)
+    return with_mujoco_model(arm, edit(m) or m)
+
+
+def _rk4(m) -> None:
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+
+
+def _no_actuation(m) -> None:
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ACTUATION
+
+
+def _gravcomp(m) -> mujoco.MjModel:
+    from primitives.robots.library import _asset
+
+    xml = _asset("planar2.xml").read_text()
+    xml = xml.replace('gravity="0 0 0"', 'gravity="0 -9.81 0"')  # in the arm's plane
+    xml = xml.replace('<body name="link2" pos="1 0 0">', '<body name="link2" pos="1 0 0" '
+                      'gravcomp="1">')
+    return mujoco.MjModel.from_xml_string(xml)
+
+
+@pytest.mark.parametrize(("edit", "why"), [
+    (_rk4, "RK4"), (_no_actuation, "disables actuation"), (_gravcomp, "body 'link2'")])
+def test_models_the_controllers_would_misread_are_refused_on_both_engines(edit, why) -> None:
+    arm = _edited(edit)
+    Z = pm.eda.JointImpedance(50.0, 5.0, arm.home + 0.3)
+    with pytest.raises(InvalidParameterError, match=why):
+        arm.simulation(control_model="mujoco")
+    pytest.importorskip("numba", reason="the native path needs numba (the native extra)")
+    from primitives import native
+
+    with pytest.raises(InvalidParameterError, match=why):
+        native.run(arm, Z, 0.05)
+    with pytest.raises(InvalidParameterError, match=why):
+        native.unsupported_reason(arm, Z)
+
+
+def test_what_the_refused_models_would_have_done_differs_from_what_the_loop_computes() -> None:
+    # why they are refused, from MuJoCo itself: RK4's mj_step is not mj_step1 + mj_step2, and
+    # gravcomp applies a force that the model's gravity torque (qfrc_bias at rest) still counts
+    m = _edited(_rk4).mj_model
+    whole, halves = mujoco.MjData(m), mujoco.MjData(m)
+    for d in (whole, halves):
+        d.qpos[:] = [0.3, -0.5]
+        d.qvel[:] = [2.0, -1.0]
+    for _ in range(10):
+        mujoco.mj_step(m, whole)
+        mujoco.mj_step1(m, halves)
+        mujoco.mj_step2(m, halves)
+    assert np.abs(whole.qpos - halves.qpos).max() > 1e-6
+    m = _edited(_gravcomp).mj_model
+    d = mujoco.MjData(m)
+    d.qpos[:] = [0.3, -0.5]
+    mujoco.mj_forward(m, d)
+    assert np.abs(d.qfrc_gravcomp).max() > 1.0 and np.abs(d.qfrc_bias).max() > 1.0

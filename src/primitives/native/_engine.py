@@ -40,10 +40,12 @@ def model_reason(m: mujoco.MjModel) -> str | None:
     """Why the native path cannot simulate ``m`` (None when it can).
 
     Raises InvalidParameterError, as the Python path does, for actuators that are not one
-    plain torque motor per joint.
+    plain torque motor per joint and for models it refuses to simulate
+    (:func:`~primitives.robots.mujoco_model.check_simulable`).
     """
-    from ..robots.mujoco_model import torque_motors
+    from ..robots.mujoco_model import check_simulable, torque_motors
 
+    check_simulable(m)
     if m.nq != m.nv:
         return "the native path supports hinge and slide joints only"
     if not np.all(torque_motors(m)[1] == 1.0):

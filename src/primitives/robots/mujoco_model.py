@@ -13,7 +13,7 @@ from .._validation import as_vector
 from ..errors import InvalidParameterError
 from ._frames import BackendBase, StateCache, check_frame, readonly_result
 
-__all__ = ["MujocoModel", "actuator_limits", "torque_motors"]
+__all__ = ["MujocoModel", "actuator_limits", "check_simulable", "torque_motors"]
 
 
 def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple[str, ...]]:
@@ -25,6 +25,38 @@ def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple
     bodies = {x: i for i in range(model.nbody) if (x := name(model, body, i))}
     joints = tuple(name(model, joint, int(model.dof_jntid[i])) or "" for i in range(model.nv))
     return sites, bodies, joints
+
+
+def check_simulable(model: mujoco.MjModel) -> None:
+    """Refuse a model whose simulation the library's controllers would misread.
+
+    Raises
+    ------
+    InvalidParameterError
+        The model integrates with RK4 (the control loop steps in two halves around the control,
+        ``mj_step1`` and ``mj_step2``, which RK4 does not have: it would run Euler silently),
+        disables actuation (no torque would reach the joints), or compensates gravity itself
+        (``gravcomp`` on a body or ``actuatorgravcomp`` on a joint: every controller's gravity
+        and bias forces would count a weight the arm does not feel).
+    """
+    if model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
+        raise InvalidParameterError(
+            "the model integrates with RK4, which has no mj_step1/mj_step2 halves for a control "
+            "in between; use integrator 'Euler', 'implicit' or 'implicitfast'")
+    if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_ACTUATION:
+        raise InvalidParameterError(
+            "the model disables actuation (<flag actuation='disable'/>): no torque would reach "
+            "the joints")
+    bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or f"#{b}"
+              for b in np.flatnonzero(model.body_gravcomp)]
+    joints = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"#{j}"
+              for j in np.flatnonzero(model.jnt_actgravcomp)]
+    if bodies or joints:
+        where = ", ".join([f"body {b!r}" for b in bodies] + [f"joint {j!r}" for j in joints])
+        raise InvalidParameterError(
+            f"the model compensates gravity itself ({where}): the controllers' gravity and "
+            "bias forces would count a weight the arm does not feel; remove gravcomp (and "
+            "actuatorgravcomp) and add GravityCompensation() to the controller instead")
 
 
 def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
@@ -50,40 +82,55 @@ def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
     return dof, model.actuator_gear[:, 0] * model.actuator_gainprm[:, 0]
 
 
+def _scaled(k: float, lo: float, hi: float) -> tuple[float, float]:
+    """The interval ``k [lo, hi]`` (``0 inf`` is 0: a zero gain or gear passes nothing)."""
+    if k == 0.0:
+        return 0.0, 0.0
+    a, b = k * lo, k * hi
+    return (a, b) if a <= b else (b, a)
+
+
 def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
     """Torque limit per dof [N m] that MuJoCo applies through the joints' motors (inf where none).
 
     What a controller computing with MuJoCo takes as the robot's limits. A motor on a joint
-    applies at most its gear times its gain times its largest control (when the control is
-    limited), and at most its gear times its largest force (when the force is limited); the
-    motors of a joint add up, and the joint's own actuator force range bounds their sum. For
-    the bundled arms and those from example-robot-data these are the description's effort
-    limits, which the Pinocchio model reads too. A motor whose force is not a fixed gain times
-    its control (a bias, a gain that varies) leaves its joint unlimited. Read-only, shape (nv,).
+    applies its gear times its force; the force is its gain times its control, within the
+    control range (when the control is limited and MuJoCo clamps it) and within the force range
+    (when the force is limited). The motors of a joint add up, and the joint's own actuator
+    force range bounds their sum. The limit is the torque the motors can apply in both
+    directions: a range that is not symmetric gives its smaller side. For the bundled arms and
+    those from example-robot-data these are the description's effort limits, which the
+    Pinocchio model reads too. A motor whose force is not a fixed gain times its control (a
+    bias, a gain that varies) is bounded by its force range alone. Read-only, shape (nv,).
     """
-    limits = np.zeros(model.nv)
-    joint = int(mujoco.mjtTrn.mjTRN_JOINT)
-    plain = ((model.actuator_gaintype == mujoco.mjtGain.mjGAIN_FIXED)
-             & (model.actuator_biastype == mujoco.mjtBias.mjBIAS_NONE))
+    inf = np.inf
+    lo, hi = np.zeros(model.nv), np.zeros(model.nv)
     driven = np.zeros(model.nv, dtype=bool)
+    clamped = not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL
     for a in range(model.nu):
-        if model.actuator_trntype[a] != joint:
+        if model.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT:
             continue
-        gear = abs(float(model.actuator_gear[a, 0]))
-        most = np.inf
-        if model.actuator_ctrllimited[a] and plain[a]:
-            gain = abs(float(model.actuator_gainprm[a, 0]))
-            most = gain * float(np.abs(model.actuator_ctrlrange[a]).max())
+        plain = (model.actuator_gaintype[a] == mujoco.mjtGain.mjGAIN_FIXED
+                 and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_NONE)
+        f_lo, f_hi = -inf, inf
+        if plain and clamped and model.actuator_ctrllimited[a]:
+            c_lo, c_hi = (float(x) for x in model.actuator_ctrlrange[a])
+            f_lo, f_hi = _scaled(float(model.actuator_gainprm[a, 0]), c_lo, c_hi)
         if model.actuator_forcelimited[a]:
-            most = min(most, float(np.abs(model.actuator_forcerange[a]).max()))
+            r_lo, r_hi = (float(x) for x in model.actuator_forcerange[a])
+            f_lo, f_hi = max(f_lo, r_lo), min(f_hi, r_hi)
+        t_lo, t_hi = _scaled(float(model.actuator_gear[a, 0]), f_lo, f_hi)
         dof = model.jnt_dofadr[model.actuator_trnid[a, 0]]
-        limits[dof] += gear * most if gear > 0 else 0.0
+        lo[dof] += t_lo
+        hi[dof] += t_hi
         driven[dof] = True
-    limits[~driven] = np.inf  # no motor: nothing to limit (the protocol's inf)
+    lo[~driven], hi[~driven] = -inf, inf  # no motor: nothing to limit (the protocol's inf)
     for j in range(model.njnt):
         if model.jnt_actfrclimited[j]:
             dof = model.jnt_dofadr[j]
-            limits[dof] = min(limits[dof], float(np.abs(model.jnt_actfrcrange[j]).max()))
+            r_lo, r_hi = (float(x) for x in model.jnt_actfrcrange[j])
+            lo[dof], hi[dof] = max(lo[dof], r_lo), min(hi[dof], r_hi)
+    limits = np.minimum(np.maximum(-lo, 0.0), np.maximum(hi, 0.0))
     limits.setflags(write=False)
     return limits
 
@@ -291,11 +338,15 @@ class MujocoModel(BackendBase):
         else:
             d.qacc[:] = ddq
             mujoco.mj_rne(m, d, 1, out)
+            out += m.dof_armature * ddq  # M includes the armature, mj_rne does not
         return out
 
     def inverse_dynamics(self, q: npt.ArrayLike, dq: npt.ArrayLike, ddq: npt.ArrayLike
                          ) -> np.ndarray:
-        """``M(q) ddq + C(q, dq) dq + G(q)`` by MuJoCo's RNE, shape (n,)."""
+        """``M(q) ddq + C(q, dq) dq + G(q)`` by MuJoCo's RNE, shape (n,).
+
+        ``M`` includes the joints' armature (rotor inertia), as :meth:`mass_matrix` does.
+        """
         n = self._n
         return self._rne(as_vector(q, "q", n), as_vector(dq, "dq", n), as_vector(ddq, "ddq", n))
 

@@ -36,7 +36,7 @@ import numpy.typing as npt
 from .._validation import as_name, as_vector, positive, readonly
 from ..actions import Action, as_action
 from ..errors import InvalidParameterError, UnknownNameError
-from ..robots.mujoco_model import torque_motors
+from ..robots.mujoco_model import check_simulable, torque_motors
 from . import checks
 from .events import Event, Push
 from .record import Record
@@ -94,6 +94,7 @@ class Simulation:
 
     def _actuators(self) -> None:
         m = self.mj_model
+        check_simulable(m)  # RK4, actuation off, gravity compensated by MuJoCo: refused
         # ctrl[a] drives dof actuator_dof[a]; the controller's tau is indexed by dof.
         dof, scale = torque_motors(m)  # and the torque per unit control
         self._actuator_dof = dof
