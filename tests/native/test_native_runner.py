@@ -112,6 +112,22 @@ def test_gravity_compensation_alone_holds_the_panda_still():
     assert np.abs(fall.q - arm.home).max() > 1e-3
 
 
+def test_gravity_compensation_with_gravity_disabled_applies_nothing_as_on_the_python_path():
+    import copy
+
+    from primitives.robots.library import with_mujoco_model
+
+    arm = pm.robots.load("panda")
+    m = copy.deepcopy(arm.mj_model)
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_GRAVITY  # gravity stays in opt.gravity
+    off = with_mujoco_model(arm, m)
+    rec = native.run(off, GravityCompensation(), 0.2)
+    assert np.all(rec.tau == 0.0) and np.abs(rec.q - arm.home).max() < 1e-12  # nothing pulls
+    action = GravityCompensation() + JointImpedance(20.0, 2.0, np.asarray(arm.home) + 0.1)
+    _assert_same(native.run(off, action, 0.2),
+                 pm.Simulation(off, control_model="mujoco").run(action, 0.2))
+
+
 def test_a_batch_equals_one_run_per_action_on_any_number_of_threads(planar2):
     q0 = np.array([0.3, 1.2])
     p0 = planar2.forward_kinematics(q0)

@@ -318,7 +318,9 @@ def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.nda
 
 
 def _gravity_params(model: mujoco.MjModel, w: float) -> np.ndarray:
-    rows = [[w, *model.opt.gravity]]
+    # MuJoCo's own gravity torque (mj_rne, the Python path) is zero when gravity is disabled
+    off = model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_GRAVITY
+    rows = [[w, *(np.zeros(3) if off else model.opt.gravity)]]
     for i in range(model.nv):
         jnt = int(model.dof_jntid[i])
         jtype = int(model.jnt_type[jnt])
