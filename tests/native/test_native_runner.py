@@ -62,6 +62,10 @@ def _assert_same(a: pm.Record, b: pm.Record) -> None:
         np.testing.assert_allclose(a.frames[f], b.frames[f], rtol=0, atol=TOL)
         np.testing.assert_allclose(a.rotations[f], b.rotations[f], rtol=0, atol=TOL)
     for s in b.signals:
+        if s == "tau_requested":  # a torque, computed by each path: equal to rounding
+            req = max(1.0, float(np.abs(b.signals[s]).max()))
+            np.testing.assert_allclose(a.signals[s], b.signals[s], rtol=0, atol=TOL * req)
+            continue
         np.testing.assert_array_equal(np.asarray(a.signals[s], float),
                                       np.asarray(b.signals[s], float))
 
@@ -126,6 +130,31 @@ def test_gravity_compensation_with_gravity_disabled_applies_nothing_as_on_the_py
     action = GravityCompensation() + JointImpedance(20.0, 2.0, np.asarray(arm.home) + 0.1)
     _assert_same(native.run(off, action, 0.2),
                  pm.Simulation(off, control_model="mujoco").run(action, 0.2))
+
+
+def test_a_record_holds_the_torque_mujoco_applied_after_its_ranges_as_the_python_path():
+    import copy
+
+    from primitives.robots.library import with_mujoco_model
+
+    arm = pm.robots.load("planar2")
+    m = copy.deepcopy(arm.mj_model)
+    m.actuator_ctrllimited[:], m.actuator_ctrlrange[:] = 1, [[-2.0, 3.0], [-4.0, 4.0]]
+    m.actuator_forcelimited[1], m.actuator_forcerange[1] = 1, [-3.5, 2.5]
+    m.jnt_actfrclimited[0], m.jnt_actfrcrange[0] = 1, [-1.5, 9.0]
+    limited = with_mujoco_model(arm, m)
+    Z = JointImpedance(400.0, 5.0, np.asarray(arm.home) + [0.4, -0.4])  # asks for 160 N m
+    nat = native.run(limited, Z, 0.3)
+    ref = pm.Simulation(limited, control_model="mujoco").run(Z, 0.3)  # MuJoCo's qfrc_actuator
+    _assert_same(nat, ref)  # tau and tau_requested included
+    assert np.abs(nat.signals["tau_requested"]).max() > 100.0
+    assert nat.tau.min(axis=0).tolist() >= [-1.5, -3.5] and nat.tau.max(axis=0).tolist() <= [
+        3.0, 2.5]
+    panda = pm.robots.load("panda")  # its wrist motors stop at 12 N m
+    Z = JointImpedance(2000.0, 10.0, np.asarray(panda.home) + 0.3)
+    nat = native.run(panda, Z, 0.05)
+    _assert_same(nat, pm.Simulation(panda, control_model="mujoco").run(Z, 0.05))
+    np.testing.assert_array_equal(np.abs(nat.tau[0, 4:]), [12.0, 12.0, 12.0])
 
 
 def test_a_batch_equals_one_run_per_action_on_any_number_of_threads(planar2):

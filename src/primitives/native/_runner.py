@@ -301,7 +301,8 @@ def execute(arm: RobotArm, programs: Sequence[Program], steps: int, q0: np.ndarr
             status[e] = steps, K.BAD_VELOCITY
     if final is not None:
         final.extend(state[:, -1].copy())
-    return _records(arm, steps, frames, Q, DQ, TAU, P, R, SAT, SIG, status, programs)
+    applied = _applied(m, ctrl_index, TAU)
+    return _records(arm, steps, frames, Q, DQ, TAU, applied, P, R, SAT, SIG, status, programs)
 
 
 def _signals(program: Program, SIG: np.ndarray, SAT: np.ndarray, sl: slice, keep: int
@@ -319,9 +320,48 @@ def _signals(program: Program, SIG: np.ndarray, SAT: np.ndarray, sl: slice, keep
     return out
 
 
+def _applied(m: mujoco.MjModel, dofs: np.ndarray, tau: np.ndarray) -> np.ndarray | None:
+    """The joint torques MuJoCo applies for the requested rows ``tau`` (rows, nv).
+
+    None when no range can change them. The motors are plain, of unit gear and gain (the
+    native path's models), actuator ``a`` on dof ``dofs[a]``: MuJoCo clamps the control to its
+    range (unless the model disables that), the force to its range, then the joint's actuator
+    force to the joint's range. As on the Python path, which reads ``qfrc_actuator``, a record
+    holds these.
+    """
+    nv = m.nv
+    stages = []
+    clamp = not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL
+    for limited, ranges, on in ((m.actuator_ctrllimited, m.actuator_ctrlrange, clamp),
+                                (m.actuator_forcelimited, m.actuator_forcerange, True)):
+        sel = np.asarray(limited, dtype=bool)
+        if on and sel.any():
+            lo, hi = np.full(nv, -np.inf), np.full(nv, np.inf)
+            lo[dofs[sel]], hi[dofs[sel]] = ranges[sel, 0], ranges[sel, 1]
+            stages.append((lo, hi))
+    joints = np.flatnonzero(m.jnt_actfrclimited)
+    if joints.size:
+        lo, hi = np.full(nv, -np.inf), np.full(nv, np.inf)
+        at = m.jnt_dofadr[joints]
+        lo[at], hi[at] = m.jnt_actfrcrange[joints, 0], m.jnt_actfrcrange[joints, 1]
+        stages.append((lo, hi))
+    if not stages:
+        return None
+    out = tau.copy()
+    for lo, hi in stages:
+        np.clip(out, lo, hi, out=out)
+    return out
+
+
 def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ: np.ndarray,
-             TAU: np.ndarray, P: np.ndarray, R: np.ndarray, SAT: np.ndarray, SIG: np.ndarray,
-             status: np.ndarray, programs: Sequence[Program]) -> list[Record]:
+             TAU: np.ndarray, applied: np.ndarray | None, P: np.ndarray, R: np.ndarray,
+             SAT: np.ndarray, SIG: np.ndarray, status: np.ndarray, programs: Sequence[Program]
+             ) -> list[Record]:
+    """The episodes' records, with the torques MuJoCo applied.
+
+    ``TAU`` holds the torques asked for, ``applied`` (None: the same) those MuJoCo applied,
+    which the records hold, with the signal ``tau_requested`` where the two differ.
+    """
     from ..simulation.record import Record
 
     dt = float(arm.mj_model.opt.timestep)
@@ -337,7 +377,11 @@ def _records(arm: RobotArm, steps: int, frames: Sequence[str], Q: np.ndarray, DQ
                 "record_every": 1, "stopped": None if error is None else str(error),
                 "engine": "native"}
         signals = _signals(program, SIG, SAT, sl, keep)
-        rec = Record(_ro(times[:keep]), _ro(Q[sl]), _ro(DQ[sl]), _ro(TAU[sl]),
+        tau = TAU[sl]
+        if applied is not None and not np.array_equal(applied[sl], tau):
+            signals["tau_requested"] = _ro(tau)
+            tau = applied[sl]
+        rec = Record(_ro(times[:keep]), _ro(Q[sl]), _ro(DQ[sl]), _ro(tau),
                      {f: _ro(P[sl, i]) for i, f in enumerate(frames)},
                      {f: _ro(R[sl, i].reshape(-1, 3, 3)) for i, f in enumerate(frames)},
                      signals, meta)
