@@ -24,6 +24,39 @@ def _ro(a: np.ndarray) -> np.ndarray:
     return a
 
 
+def _default_frames(model: pin.Model) -> dict[str, int]:
+    """Every frame name of ``model`` and the id of the frame it means.
+
+    Among frames of one name, an operational frame (``OP_FRAME``: what Pinocchio's MJCF parser
+    makes of a site) wins, as a site does in MuJoCo; otherwise the last frame, as before.
+    """
+    frames: dict[str, int] = {}
+    op: set[str] = set()  # names already given to an operational frame
+    for i, f in enumerate(model.frames):
+        if f.type == pin.FrameType.OP_FRAME:
+            frames[f.name] = i
+            op.add(f.name)
+        elif f.name not in op:
+            frames[f.name] = i
+    return frames
+
+
+def _mjcf_gravity(path: str) -> np.ndarray:
+    """Gravity [m/s^2], shape (3,), that MuJoCo simulates the MJCF at ``path`` with."""
+    import mujoco  # deferred: only an MJCF without an explicit gravity needs it
+
+    try:
+        mj = mujoco.MjModel.from_xml_path(path)
+    except ValueError as exc:
+        reason = " ".join(str(exc).split())[-300:]
+        raise FileFormatError(
+            f"path {path!r}: MuJoCo cannot compile this MJCF to read its gravity ({reason}); "
+            "pass gravity= explicitly") from exc
+    if mj.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_GRAVITY:
+        return np.zeros(3)
+    return np.array(mj.opt.gravity, dtype=float)
+
+
 class PinocchioModel(BackendBase):
     """Kinematics and dynamics of a fixed-base arm, computed by Pinocchio.
 
@@ -39,6 +72,15 @@ class PinocchioModel(BackendBase):
     frames : dict of str to int, optional
         Frame names accepted by the frame queries and their Pinocchio frame ids; every
         Pinocchio frame by default.
+
+    Notes
+    -----
+    When several Pinocchio frames share a name, the default ``frames`` maps it as MuJoCo does
+    (:class:`MujocoModel`: a site wins when a site and a body share a name): to the operational
+    frame (``pin.FrameType.OP_FRAME``, what Pinocchio's MJCF parser makes of a ``<site>``) if
+    there is one, else to the last frame of that name. In an MJCF, a site ``"tip"`` therefore
+    wins over a body or a joint ``"tip"``. Pinocchio's URDF parser makes no operational frames:
+    a URDF's shared names (a link and a joint, as in ANYmal's ``LF_HAA``) mean the last frame.
     """
 
     def __init__(self, model: pin.Model, torque_limits: npt.ArrayLike | None = None,
@@ -48,9 +90,7 @@ class PinocchioModel(BackendBase):
         self._scratch_data: pin.Data | None = None  # state-free queries, made on first use
         n = model.nv
         self._n = n
-        self._frames = frames if frames is not None else {
-            f.name: i for i, f in enumerate(model.frames)
-        }
+        self._frames = frames if frames is not None else _default_frames(model)
         self._names = tuple(model.names[1:])
         limits = np.full(n, np.inf) if torque_limits is None else np.array(
             torque_limits, dtype=float)
@@ -78,7 +118,7 @@ class PinocchioModel(BackendBase):
 
     # --- construction -------------------------------------------------------------------------
     @classmethod
-    def from_file(cls, path: str | Path, gravity: npt.ArrayLike = (0.0, 0.0, -9.81),
+    def from_file(cls, path: str | Path, gravity: npt.ArrayLike | None = None,
                   **kwargs: object) -> PinocchioModel:
         """Build from a URDF (``.urdf``) or MJCF (``.xml``) file.
 
@@ -86,8 +126,12 @@ class PinocchioModel(BackendBase):
         ----------
         path : str or path-like
             The description; ``.xml`` is read as MJCF, anything else as URDF.
-        gravity : array_like, shape (3,)
-            Gravity [m/s^2], world axes.
+        gravity : array_like, shape (3,), optional
+            Gravity [m/s^2], world axes. By default, for an MJCF, the gravity MuJoCo simulates
+            the file with: the compiled model's ``opt.gravity`` (``<option gravity>``, MuJoCo's
+            default ``0 0 -9.81`` when absent), or zero under ``<flag gravity="disable"/>``;
+            Pinocchio's MJCF parser reads neither. For a URDF, ``(0, 0, -9.81)``. A given
+            ``gravity`` is used as is.
         **kwargs
             Passed to the constructor (``torque_limits``, ``frames``).
 
@@ -96,24 +140,28 @@ class PinocchioModel(BackendBase):
         MissingFileError
             No such file (also a ``FileNotFoundError``).
         FileFormatError
-            The file is not a description Pinocchio can read (the parser's reason is included).
+            The file is not a description Pinocchio can read, or (an MJCF without ``gravity``)
+            MuJoCo cannot compile it; the parser's reason is included.
         InvalidParameterError
             ``gravity`` is not three finite numbers.
         """
         if not isinstance(path, str | os.PathLike):
             raise InvalidParameterError(f"path must be a file path; got {type(path).__name__}")
-        g = as_vector(gravity, "gravity", 3)
+        g = None if gravity is None else as_vector(gravity, "gravity", 3)
         path = os.fspath(path)
         if not os.path.isfile(path):
             what = "is a folder, not a file" if os.path.isdir(path) else "does not exist"
             raise MissingFileError(f"path {path!r} {what}")
-        build = pin.buildModelFromMJCF if path.endswith(".xml") else pin.buildModelFromUrdf
-        kind = "MJCF" if path.endswith(".xml") else "URDF"
+        mjcf = path.endswith(".xml")
+        build = pin.buildModelFromMJCF if mjcf else pin.buildModelFromUrdf
+        kind = "MJCF" if mjcf else "URDF"
         try:
             model = build(path)
         except (ValueError, RuntimeError, OSError) as exc:
             reason = " ".join(str(exc).split())[-300:]
             raise FileFormatError(f"path {path!r} is not a valid {kind} file ({reason})") from exc
+        if g is None:
+            g = _mjcf_gravity(path) if mjcf else np.array([0.0, 0.0, -9.81])
         model.gravity.linear = g
         return cls(model, **kwargs)  # type: ignore[arg-type]
 
