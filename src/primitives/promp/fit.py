@@ -51,7 +51,9 @@ def fit(promp: ProMP, demos: Iterable[DemonstrationLike], *, method: str = "ridg
     method : {"ridge", "em"}
         Ridge regression per demonstration then sample statistics, or EM from there.
     ridge : float
-        Relative ridge ``lambda`` (see the module's equations), >= 0.
+        Relative ridge ``lambda`` (see the module's equations), >= 0. With 0, plain least
+        squares: the minimum-norm weights where the features are linearly dependent (a
+        normalised basis sums to one, so with an offset the constant is there twice).
     regularization : float
         Relative diagonal added to the weight covariance, >= 0; a floor of ``1e-12`` times the
         squared scale of the weights keeps it positive definite when all demonstrations agree.
@@ -76,9 +78,13 @@ def fit(promp: ProMP, demos: Iterable[DemonstrationLike], *, method: str = "ridg
     Phis, Ys, W = [], [], []
     for d in ds:
         Phi = basis.features(d.phase)
-        A = Phi.T @ Phi
-        lam = ridge * np.trace(A) / K
-        W.append(np.linalg.solve(A + (lam + 1e-300) * np.eye(K), Phi.T @ d.positions).T.ravel())
+        if ridge > 0.0:
+            A = Phi.T @ Phi
+            lam = ridge * np.trace(A) / K
+            w = np.linalg.solve(A + lam * np.eye(K), Phi.T @ d.positions)
+        else:  # plain least squares: the minimum-norm weights where the features are dependent
+            w = np.linalg.lstsq(Phi, d.positions, rcond=None)[0]  # (normalised basis + offset)
+        W.append(w.T.ravel())
         Phis.append(Phi)
         Ys.append(d.positions)
     Wm = np.asarray(W)  # (N, D K), dimension-major
