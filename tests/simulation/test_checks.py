@@ -203,3 +203,30 @@ def test_what_the_refused_models_would_have_done_differs_from_what_the_loop_comp
     d.qpos[:] = [0.3, -0.5]
     mujoco.mj_forward(m, d)
     assert np.abs(d.qfrc_gravcomp).max() > 1.0 and np.abs(d.qfrc_bias).max() > 1.0
+
+
+def test_auto_refuses_models_that_describe_different_arms_and_the_others_take_them() -> None:
+    def heavier(m) -> None:
+        m.body_mass[2] *= 2.0  # link2, in MuJoCo only: the controller's model is wrong
+    arm = _edited(heavier)
+    with pytest.raises(InvalidParameterError, match=r"mass matrix.*'mujoco'.*'pinocchio'"):
+        arm.simulation()
+    Z = pm.eda.JointImpedance(50.0, 5.0, arm.home + 0.3)
+    # a model error on purpose: the two explicit choices run, and the plant is the heavier arm
+    light = pm.robots.load("planar2").simulation(control_model="mujoco").run(Z, 0.2)
+    for cm in ("mujoco", "pinocchio"):
+        run = arm.simulation(control_model=cm).run(Z, 0.2)
+        assert np.abs(run.q[-1] - light.q[-1]).max() > 1e-3
+
+
+@pytest.mark.parametrize("name", ["planar2", "panda"])
+def test_loaded_arms_and_a_copy_of_their_mujoco_model_agree(name: str) -> None:
+    import copy
+
+    from primitives.robots.library import disagreement, with_mujoco_model
+
+    arm = pm.robots.load(name)
+    assert disagreement(arm) is None  # not computed: a test checks every quantity
+    same = with_mujoco_model(arm, copy.deepcopy(arm.mj_model))
+    assert disagreement(same) is None  # computed, and the models are the same arm
+    same.simulation()  # auto takes it

@@ -132,6 +132,38 @@ def with_mujoco_model(arm: RobotArm, mj_model: mujoco.MjModel) -> RobotArm:
     return source.arm(arm.home, mj_model)
 
 
+def disagreement(arm: RobotArm) -> str | None:
+    """How ``arm``'s Pinocchio and MuJoCo models differ, or None when they describe one arm.
+
+    Compares the mass matrix, the gravity torque and the ``"ee"`` position at ``home`` and at
+    one other configuration (relative 1e-6). An arm from :func:`load` holds models that agree
+    (a test checks every quantity): it is not computed again.
+    """
+    source = _DESCRIPTIONS.get(arm.name)
+    if source is not None and source.made(arm):
+        return None
+    from .mujoco_model import MujocoModel
+
+    pin, mj = arm.model.fresh(), MujocoModel(arm.mj_model)
+    if pin.dof != mj.dof:
+        return f"{pin.dof} joints in Pinocchio, {mj.dof} in MuJoCo"
+    frames = [f for f in ("ee",) if f in pin.frames and f in mj.frames]
+    zero = np.zeros(pin.dof)
+    for q in (arm.home, arm.home + 0.3 * (-1.0) ** np.arange(pin.dof)):
+        pin.update(q, zero)
+        mj.update(q, zero)
+        pairs = [("mass matrix", pin.mass_matrix(), mj.mass_matrix()),
+                 ("gravity torque", pin.gravity(), mj.gravity())]
+        pairs += [(f"position of {f!r}", pin.frame_position(f), mj.frame_position(f))
+                  for f in frames]
+        for what, a, b in pairs:
+            gap = float(np.abs(a - b).max())
+            if not gap <= 1e-6 * max(1.0, float(np.abs(b).max())):
+                return (f"{what} at q = {np.round(q, 3).tolist()}: {gap:.3g} apart "
+                        f"(Pinocchio {np.round(a, 4).tolist()}, MuJoCo {np.round(b, 4).tolist()})")
+    return None
+
+
 def _home(home: npt.ArrayLike, dof: int) -> np.ndarray:
     from .._validation import as_vector  # local: the module's imports are arranged elsewhere
 

@@ -61,7 +61,10 @@ class Simulation:
         and takes gravity, the Coriolis matrix and the frames MuJoCo lacks from Pinocchio, each
         from the backend that computes it more cheaply; ``"pinocchio"`` computes everything in
         a Pinocchio model of the arm; ``"mujoco"`` everything in MuJoCo. The backends agree to
-        rounding (a test checks every quantity).
+        rounding (a test checks every quantity). For an arm whose models were not loaded
+        together, ``"auto"`` first checks that they describe the same arm (mass matrix, gravity
+        and ``"ee"`` at two configurations) and refuses a pair that does not: choose
+        ``"mujoco"`` or ``"pinocchio"`` (a controller's model error on purpose) then.
     max_velocity : float
         A joint speed above this [rad/s] counts as divergence.
     progress : bool, optional
@@ -91,6 +94,16 @@ class Simulation:
         self._events: list[tuple[float, float, Event]] = []
         self._pushes: list[Push] = []
         self._actuators()
+        if control_model == "auto":
+            from ..robots.library import disagreement
+
+            gap = disagreement(arm)
+            if gap is not None:
+                raise InvalidParameterError(
+                    "control_model='auto' computes with the Pinocchio and MuJoCo models of "
+                    f"{arm.name!r} together, but they describe different arms ({gap}); choose "
+                    "control_model='mujoco' (the simulated arm's own dynamics) or 'pinocchio' "
+                    "(the controller's own model, e.g. to study a model error)")
 
     def _actuators(self) -> None:
         m = self.mj_model
