@@ -132,19 +132,20 @@ def with_mujoco_model(arm: RobotArm, mj_model: mujoco.MjModel) -> RobotArm:
     return source.arm(arm.home, mj_model)
 
 
-def disagreement(arm: RobotArm) -> str | None:
+def disagreement(arm: RobotArm, data: mujoco.MjData | None = None) -> str | None:
     """How ``arm``'s Pinocchio and MuJoCo models differ, or None when they describe one arm.
 
     Compares the mass matrix, the gravity torque and the ``"ee"`` position at ``home`` and at
-    one other configuration (relative 1e-6). An arm from :func:`load` holds models that agree
-    (a test checks every quantity): it is not computed again.
+    one other configuration (relative 1e-6), computing in ``data`` (its state is overwritten;
+    a new ``MjData`` by default). An arm from :func:`load` holds models that agree (a test
+    checks every quantity): it is not computed again.
     """
     source = _DESCRIPTIONS.get(arm.name)
     if source is not None and source.made(arm):
         return None
     from .mujoco_model import MujocoModel
 
-    pin, mj = arm.model.fresh(), MujocoModel(arm.mj_model)
+    pin, mj = arm.model.fresh(), MujocoModel(arm.mj_model, data)
     if pin.dof != mj.dof:
         return f"{pin.dof} joints in Pinocchio, {mj.dof} in MuJoCo"
     frames = [f for f in ("ee",) if f in pin.frames and f in mj.frames]

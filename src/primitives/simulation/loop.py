@@ -97,7 +97,8 @@ class Simulation:
         if control_model == "auto":
             from ..robots.library import disagreement
 
-            gap = disagreement(arm)
+            gap = disagreement(arm, self.mj_data)  # in the simulation's data, then reset
+            mujoco.mj_resetData(self.mj_model, self.mj_data)
             if gap is not None:
                 raise InvalidParameterError(
                     "control_model='auto' computes with the Pinocchio and MuJoCo models of "
