@@ -163,6 +163,13 @@ def test_a_geared_motor_falls_back_and_moves_the_arm_as_the_python_path(planar2)
     # the torque asked for is the torque applied, whatever the gear: the arm moves as the
     # unit-gear arm does (writing the torque as the control would double it: 0.05 rad off)
     np.testing.assert_allclose(rec.q, _python(planar2, Z, 0.2).q, rtol=0, atol=1e-12)
+    m.actuator_gainprm[:, 0] = 0.5  # gear x gain = 1, but the force range is in force units
+    m.actuator_forcelimited[:], m.actuator_forcerange[:] = 1, [-3.0, 1.0]
+    halved = with_mujoco_model(planar2, m)
+    with pytest.warns(NativeFallbackWarning, match="gear and gain of 1"):
+        rec = native.run(halved, Z, 0.2)
+    # pushed one way all along: gear x the force range's top, 2 N m, not the top's 1 N m
+    assert np.all(rec.tau == 2.0) and np.all(rec.signals["tau_requested"] > 2.0)
     m.actuator_dyntype[0] = mujoco.mjtDyn.mjDYN_FILTER  # not a plain motor: refused by name
     with pytest.raises(pm.errors.InvalidParameterError, match="plain motor"):
         native.run(with_mujoco_model(planar2, m), Z, 0.2)

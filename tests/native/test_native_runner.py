@@ -148,6 +148,12 @@ def test_a_record_holds_the_torque_mujoco_applied_after_its_ranges_as_the_python
     ref = pm.Simulation(limited, control_model="mujoco").run(Z, 0.3)  # MuJoCo's qfrc_actuator
     _assert_same(nat, ref)  # tau and tau_requested included
     assert np.abs(nat.signals["tau_requested"]).max() > 100.0
+    # and the data is left as the Python loop leaves it: ctrl holds the last request
+    sims = [pm.Simulation(limited, control_model="mujoco") for _ in range(2)]
+    sims[0].run(Z, 0.3, engine="native")
+    sims[1].run(Z, 0.3)
+    np.testing.assert_allclose(sims[0].mj_data.ctrl, sims[1].mj_data.ctrl, rtol=0, atol=1e-9)
+    assert np.abs(sims[0].mj_data.ctrl).max() > 50.0  # the request, beyond the ranges
     assert nat.tau.min(axis=0).tolist() >= [-1.5, -3.5] and nat.tau.max(axis=0).tolist() <= [
         3.0, 2.5]
     panda = pm.robots.load("panda")  # its wrist motors stop at 12 N m

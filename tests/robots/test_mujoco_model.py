@@ -111,3 +111,39 @@ def test_a_model_that_does_not_clamp_controls_is_limited_by_its_force_range_only
     np.testing.assert_allclose(_applied(m, 1.0), [7.0, 7.0], rtol=1e-12)
     m.actuator_forcelimited[:] = 0
     assert np.all(np.isinf(actuator_limits(m))) and np.all(_applied(m, 1.0) == 1e9)
+
+
+def test_ranges_that_do_not_overlap_and_zero_gains_limit_what_mujoco_lets_through() -> None:
+    m = _motors(ctrl=2.0, force=3.0)
+    m.actuator_ctrlrange[0] = [-2.0, -1.0]  # the force range [1, 3] then always gives +1
+    m.actuator_forcerange[0] = [1.0, 3.0]
+    m.actuator_gainprm[1, 0] = 0.0  # no force at all
+    np.testing.assert_array_equal(actuator_limits(m), [0.0, 0.0])
+    np.testing.assert_allclose(_applied(m, 1.0), [1.0, 0.0], rtol=1e-12)
+    np.testing.assert_allclose(_applied(m, -1.0), [1.0, 0.0], rtol=1e-12)
+    from primitives.errors import InvalidParameterError
+    from primitives.robots.mujoco_model import torque_motors
+
+    with pytest.raises(InvalidParameterError, match=r"actuator .* gain 0"):
+        torque_motors(m)  # a simulation refuses it by name, before dividing by it
+
+
+def test_a_motor_with_activation_dynamics_is_bounded_by_its_force_range_alone() -> None:
+    from primitives.robots.library import _asset
+
+    xml = _asset("planar2.xml").read_text()
+    for j in (1, 2):  # force = gain * act, and act integrates the control: past its range
+        xml = xml.replace(f'<motor name="motor{j}" joint="joint{j}"/>',
+                          f'<general name="motor{j}" joint="joint{j}" dyntype="integrator" '
+                          f'gainprm="1" ctrlrange="-1 1" ctrllimited="true"/>')
+    m = mujoco.MjModel.from_xml_string(xml)
+    assert np.all(np.isinf(actuator_limits(m)))
+    data = mujoco.MjData(m)
+    data.ctrl[:] = 1.0
+    for _ in range(2000):
+        mujoco.mj_step(m, data)
+    assert np.all(np.abs(data.qfrc_actuator) > 1.5)  # past the control range's 1 N m
+    m.actuator_forcelimited[:], m.actuator_forcerange[:] = 1, [-0.5, 0.5]
+    np.testing.assert_allclose(actuator_limits(m), [0.5, 0.5], rtol=1e-12)
+    mujoco.mj_forward(m, data)
+    np.testing.assert_allclose(np.abs(data.qfrc_actuator), [0.5, 0.5], rtol=1e-12)

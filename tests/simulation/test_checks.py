@@ -185,24 +185,23 @@ def test_models_the_controllers_would_misread_are_refused_on_both_engines(edit, 
         native.unsupported_reason(arm, Z)
 
 
-def test_what_the_refused_models_would_have_done_differs_from_what_the_loop_computes() -> None:
-    # why they are refused, from MuJoCo itself: RK4's mj_step is not mj_step1 + mj_step2, and
-    # gravcomp applies a force that the model's gravity torque (qfrc_bias at rest) still counts
-    m = _edited(_rk4).mj_model
-    whole, halves = mujoco.MjData(m), mujoco.MjData(m)
-    for d in (whole, halves):
-        d.qpos[:] = [0.3, -0.5]
-        d.qvel[:] = [2.0, -1.0]
-    for _ in range(10):
-        mujoco.mj_step(m, whole)
-        mujoco.mj_step1(m, halves)
-        mujoco.mj_step2(m, halves)
-    assert np.abs(whole.qpos - halves.qpos).max() > 1e-6
-    m = _edited(_gravcomp).mj_model
-    d = mujoco.MjData(m)
-    d.qpos[:] = [0.3, -0.5]
-    mujoco.mj_forward(m, d)
-    assert np.abs(d.qfrc_gravcomp).max() > 1.0 and np.abs(d.qfrc_bias).max() > 1.0
+def test_gravity_compensation_that_cannot_load_the_arm_is_not_refused() -> None:
+    import copy
+
+    from primitives.robots.library import _asset, with_mujoco_model
+
+    arm = pm.robots.load("planar2")
+    off = _gravcomp(copy.deepcopy(arm.mj_model))
+    off.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_GRAVITY  # nothing to compensate
+    with_mujoco_model(arm, off).simulation(control_model="mujoco")
+    xml = _asset("planar2_box.xml").read_text().replace('gravity="0 0 0"', 'gravity="0 -9.81 0"')
+    xml = xml.replace('<body name="box" mocap="true"', '<body name="box" mocap="true" gravcomp="1"')
+    assert 'gravcomp="1"' in xml
+    box = mujoco.MjModel.from_xml_string(xml)  # a mocap box: no joint carries its weight
+    d = mujoco.MjData(box)
+    mujoco.mj_forward(box, d)
+    assert np.all(d.qfrc_gravcomp == 0.0)  # MuJoCo's own reading: the arm feels nothing
+    with_mujoco_model(pm.robots.load("planar2-box"), box).simulation(control_model="mujoco")
 
 
 def test_auto_refuses_models_that_describe_different_arms_and_the_others_take_them() -> None:
@@ -226,7 +225,6 @@ def test_loaded_arms_and_a_copy_of_their_mujoco_model_agree(name: str) -> None:
     from primitives.robots.library import disagreement, with_mujoco_model
 
     arm = pm.robots.load(name)
-    assert disagreement(arm) is None  # not computed: a test checks every quantity
     same = with_mujoco_model(arm, copy.deepcopy(arm.mj_model))
     assert disagreement(same) is None  # computed, and the models are the same arm
     same.simulation()  # auto takes it

@@ -41,7 +41,16 @@ __all__ = ["run", "run_batch", "available", "unsupported_reason", "NativeFallbac
 
 
 def unsupported_reason(arm: RobotArm, action: Action) -> str | None:
-    """Why ``action`` cannot run natively on ``arm`` (None when it can)."""
+    """Why ``action`` cannot run natively on ``arm`` (None when it can).
+
+    Raises
+    ------
+    InvalidParameterError
+        As a simulation of ``arm`` would, on either engine: its MuJoCo model has actuators
+        that are not one plain torque motor per joint, or is one the library refuses to
+        simulate (:func:`~primitives.robots.mujoco_model.check_simulable`). Without numba
+        the reason is that, and the model is not looked at.
+    """
     from ..robots.mujoco_model import actuator_limits
     from ._program import Unsupported, translate
 

@@ -48,7 +48,8 @@ def model_reason(m: mujoco.MjModel) -> str | None:
     check_simulable(m)
     if m.nq != m.nv:
         return "the native path supports hinge and slide joints only"
-    if not np.all(torque_motors(m)[1] == 1.0):
+    torque_motors(m)  # one plain motor per joint, or InvalidParameterError
+    if not (np.all(m.actuator_gear[:, 0] == 1.0) and np.all(m.actuator_gainprm[:, 0] == 1.0)):
         return "the native path writes torques as controls: every motor needs a gear and gain of 1"
     return None
 

@@ -75,7 +75,13 @@ class RobotArm:
 
     @property
     def mj_model(self) -> mujoco.MjModel:
-        """The compiled MuJoCo model (shared; simulations copy what they change)."""
+        """The compiled MuJoCo model (shared; simulations copy what they change).
+
+        An arm from :func:`load` shares it with every arm of its name: do not edit it in place.
+        For other masses or options, edit a copy (``copy.deepcopy``) and make an arm of it,
+        ``RobotArm(arm.name, arm.model, copy, arm.home)``, which ``control_model="auto"``
+        then checks against the Pinocchio model.
+        """
         return self._mj_model
 
     def forward_kinematics(self, q: npt.ArrayLike, frame: str = "ee") -> np.ndarray:
@@ -154,7 +160,7 @@ def disagreement(arm: RobotArm, data: mujoco.MjData | None = None) -> str | None
         pin.update(q, zero)
         mj.update(q, zero)
         pairs = [("mass matrix", pin.mass_matrix(), mj.mass_matrix()),
-                 ("gravity torque", pin.gravity(), mj.gravity())]
+                 ("gravity torque", pin.gravity(), mj.bias_forces())]  # dq = 0: G
         pairs += [(f"position of {f!r}", pin.frame_position(f), mj.frame_position(f))
                   for f in frames]
         for what, a, b in pairs:

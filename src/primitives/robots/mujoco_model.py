@@ -36,7 +36,7 @@ def check_simulable(model: mujoco.MjModel) -> None:
         The model integrates with RK4 (the control loop steps in two halves around the control,
         ``mj_step1`` and ``mj_step2``, which RK4 does not have: it would run Euler silently),
         disables actuation (no torque would reach the joints), or compensates gravity itself
-        (``gravcomp`` on a body or ``actuatorgravcomp`` on a joint: every controller's gravity
+        (``gravcomp`` on a body the joints move, with gravity on: every controller's gravity
         and bias forces would count a weight the arm does not feel).
     """
     if model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
@@ -47,11 +47,15 @@ def check_simulable(model: mujoco.MjModel) -> None:
         raise InvalidParameterError(
             "the model disables actuation (<flag actuation='disable'/>): no torque would reach "
             "the joints")
+    gravity = (not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_GRAVITY
+               and np.any(model.opt.gravity != 0.0))
+    # a body the joints move: the body it is welded to has dofs (not the world, not mocap)
+    moving = (model.body_gravcomp != 0.0) & (model.body_dofnum[model.body_weldid] > 0)
     bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or f"#{b}"
-              for b in np.flatnonzero(model.body_gravcomp)]
+              for b in np.flatnonzero(moving)] if gravity else []
     joints = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"#{j}"
-              for j in np.flatnonzero(model.jnt_actgravcomp)]
-    if bodies or joints:
+              for j in np.flatnonzero(model.jnt_actgravcomp)] if bodies else []
+    if bodies:
         where = ", ".join([f"body {b!r}" for b in bodies] + [f"joint {j!r}" for j in joints])
         raise InvalidParameterError(
             f"the model compensates gravity itself ({where}): the controllers' gravity and "
@@ -65,8 +69,9 @@ def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
     Raises
     ------
     InvalidParameterError
-        An actuator drives no joint, a joint has no motor or two, or an actuator is not a plain
-        motor (activation dynamics, a gain that is not fixed, a bias).
+        An actuator drives no joint, a joint has no motor or two, an actuator is not a plain
+        motor (activation dynamics, a gain that is not fixed, a bias), or its gear or gain is
+        zero (no control could give a torque).
     """
     if np.any(model.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT):
         raise InvalidParameterError("every actuator must drive a joint (torque motors)")
@@ -79,7 +84,18 @@ def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
             or np.any(model.actuator_biastype != mujoco.mjtBias.mjBIAS_NONE)):
         raise InvalidParameterError("every actuator must be a plain motor (no dynamics, "
                                     "fixed gain, no bias)")
-    return dof, model.actuator_gear[:, 0] * model.actuator_gainprm[:, 0]
+    scale = model.actuator_gear[:, 0] * model.actuator_gainprm[:, 0]
+    for a in np.flatnonzero(scale == 0.0):
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, int(a)) or f"#{a}"
+        raise InvalidParameterError(
+            f"actuator {name!r} has gear {model.actuator_gear[a, 0]:g} and gain "
+            f"{model.actuator_gainprm[a, 0]:g}: a zero applies no torque for any control")
+    return dof, scale
+
+
+def _clipped(lo: float, hi: float, r_lo: float, r_hi: float) -> tuple[float, float]:
+    """What ``[lo, hi]`` becomes when MuJoCo clamps each value to ``[r_lo, r_hi]``."""
+    return min(max(lo, r_lo), r_hi), min(max(hi, r_lo), r_hi)
 
 
 def _scaled(k: float, lo: float, hi: float) -> tuple[float, float]:
@@ -98,10 +114,11 @@ def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
     control range (when the control is limited and MuJoCo clamps it) and within the force range
     (when the force is limited). The motors of a joint add up, and the joint's own actuator
     force range bounds their sum. The limit is the torque the motors can apply in both
-    directions: a range that is not symmetric gives its smaller side. For the bundled arms and
-    those from example-robot-data these are the description's effort limits, which the
-    Pinocchio model reads too. A motor whose force is not a fixed gain times its control (a
-    bias, a gain that varies) is bounded by its force range alone. Read-only, shape (nv,).
+    directions: a range that is not symmetric gives its smaller side (0 when the motor cannot
+    push one way). For the bundled arms and those from example-robot-data these are the
+    description's effort limits, which the Pinocchio model reads too. A motor whose force is
+    not a fixed gain times its control (a bias, a gain that varies, activation dynamics) is
+    bounded by its force range alone. Read-only, shape (nv,).
     """
     inf = np.inf
     lo, hi = np.zeros(model.nv), np.zeros(model.nv)
@@ -111,14 +128,16 @@ def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
         if model.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT:
             continue
         plain = (model.actuator_gaintype[a] == mujoco.mjtGain.mjGAIN_FIXED
-                 and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_NONE)
+                 and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_NONE
+                 and model.actuator_dyntype[a] == mujoco.mjtDyn.mjDYN_NONE)
         f_lo, f_hi = -inf, inf
-        if plain and clamped and model.actuator_ctrllimited[a]:
-            c_lo, c_hi = (float(x) for x in model.actuator_ctrlrange[a])
+        if plain:  # force = gain * control
+            c_lo, c_hi = -inf, inf
+            if clamped and model.actuator_ctrllimited[a]:
+                c_lo, c_hi = (float(x) for x in model.actuator_ctrlrange[a])
             f_lo, f_hi = _scaled(float(model.actuator_gainprm[a, 0]), c_lo, c_hi)
         if model.actuator_forcelimited[a]:
-            r_lo, r_hi = (float(x) for x in model.actuator_forcerange[a])
-            f_lo, f_hi = max(f_lo, r_lo), min(f_hi, r_hi)
+            f_lo, f_hi = _clipped(f_lo, f_hi, *(float(x) for x in model.actuator_forcerange[a]))
         t_lo, t_hi = _scaled(float(model.actuator_gear[a, 0]), f_lo, f_hi)
         dof = model.jnt_dofadr[model.actuator_trnid[a, 0]]
         lo[dof] += t_lo
@@ -128,8 +147,8 @@ def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
     for j in range(model.njnt):
         if model.jnt_actfrclimited[j]:
             dof = model.jnt_dofadr[j]
-            r_lo, r_hi = (float(x) for x in model.jnt_actfrcrange[j])
-            lo[dof], hi[dof] = max(lo[dof], r_lo), min(hi[dof], r_hi)
+            lo[dof], hi[dof] = _clipped(lo[dof], hi[dof],
+                                        *(float(x) for x in model.jnt_actfrcrange[j]))
     limits = np.minimum(np.maximum(-lo, 0.0), np.maximum(hi, 0.0))
     limits.setflags(write=False)
     return limits

@@ -300,7 +300,8 @@ class Simulation:
                 mujoco.mj_forward(m, d)  # poses and the rest derived from it, not left zero
                 d.time = (steps - 1) * float(m.opt.timestep)  # the loop's clock: t_k, then + dt
                 d.time += float(m.opt.timestep)
-                ctrl = np.asarray(records[0].tau[-1])[self._actuator_dof]
+                asked = records[0].signals.get("tau_requested", records[0].tau)  # as written
+                ctrl = np.asarray(asked[-1])[self._actuator_dof]
                 d.ctrl[:] = ctrl if self._ctrl_scale is None else ctrl / self._ctrl_scale
                 return records[0]
         warnings.warn(f"running on the Python path: {reason}", NativeFallbackWarning,
