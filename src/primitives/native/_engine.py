@@ -49,7 +49,7 @@ def model_reason(m: mujoco.MjModel) -> str | None:
     if m.nq != m.nv:
         return "the native path supports hinge and slide joints only"
     torque_motors(m)  # one plain motor per joint, or InvalidParameterError
-    if not (np.all(m.actuator_gear[:, 0] == 1.0) and np.all(m.actuator_gainprm[:, 0] == 1.0)):
+    if any(x != 1.0 for x in m.actuator_gear[:, 0].tolist() + m.actuator_gainprm[:, 0].tolist()):
         return "the native path writes torques as controls: every motor needs a gear and gain of 1"
     return None
 

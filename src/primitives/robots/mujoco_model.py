@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 import threading
 
 import mujoco
@@ -14,6 +15,15 @@ from ..errors import InvalidParameterError
 from ._frames import BackendBase, StateCache, check_frame, readonly_result
 
 __all__ = ["MujocoModel", "actuator_limits", "check_simulable", "torque_motors"]
+
+# MuJoCo's enums as plain ints: comparing an array with the enum itself costs 5 us a time
+_JOINT = int(mujoco.mjtTrn.mjTRN_JOINT)
+_NO_DYNAMICS = int(mujoco.mjtDyn.mjDYN_NONE)
+_FIXED_GAIN = int(mujoco.mjtGain.mjGAIN_FIXED)
+_NO_BIAS = int(mujoco.mjtBias.mjBIAS_NONE)
+_RK4 = int(mujoco.mjtIntegrator.mjINT_RK4)
+_NO_ACTUATION = int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+_NO_GRAVITY = int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
 
 
 def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple[str, ...]]:
@@ -39,20 +49,23 @@ def check_simulable(model: mujoco.MjModel) -> None:
         (``gravcomp`` on a body the joints move, with gravity on: every controller's gravity
         and bias forces would count a weight the arm does not feel).
     """
-    if model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
+    opt = model.opt
+    flags = int(opt.disableflags)
+    if int(opt.integrator) == _RK4:
         raise InvalidParameterError(
             "the model integrates with RK4, which has no mj_step1/mj_step2 halves for a control "
             "in between; use integrator 'Euler', 'implicit' or 'implicitfast'")
-    if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_ACTUATION:
+    if flags & _NO_ACTUATION:
         raise InvalidParameterError(
             "the model disables actuation (<flag actuation='disable'/>): no torque would reach "
             "the joints")
-    gravity = (not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_GRAVITY
-               and np.any(model.opt.gravity != 0.0))
+    if flags & _NO_GRAVITY or not any(opt.gravity.tolist()) or not any(
+            model.body_gravcomp.tolist()):
+        return
     # a body the joints move: the body it is welded to has dofs (not the world, not mocap)
     moving = (model.body_gravcomp != 0.0) & (model.body_dofnum[model.body_weldid] > 0)
     bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or f"#{b}"
-              for b in np.flatnonzero(moving)] if gravity else []
+              for b in np.flatnonzero(moving)]
     joints = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"#{j}"
               for j in np.flatnonzero(model.jnt_actgravcomp)] if bodies else []
     if bodies:
@@ -73,29 +86,26 @@ def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
         motor (activation dynamics, a gain that is not fixed, a bias), or its gear or gain is
         zero (no control could give a torque).
     """
-    if np.any(model.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT):
+    # plain Python over lists: a handful of actuators (numpy's per-call cost dominates here)
+    if any(t != _JOINT for t in model.actuator_trntype.tolist()):
         raise InvalidParameterError("every actuator must drive a joint (torque motors)")
-    dof = np.array([model.jnt_dofadr[model.actuator_trnid[a, 0]] for a in range(model.nu)],
-                   dtype=np.int64)
-    if sorted(dof.tolist()) != list(range(model.nv)):
+    dofadr = model.jnt_dofadr.tolist()
+    dofs = [dofadr[j] for j in model.actuator_trnid[:, 0].tolist()]
+    if sorted(dofs) != list(range(model.nv)):
         raise InvalidParameterError("every joint needs exactly one torque motor")
-    if (np.any(model.actuator_dyntype != mujoco.mjtDyn.mjDYN_NONE)
-            or np.any(model.actuator_gaintype != mujoco.mjtGain.mjGAIN_FIXED)
-            or np.any(model.actuator_biastype != mujoco.mjtBias.mjBIAS_NONE)):
+    if (any(x != _NO_DYNAMICS for x in model.actuator_dyntype.tolist())
+            or any(x != _FIXED_GAIN for x in model.actuator_gaintype.tolist())
+            or any(x != _NO_BIAS for x in model.actuator_biastype.tolist())):
         raise InvalidParameterError("every actuator must be a plain motor (no dynamics, "
                                     "fixed gain, no bias)")
     scale = model.actuator_gear[:, 0] * model.actuator_gainprm[:, 0]
-    for a in np.flatnonzero(scale == 0.0):
-        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, int(a)) or f"#{a}"
-        raise InvalidParameterError(
-            f"actuator {name!r} has gear {model.actuator_gear[a, 0]:g} and gain "
-            f"{model.actuator_gainprm[a, 0]:g}: a zero applies no torque for any control")
-    return dof, scale
-
-
-def _clipped(lo: float, hi: float, r_lo: float, r_hi: float) -> tuple[float, float]:
-    """What ``[lo, hi]`` becomes when MuJoCo clamps each value to ``[r_lo, r_hi]``."""
-    return min(max(lo, r_lo), r_hi), min(max(hi, r_lo), r_hi)
+    for a, k in enumerate(scale.tolist()):
+        if k == 0.0:
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, a) or f"#{a}"
+            raise InvalidParameterError(
+                f"actuator {name!r} has gear {model.actuator_gear[a, 0]:g} and gain "
+                f"{model.actuator_gainprm[a, 0]:g}: a zero applies no torque for any control")
+    return np.array(dofs, dtype=np.int64), scale
 
 
 def _scaled(k: float, lo: float, hi: float) -> tuple[float, float]:
@@ -104,6 +114,11 @@ def _scaled(k: float, lo: float, hi: float) -> tuple[float, float]:
         return 0.0, 0.0
     a, b = k * lo, k * hi
     return (a, b) if a <= b else (b, a)
+
+
+def _clipped(lo: float, hi: float, r_lo: float, r_hi: float) -> tuple[float, float]:
+    """What ``[lo, hi]`` becomes when MuJoCo clamps each value to ``[r_lo, r_hi]``."""
+    return min(max(lo, r_lo), r_hi), min(max(hi, r_lo), r_hi)
 
 
 def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
@@ -120,36 +135,39 @@ def actuator_limits(model: mujoco.MjModel) -> np.ndarray:
     not a fixed gain times its control (a bias, a gain that varies, activation dynamics) is
     bounded by its force range alone. Read-only, shape (nv,).
     """
-    inf = np.inf
-    lo, hi = np.zeros(model.nv), np.zeros(model.nv)
-    driven = np.zeros(model.nv, dtype=bool)
+    inf = math.inf
+    nv = model.nv
+    lo, hi, driven = [0.0] * nv, [0.0] * nv, [False] * nv
     clamped = not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL
-    for a in range(model.nu):
-        if model.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT:
+    dofadr = model.jnt_dofadr.tolist()
+    # plain Python over lists: a handful of actuators, each a few float operations
+    for trn, target, dyn, gaintype, bias, gain, gear, ctrl_on, ctrl, force_on, force in zip(
+            model.actuator_trntype.tolist(), model.actuator_trnid[:, 0].tolist(),
+            model.actuator_dyntype.tolist(), model.actuator_gaintype.tolist(),
+            model.actuator_biastype.tolist(), model.actuator_gainprm[:, 0].tolist(),
+            model.actuator_gear[:, 0].tolist(), model.actuator_ctrllimited.tolist(),
+            model.actuator_ctrlrange.tolist(), model.actuator_forcelimited.tolist(),
+            model.actuator_forcerange.tolist()):
+        if trn != _JOINT:
             continue
-        plain = (model.actuator_gaintype[a] == mujoco.mjtGain.mjGAIN_FIXED
-                 and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_NONE
-                 and model.actuator_dyntype[a] == mujoco.mjtDyn.mjDYN_NONE)
         f_lo, f_hi = -inf, inf
-        if plain:  # force = gain * control
-            c_lo, c_hi = -inf, inf
-            if clamped and model.actuator_ctrllimited[a]:
-                c_lo, c_hi = (float(x) for x in model.actuator_ctrlrange[a])
-            f_lo, f_hi = _scaled(float(model.actuator_gainprm[a, 0]), c_lo, c_hi)
-        if model.actuator_forcelimited[a]:
-            f_lo, f_hi = _clipped(f_lo, f_hi, *(float(x) for x in model.actuator_forcerange[a]))
-        t_lo, t_hi = _scaled(float(model.actuator_gear[a, 0]), f_lo, f_hi)
-        dof = model.jnt_dofadr[model.actuator_trnid[a, 0]]
-        lo[dof] += t_lo
+        if dyn == _NO_DYNAMICS and gaintype == _FIXED_GAIN and bias == _NO_BIAS:
+            c_lo, c_hi = ctrl if clamped and ctrl_on else (-inf, inf)
+            f_lo, f_hi = _scaled(gain, c_lo, c_hi)  # force = gain * control
+        if force_on:
+            f_lo, f_hi = _clipped(f_lo, f_hi, *force)
+        t_lo, t_hi = _scaled(gear, f_lo, f_hi)
+        dof = dofadr[target]
+        lo[dof] += t_lo  # the motors of a joint add up
         hi[dof] += t_hi
         driven[dof] = True
-    lo[~driven], hi[~driven] = -inf, inf  # no motor: nothing to limit (the protocol's inf)
-    for j in range(model.njnt):
-        if model.jnt_actfrclimited[j]:
-            dof = model.jnt_dofadr[j]
-            lo[dof], hi[dof] = _clipped(lo[dof], hi[dof],
-                                        *(float(x) for x in model.jnt_actfrcrange[j]))
-    limits = np.minimum(np.maximum(-lo, 0.0), np.maximum(hi, 0.0))
+    for dof in range(nv):
+        if not driven[dof]:
+            lo[dof], hi[dof] = -inf, inf  # no motor: nothing to limit (the protocol's inf)
+    for j in np.flatnonzero(model.jnt_actfrclimited).tolist():
+        dof = dofadr[j]
+        lo[dof], hi[dof] = _clipped(lo[dof], hi[dof], *model.jnt_actfrcrange[j].tolist())
+    limits = np.array([min(max(-a, 0.0), max(b, 0.0)) for a, b in zip(lo, hi)])
     limits.setflags(write=False)
     return limits
 
