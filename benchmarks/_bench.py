@@ -87,11 +87,22 @@ CPU = time.process_time
 
 
 def cold(code: str, repeats: int) -> tuple[float, float]:
-    """Wall and CPU time [s] of ``python -c code`` in a fresh interpreter over a bare one's: the
-    median of ``repeats`` paired differences, each round starting a bare interpreter and then
-    one running ``code``, so that a slow spell of the machine falls on both sides of a pair
-    (CPU time counts the child and what it waits for; it is less sensitive than wall time to
-    other work on a shared machine)."""
+    """Wall and CPU time [s] of ``python -c code`` in a fresh interpreter over a bare one's.
+
+    See :func:`cold_rounds`, of which this is the one-case form.
+    """
+    return cold_rounds([code], repeats)[0]
+
+
+def cold_rounds(codes: list[str], repeats: int) -> list[tuple[float, float]]:
+    """Wall and CPU time [s] of each ``python -c code`` in a fresh interpreter over a bare one's.
+
+    The median of ``repeats`` paired differences per code: every round starts, for each code
+    in turn (in reverse order every other round), a bare interpreter and then one running the
+    code, so that a slow spell of the machine falls on both sides of a pair and on every code
+    alike (CPU time counts the child and what it waits for; it is less sensitive than wall time
+    to other work on a shared machine).
+    """
     import resource
 
     def once(src: str) -> tuple[float, float]:
@@ -102,10 +113,14 @@ def cold(code: str, repeats: int) -> tuple[float, float]:
         r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         return wall, r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
 
-    walls, cpus = [], []
-    for _ in range(repeats):
-        bare_wall, bare_cpu = once("pass")
-        wall, cpu = once(code)
-        walls.append(wall - bare_wall)
-        cpus.append(cpu - bare_cpu)
-    return statistics.median(walls), statistics.median(cpus)
+    walls: list[list[float]] = [[] for _ in codes]
+    cpus: list[list[float]] = [[] for _ in codes]
+    order = list(range(len(codes)))
+    for r in range(repeats):
+        for i in order if r % 2 == 0 else order[::-1]:
+            bare_wall, bare_cpu = once("pass")
+            wall, cpu = once(codes[i])
+            walls[i].append(wall - bare_wall)
+            cpus[i].append(cpu - bare_cpu)
+    med = statistics.median
+    return [(med(w), med(c)) for w, c in zip(walls, cpus)]

@@ -5,13 +5,14 @@
 Rows: ``import primitives``; the floor of any robot load (``import numpy, mujoco``, not
 ours); loading planar2 and the Panda; importing, constructing, fitting and rolling out a first
 DMP; a first native run. Each is the median, over 9 pairs of fresh processes started one after
-the other, of the time over a bare interpreter's start. The processes run as after ``pip
-install`` (which compiles every module to bytecode): our modules' bytecode is cached in a
-temporary folder, also when ``PYTHONDONTWRITEBYTECODE`` is set; the last column is the CPU time
-with it unset (every module of ours compiled from source in every process, as in an editable
-install that writes no bytecode). Then the modules that dominate a cold
-``robots.load("planar2")``, from ``python -X importtime`` (self time, one run), and whether it
-imported Pinocchio, SciPy, matplotlib, cffi or ran pyGLFW.
+the other, of the time over a bare interpreter's start; every round runs a pair of each row, in
+reverse order every other round, so that the machine's drift falls on every row alike. The
+processes run as after ``pip install`` (which compiles every module to bytecode): our modules'
+bytecode is cached in a temporary folder, also when ``PYTHONDONTWRITEBYTECODE`` is set; the
+last column is the CPU time with it unset (every module of ours compiled from source in every
+process, as in an editable install that writes no bytecode). Then the modules that dominate a
+cold ``robots.load("planar2")``, from ``python -X importtime`` (self time, one run), and
+whether it imported Pinocchio, SciPy, matplotlib, cffi or ran pyGLFW.
 """
 
 from __future__ import annotations
@@ -90,13 +91,15 @@ def main() -> None:
     print(_bench.machine())
     print(f"{'cold start':46s} {'wall [s]':>9s} {'CPU [s]':>8s} {'goal [s]':>9s} "
           f"{'':7s} {'CPU, no bytecode [s]':>20s}")
+    codes = [code for code, _ in CASES.values()]
     with tempfile.TemporaryDirectory() as folder:
-        for label, (code, goal) in CASES.items():
-            with bytecode(True, folder):
-                _bench.cold(code, 1)  # writes the bytecode
-                wall, cpu = _bench.cold(code, repeats)
-            with bytecode(False, folder):
-                _, cpu_compiling = _bench.cold(code, repeats)
+        with bytecode(True, folder):
+            _bench.cold_rounds(codes, 1)  # writes the bytecode
+            cached = _bench.cold_rounds(codes, repeats)
+        with bytecode(False, folder):
+            compiling = _bench.cold_rounds(codes, repeats)
+        for (label, (_, goal)), (wall, cpu), (_w, cpu_compiling) in zip(
+                CASES.items(), cached, compiling):
             met = "" if goal is None else "met" if wall <= goal else "NOT met"
             verdict = "" if goal is None else f"{goal:9.2f} {met:7s}"
             print(f"{label:46s} {wall:9.3f} {cpu:8.3f} {verdict:17s} {cpu_compiling:20.3f}",
