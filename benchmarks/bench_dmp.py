@@ -11,8 +11,8 @@ fitted in one call, and one online step of a 7-DOF DMP. Fits are from positions 
 peers do: "refit" fits one DMP object again, "new DMP" constructs and fits a new one each time
 (what a new skill costs; ours reuses the process-wide operator of a DMP built alike), "first in
 process" is the cold cost of a basis and grid never seen before. Times are medians of the
-process CPU time (``time.process_time``), ours and the peers' raced in turn in every round;
-ratios are peer / ours.
+process CPU time (``time.process_time``), ours and the peers' raced in turn in every round
+(15 rounds); ratios are peer / ours, the median of the rounds' ratios.
 """
 
 from __future__ import annotations
@@ -47,17 +47,21 @@ warnings.filterwarnings("ignore")
 QUICK = "--quick" in sys.argv
 
 
-def median_time(fn, repeat=7, number=1):
+ROUNDS = 15  # each row: an odd number of interleaved rounds, ours and the peers in each
+
+
+def median_time(fn, repeat=ROUNDS, number=1):
     """Median process CPU time [s] of one call of ``fn`` (``repeat`` rounds of ``number``)."""
-    return race({"x": (fn, number)}, repeat)["x"]
+    return statistics.median(race({"x": (fn, number)}, repeat)["x"])
 
 
-def race(cases, repeat=7):
-    """Median CPU time [s] of one call of each case ``name: (fn, number)``, interleaved.
+def race(cases, repeat=ROUNDS):
+    """CPU time [s] of one call of each case ``name: (fn, number)`` in every round.
 
     Every round times each case in turn (``number`` calls on ``time.process_time``, the CPU
     time of this process: what other processes on a shared machine take is not counted), so
-    a change of machine load hits ours and the peers alike.
+    a change of machine load hits ours and the peers alike; a ratio is the median of the
+    rounds' ratios.
     """
     if QUICK:
         repeat = min(repeat, 2)
@@ -69,18 +73,25 @@ def race(cases, repeat=7):
             for _ in range(number):
                 fn()
             out[name].append((time.process_time() - t0) / number)
-    return {k: statistics.median(v) for k, v in out.items()}
+    return out
 
 
-def row(name, ours, mp=None, pydmps=None, repeat=7, per=1):
-    """A table row: ours and the peers that are installed, raced (see :func:`race`)."""
+def row(name, ours, mp=None, pydmps=None, repeat=ROUNDS, per=1):
+    """A table row: ours and the peers that are installed, raced (see :func:`race`).
+
+    Each time is a median per call; each peer's ``x`` the median of the rounds' ratios.
+    """
     cases = {"ours": ours}
     if mp is not None and MPDMP is not None:
         cases["mp"] = mp
     if pydmps is not None and DMPs_discrete is not None:
         cases["pydmps"] = pydmps
     res = race(cases, repeat)
-    return {"name": name, **{k: v / per for k, v in res.items()}}
+    out = {"name": name, **{k: statistics.median(v) / per for k, v in res.items()}}
+    for k in ("mp", "pydmps"):
+        if k in res:
+            out[f"{k}/ours"] = statistics.median(p / o for p, o in zip(res[k], res["ours"]))
+    return out
 
 
 def min_jerk(t, a, b, duration):
@@ -276,8 +287,8 @@ def main():
     print("|" + "|".join("-" * (len(c)) for c in head.split("|")[1:-1]) + "|")
     for r in res:
         mp, pd = r.get("mp"), r.get("pydmps")
-        rm = f"{mp / r['ours']:.1f}x" if mp else "-"
-        rp = f"{pd / r['ours']:.1f}x" if pd else "-"
+        rm = f"{r['mp/ours']:.1f}x" if mp else "-"
+        rp = f"{r['pydmps/ours']:.1f}x" if pd else "-"
         print(f"| {r['name']:42s} | {fmt(r['ours']):>11s} | {fmt(mp):>19s} | {fmt(pd):>10s} "
               f"| {rm:>9s} | {rp:>13s} |")
 
