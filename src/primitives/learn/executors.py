@@ -8,8 +8,8 @@ shrink as the map goes on (guided scheduling): each takes ``1 / (BATCH_SHARE * w
 items not yet sent, at least one. The first batches are large, so few calls are shipped; the
 last hold one item each, so the workers finish together instead of one waiting for the other's
 last batch (``benchmarks/bench_learn.py`` measures it on the docs' 1.5 s episodes: two workers
-sat idle, shipping included, for about 10 % of a map with equal batches of a quarter of each
-worker's share, about 3.4 % with these). On a shared machine, a worker that is descheduled for
+sat idle, shipping included, for 1.4 % to 10 % of a map with equal batches of a quarter of
+each worker's share, 1.2 % to 3.5 % with these, over eight full runs on two days). On a shared machine, a worker that is descheduled for
 a while takes fewer batches.
 
 The function and its items travel by value (cloudpickle), so a lambda or a function defined in
