@@ -48,7 +48,7 @@ def unsupported_reason(arm: RobotArm, action: Action) -> str | None:
     InvalidParameterError
         As a simulation of ``arm`` would, on either engine: its MuJoCo model has actuators
         that are not one plain torque motor per joint, or is one the library refuses to
-        simulate (:func:`~primitives.robots.mujoco_model.check_simulable`). Without numba
+        simulate (:func:`~primitives.robots.check_simulable`). Without numba
         the reason is that, and the model is not looked at.
     """
     from ..robots.mujoco_model import actuator_limits

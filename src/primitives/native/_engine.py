@@ -41,7 +41,7 @@ def model_reason(m: mujoco.MjModel) -> str | None:
 
     Raises InvalidParameterError, as the Python path does, for actuators that are not one
     plain torque motor per joint and for models it refuses to simulate
-    (:func:`~primitives.robots.mujoco_model.check_simulable`).
+    (:func:`~primitives.robots.check_simulable`).
     """
     from ..robots.mujoco_model import check_simulable, torque_motors
 

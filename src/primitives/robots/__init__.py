@@ -9,7 +9,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .protocol import Robot
 
 __all__ = ["Robot", "PinocchioModel", "MujocoModel", "RobotArm", "load", "available",
-           "example_robot_data_path"]
+           "example_robot_data_path", "actuator_limits", "check_simulable"]
 
 _LAZY = {
     "Robot": "protocol",
@@ -19,6 +19,8 @@ _LAZY = {
     "load": "library",
     "available": "library",
     "example_robot_data_path": "library",
+    "actuator_limits": "mujoco_model",
+    "check_simulable": "mujoco_model",
 }
 
 
