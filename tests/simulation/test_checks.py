@@ -228,3 +228,16 @@ def test_loaded_arms_and_a_copy_of_their_mujoco_model_agree(name: str) -> None:
     same = with_mujoco_model(arm, copy.deepcopy(arm.mj_model))
     assert disagreement(same) is None  # computed, and the models are the same arm
     same.simulation()  # auto takes it
+
+
+@pytest.mark.parametrize("control_model", ["pinocchio", "mujoco", "auto"])
+def test_a_free_body_in_the_scene_is_refused_by_its_joint_kind(control_model: str) -> None:
+    from primitives.robots.library import _asset, with_mujoco_model
+
+    xml = _asset("planar2.xml").read_text().replace(
+        "  </worldbody>", '    <body name="ball" pos="0 2 0"><freejoint/>'
+        '<geom type="sphere" size="0.1" mass="0.1"/></body>\n  </worldbody>')
+    arm = with_mujoco_model(pm.robots.load("planar2"), mujoco.MjModel.from_xml_string(xml))
+    assert arm.mj_model.nq == arm.mj_model.nv + 1  # a free joint: 7 positions, 6 velocities
+    with pytest.raises(InvalidParameterError, match="free or ball joint"):
+        arm.simulation(control_model=control_model)

@@ -82,10 +82,14 @@ def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
     Raises
     ------
     InvalidParameterError
-        An actuator drives no joint, a joint has no motor or two, an actuator is not a plain
-        motor (activation dynamics, a gain that is not fixed, a bias), or its gear or gain is
-        zero (no control could give a torque).
+        The model has a free or ball joint, an actuator drives no joint, a joint has no motor
+        or two, an actuator is not a plain motor (activation dynamics, a gain that is not
+        fixed, a bias), or its gear or gain is zero (no control could give a torque).
     """
+    if model.nq != model.nv:
+        raise InvalidParameterError(
+            f"the model has a free or ball joint (nq = {model.nq}, nv = {model.nv}): the "
+            "library drives hinge and slide joints, each with its torque motor")
     # plain Python over lists: a handful of actuators (numpy's per-call cost dominates here)
     if any(t != _JOINT for t in model.actuator_trntype.tolist()):
         raise InvalidParameterError("every actuator must drive a joint (torque motors)")
@@ -188,7 +192,9 @@ class MujocoModel(BackendBase):
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData | None = None) -> None:
         if model.nq != model.nv:
-            raise InvalidParameterError("MujocoModel supports hinge and slide joints only")
+            raise InvalidParameterError(
+                "MujocoModel supports hinge and slide joints only; the model has a free or "
+                f"ball joint (nq = {model.nq}, nv = {model.nv})")
         self._m = model
         self._d = data if data is not None else mujoco.MjData(model)
         self._scratch_data: mujoco.MjData | None = None  # made on first state-free query
