@@ -46,9 +46,7 @@ def model_reason(m: mujoco.MjModel) -> str | None:
     from ..robots.mujoco_model import check_simulable, torque_motors
 
     check_simulable(m)
-    if m.nq != m.nv:
-        return "the native path supports hinge and slide joints only"
-    torque_motors(m)  # one plain motor per joint, or InvalidParameterError
+    torque_motors(m)  # hinge or slide joints, one plain motor each, or InvalidParameterError
     if any(x != 1.0 for x in m.actuator_gear[:, 0].tolist() + m.actuator_gainprm[:, 0].tolist()):
         return "the native path writes torques as controls: every motor needs a gear and gain of 1"
     return None

@@ -154,7 +154,7 @@ def disagreement(arm: RobotArm, data: mujoco.MjData | None = None) -> str | None
     pin, mj = arm.model.fresh(), MujocoModel(arm.mj_model, data)
     if pin.dof != mj.dof:
         return f"{pin.dof} joints in Pinocchio, {mj.dof} in MuJoCo"
-    frames = [f for f in ("ee",) if f in pin.frames and f in mj.frames]
+    frames = ["ee"] if "ee" in pin.frames and "ee" in mj.frames else []
     zero = np.zeros(pin.dof)
     for q in (arm.home, arm.home + 0.3 * (-1.0) ** np.arange(pin.dof)):
         pin.update(q, zero)

@@ -66,14 +66,15 @@ def check_simulable(model: mujoco.MjModel) -> None:
     moving = (model.body_gravcomp != 0.0) & (model.body_dofnum[model.body_weldid] > 0)
     bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or f"#{b}"
               for b in np.flatnonzero(moving)]
+    if not bodies:
+        return
     joints = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"#{j}"
-              for j in np.flatnonzero(model.jnt_actgravcomp)] if bodies else []
-    if bodies:
-        where = ", ".join([f"body {b!r}" for b in bodies] + [f"joint {j!r}" for j in joints])
-        raise InvalidParameterError(
-            f"the model compensates gravity itself ({where}): the controllers' gravity and "
-            "bias forces would count a weight the arm does not feel; remove gravcomp (and "
-            "actuatorgravcomp) and add GravityCompensation() to the controller instead")
+              for j in np.flatnonzero(model.jnt_actgravcomp)]
+    where = ", ".join([f"body {b!r}" for b in bodies] + [f"joint {j!r}" for j in joints])
+    raise InvalidParameterError(
+        f"the model compensates gravity itself ({where}): the controllers' gravity and "
+        "bias forces would count a weight the arm does not feel; remove gravcomp (and "
+        "actuatorgravcomp) and add GravityCompensation() to the controller instead")
 
 
 def torque_motors(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
