@@ -9,7 +9,7 @@ items not yet sent, at least one. The first batches are large, so few calls are 
 last hold one item each, so the workers finish together instead of one waiting for the other's
 last batch (``benchmarks/bench_learn.py`` measures it on the docs' 1.5 s episodes: two workers
 sat idle, shipping included, for 1.4 % to 10 % of a map with equal batches of a quarter of
-each worker's share, 1.2 % to 3.5 % with these, over eight full runs on two days). On a shared
+each worker's share, 1.2 % to 4.1 % with these, over every full run of two days). On a shared
 machine, a worker that is descheduled for a while takes fewer batches.
 
 The function and its items travel by value (cloudpickle), so a lambda or a function defined in
