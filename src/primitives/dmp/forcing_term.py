@@ -180,16 +180,19 @@ class ForcingTerm:
         return self.design_matrix(s) @ w.T * np.asarray(scale, dtype=float)
 
     def evaluate_fast(self, s: np.ndarray, weights_with_ones: np.ndarray,
-                      blocks: Blocks | None = None) -> np.ndarray:
+                      blocks: Blocks | None = None, out: np.ndarray | None = None
+                      ) -> np.ndarray:
         """Forcing on many phases with matrix products and one exp (internal, for rollouts).
 
         ``weights_with_ones`` is ``[[w * scale]; [1, ..., 1]]`` transposed, shape (N, n + 1);
-        returns shape (m, n). ``blocks`` are :meth:`exponentials` of ``s`` (computed here
-        when None; the result is the same bit for bit).
+        returns shape (m, n), written into ``out`` when given. ``blocks`` are
+        :meth:`exponentials` of ``s`` (computed here when None; the result is the same bit
+        for bit).
         """
         m = s.shape[0]
         n = weights_with_ones.shape[1] - 1
-        out = np.empty((m, n))
+        if out is None:
+            out = np.empty((m, n))
         for sl, idx, e in self.exponentials(s) if blocks is None else blocks:
             num = e @ weights_with_ones[idx]
             den = num[:, -1]

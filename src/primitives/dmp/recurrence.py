@@ -289,7 +289,8 @@ def _finish(plan: Plan, x0: np.ndarray, zs: np.ndarray, k: int) -> np.ndarray:
         s[:, :, 0] = x0
         s[:, :, 1:] = _run(plan.sub, x0, ends)  # the block starts: the same recurrence
         starts = s.transpose(1, 2, 0).reshape(n * nb, 2)
-    out = zs.reshape(n * nb, 2 * length) + starts @ plan.free
+    out = zs.reshape(n * nb, 2 * length)  # zs is the caller's fresh product: add in place
+    out += starts @ plan.free
     res: np.ndarray = out.reshape(n, nb, 2, length).transpose(2, 0, 1, 3).reshape(
         2, n, nb * length)
     return res[:, :, :k]

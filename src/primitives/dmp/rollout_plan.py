@@ -289,8 +289,11 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
     if grid is None:
         return pos, vel, acc, goals, frc
     gg = gr[:grid.shape[0]]
-    # the forcing term on the nodes (forcing_on)
-    f = np.zeros((grid.shape[0], n))
+    out = plan.out
+    # the nodes are the output times from k0 on (out None): compute in the outputs' rows,
+    # else on the nodes and pick the outputs' rows at the end
+    direct = out is None
+    f = frc[k0:] if direct else np.zeros((grid.shape[0], n))  # the forcing term on the nodes
     sl = plan.active
     if sl is not None:
         assert plan.s is not None and plan.blocks is not None
@@ -298,7 +301,7 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
         wz = np.empty((dmp.n_basis, n + 1))
         wz[:, :n] = (dmp.weights * scale[:, None]).T
         wz[:, n] = 1.0
-        f[sl] = dmp.forcing_term.evaluate_fast(plan.s, wz, plan.blocks)
+        dmp.forcing_term.evaluate_fast(plan.s, wz, plan.blocks, out=f[sl])
         if plan.inactive is not None:
             f[sl][plan.inactive] = 0.0
     # the exact recurrence (TransformationSystem.propagate, hold "linear")
@@ -308,10 +311,10 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
     runs = plan.runs
     if end is not None and any(f[end].tolist()):
         runs = plan.runs_cut  # the forcing term jumps to zero at the end of its window
-    y, v = np.empty(f.shape), np.empty(f.shape)
+    y, v = (pos[k0:], vel[k0:]) if direct else (np.empty(f.shape), np.empty(f.shape))
     y[0], v[0] = st, v0
     u = f / k
-    u += gg
+    u += gg  # gg + f / k, bit for bit
     for run in runs:
         a, b = run.a, run.b
         ur = u[a:b + 1]
@@ -321,9 +324,12 @@ def run_constant(dmp: DMP, plan: RolloutPlan, st: np.ndarray, g: np.ndarray, tau
         x = run_hold(run.hold, np.array([y[a], v[a]]), ur.T)
         y[a + 1:b + 1] = x[0].T
         v[a + 1:b + 1] = x[1].T
-    a_ = (k * (gg + f / k - y) - dmp.alpha_z * tau * v) / (tau * tau)
-    out = plan.out
-    if out is not None:
-        y, v, a_, f = y[out], v[out], a_[out], f[out]
-    pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y, v, a_, f
+    # (k * (gg + f / k - y) - alpha_z * tau * v) / tau^2, in place and bit for bit
+    a_ = acc[k0:] if direct else np.empty(f.shape)
+    np.subtract(u, y, out=a_)
+    a_ *= k
+    a_ -= dmp.alpha_z * tau * v
+    a_ /= tau * tau
+    if not direct:
+        pos[k0:], vel[k0:], acc[k0:], frc[k0:] = y[out], v[out], a_[out], f[out]
     return pos, vel, acc, goals, frc
