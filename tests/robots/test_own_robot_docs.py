@@ -15,7 +15,7 @@ PAGE = Path(__file__).resolve().parents[2] / "docs" / "conventions.rst"
 def test_the_own_robot_example_reaches_its_target_within_its_motors(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     blocks = re.findall(r"\.\. code-block:: python\n\n((?:(?:   .*)?\n)+)", PAGE.read_text())
-    assert len(blocks) == 1, "the page has one Python example"
+    assert len(blocks) == 2, "the page has two Python examples: an MJCF arm, a URDF arm"
     monkeypatch.chdir(tmp_path)
     ns: dict[str, object] = {}
     exec(compile(re.sub(r"^   ", "", blocks[0], flags=re.M), PAGE.name, "exec"), ns)  # noqa: S102
@@ -40,3 +40,22 @@ def test_the_own_robot_example_reaches_its_target_within_its_motors(
             np.testing.assert_allclose(getattr(pin, f)(), getattr(mjm, f)(), atol=1e-12)
         np.testing.assert_allclose(pin.jacobian("ee"), mjm.jacobian("ee"), atol=1e-12)
         assert np.abs(pin.gravity()).max() > 1.0  # gravity is on: the check is not trivial
+
+
+def test_the_urdf_example_reads_the_efforts_and_reaches_near_its_goal() -> None:
+    blocks = re.findall(r"\.\. code-block:: python\n\n((?:(?:   .*)?\n)+)", PAGE.read_text())
+    ns: dict[str, object] = {}
+    exec(compile(re.sub(r"^   ", "", blocks[1], flags=re.M), PAGE.name, "exec"), ns)  # noqa: S102
+    arm, run, reach = ns["arm"], ns["run"], ns["reach"]
+    # the efforts the comment quotes, as the file gives them (read here with ElementTree)
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(ns["urdf"]).getroot()
+    efforts = [float(j.find("limit").get("effort")) for j in root.findall("joint")
+               if j.get("type") != "fixed"]
+    np.testing.assert_array_equal(arm.model.torque_limits, efforts)
+    np.testing.assert_array_equal(efforts, [50, 50, 30, 30, 30, 20, 20])
+    # "a few mm, still settling": within 1 cm of the goal, closer at the end than at 1.5 s
+    gap = np.linalg.norm(run.frames["ee"] - reach.goal, axis=1)
+    assert gap[-1] < 0.01 and gap[-1] < gap[np.searchsorted(run.t, 1.5)]
+    assert np.linalg.norm(run.frames["ee"][0] - reach.goal) > 0.1  # it did move there

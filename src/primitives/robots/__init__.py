@@ -9,7 +9,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .protocol import Robot
 
 __all__ = ["Robot", "PinocchioModel", "MujocoModel", "RobotArm", "load", "available",
-           "example_robot_data_path", "actuator_limits", "check_simulable"]
+           "example_robot_data_path", "actuator_limits", "check_simulable", "from_urdf"]
 
 _LAZY = {
     "Robot": "protocol",
@@ -21,6 +21,7 @@ _LAZY = {
     "example_robot_data_path": "library",
     "actuator_limits": "mujoco_model",
     "check_simulable": "mujoco_model",
+    "from_urdf": "urdf",
 }
 
 

@@ -313,25 +313,12 @@ def _files_naming(dist: importlib.metadata.Distribution, *words: str) -> Iterato
     yield from (str(importlib.metadata.PackagePath(row[0])) for row in csv.reader(lines) if row)
 
 
-@dataclass(frozen=True)
-class _UrdfArm:
-    urdf: str              # relative to the robots folder
-    ee_parent: str         # Pinocchio frame / MuJoCo body the "ee" point is fixed in
-    ee_offset: tuple[float, float, float]
-    locked: tuple[str, ...]  # joints removed (locked at 0) for a fixed arm
-    home: tuple[float, ...]
-
-
-_URDF_ARMS = {
-    "panda": _UrdfArm(
-        "panda_description/urdf/panda.urdf", "panda_hand_tcp", (0.0, 0.0, 0.0),
-        ("panda_finger_joint1", "panda_finger_joint2"),
-        (0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4),
-    ),
-    "ur5": _UrdfArm(
-        "ur_description/urdf/ur5_robot.urdf", "tool0", (0.0, 0.0, 0.0), (),
-        (0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0),
-    ),
+_URDF_ARMS = {  # the file under example-robot-data's robots folder, and the arm of it
+    "panda": ("panda_description/urdf/panda.urdf", (
+        "panda_hand_tcp", (0.0, 0.0, 0.0), ("panda_finger_joint1", "panda_finger_joint2"),
+        (0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4))),
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", (
+        "tool0", (0.0, 0.0, 0.0), (), (0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0))),
 }
 
 
@@ -346,69 +333,12 @@ def _urdf_text(root: Path, rel: str) -> str:
 
 
 def _from_urdf(name: str) -> _Description:
-    import mujoco
+    # as robots.from_urdf reads a user's URDF (see robots/_urdf.py), with our constants
+    from ._urdf import UrdfArm, description
 
-    spec_ = _URDF_ARMS[name]
-    text = _urdf_text(example_robot_data_path(), spec_.urdf)
-
-    # MuJoCo: the same URDF, static links kept as bodies, locked joints and their mimic
-    # constraint removed, torque motors on the arm joints (limited to the URDF's efforts, which
-    # the Pinocchio model has as its torque limits), self-collision off.
-    mjcf = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" '
-                  r'fusestatic="false" strippath="false" angle="radian"/></mujoco>', text, count=1)
-    spec = mujoco.MjSpec.from_string(mjcf)
-    spec.option.timestep = 0.001
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
-    for j in list(spec.joints):
-        if j.name in spec_.locked:
-            spec.delete(j)
-    for e in list(spec.equalities):
-        spec.delete(e)
-    for g in spec.geoms:
-        g.contype, g.conaffinity = 0, 1  # no self-collision; obstacles with contype=1 collide
-    body = spec.body(spec_.ee_parent)
-    if body is None:
-        raise PrimitivesError(f"{name}: MuJoCo kept no body {spec_.ee_parent!r}")
-    site = body.add_site()
-    site.name, site.pos = "ee", list(spec_.ee_offset)
-    joints = list(spec.joints)
-    for j in joints:
-        lim = float(j.actfrcrange[1])  # MuJoCo's reading of the URDF's <limit effort>
-        if not lim > 0:
-            raise PrimitivesError(f"{name}: the URDF gives joint {j.name!r} no effort limit")
-        act = spec.add_actuator()
-        act.name, act.target = f"motor_{j.name}", j.name
-        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
-        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        act.ctrlrange = [-lim, lim]
-    mj = spec.compile()
-    names = [j.name for j in joints]
-
-    def pinocchio() -> PinocchioModel:
-        import pinocchio as pin
-
-        from .pinocchio_model import PinocchioModel
-
-        # the URDF, with the locked joints removed at q = 0
-        full = pin.buildModelFromXML(text)
-        lock = [full.getJointId(j) for j in spec_.locked]
-        model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
-        if list(model.names[1:]) != names:
-            raise PrimitivesError(f"{name}: Pinocchio's joints {list(model.names[1:])} are not "
-                                  f"MuJoCo's {names}")
-        parent = model.getFrameId(spec_.ee_parent)
-        if parent >= len(model.frames):
-            raise PrimitivesError(f"{name}: the URDF has no frame {spec_.ee_parent!r}")
-        pf = model.frames[parent]
-        placement = pf.placement * pin.SE3(np.eye(3), np.array(spec_.ee_offset))
-        model.addFrame(pin.Frame("ee", pf.parentJoint, parent, placement,
-                                 pin.FrameType.OP_FRAME))
-        frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
-        effort = np.array(model.effortLimit, dtype=float)
-        model.gravity.linear = np.array(mj.opt.gravity)
-        return PinocchioModel(model, torque_limits=effort, frames=frames)
-
-    return _Description(name, mj, np.array(spec_.home), pinocchio)
+    rel, (ee, offset, locked, home) = _URDF_ARMS[name]
+    return _Description(name, *description(name, _urdf_text(example_robot_data_path(), rel),
+                                           UrdfArm(ee, offset, locked, home)))
 
 
 _LOADERS: dict[str, tuple[Callable[[], _Description], str]] = {

@@ -1,0 +1,217 @@
+"""robots.from_urdf: an arm of one's own from a URDF, both backends read from the same file.
+
+The independent truths: the two parsers (MuJoCo's and Pinocchio's) read the file separately and
+must give the same dynamics; the efforts are read from the file here with ElementTree; the
+physics is MuJoCo's (a posture held against gravity, a saturated motor's torque).
+"""
+
+from __future__ import annotations
+
+import pickle
+import shutil
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+import primitives as pm
+from primitives.errors import (
+    FileFormatError,
+    InvalidParameterError,
+    MissingFileError,
+    UnknownNameError,
+)
+from primitives.robots import from_urdf
+
+ROBOTS = pm.robots.example_robot_data_path()
+XARM = ROBOTS / "xarm_description/urdf/xarm7.urdf"
+KINOVA = ROBOTS / "kinova_description/robots/kinova.urdf"
+PENDULUM = ROBOTS / "double_pendulum_description/urdf/double_pendulum_continuous.urdf"
+PANDA = ROBOTS / "panda_description/urdf/panda.urdf"
+FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
+
+TWO = """<robot name="two">
+  <link name="base"/>
+  <link name="l1">
+    <inertial><origin xyz="0.2 0 0"/><mass value="1.0"/>
+      <inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial>
+    {collision}
+  </link>
+  <link name="l2">
+    <inertial><origin xyz="0.15 0 0"/><mass value="0.5"/>
+      <inertia ixx="0.005" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="5"/></joint>
+  <joint name="j2" type="{j2}"><parent link="l1"/><child link="l2"/><origin xyz="0.4 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="5" velocity="5"/>{mimic}</joint>
+</robot>
+"""
+
+
+def _two(tmp_path: Path, collision: str = "", j2: str = "revolute", mimic: str = "") -> Path:
+    path = tmp_path / "two.urdf"
+    path.write_text(TWO.format(collision=collision, j2=j2, mimic=mimic))
+    return path
+
+
+def _efforts(path: Path, skip: tuple[str, ...] = ()) -> list[float]:
+    root = ET.parse(path).getroot()
+    return [float(j.find("limit").get("effort")) for j in root.findall("joint")
+            if j.get("type") != "fixed" and j.get("name") not in skip]
+
+
+def _both(arm: pm.robots.RobotArm, q: np.ndarray, dq: np.ndarray) -> dict[str, tuple]:
+    pin, mj = arm.model.fresh(), arm.mujoco_model()
+    pin.update(q, dq)
+    mj.update(q, dq)
+    return {f: (getattr(pin, f)(), getattr(mj, f)())
+            for f in ("mass_matrix", "bias_forces", "gravity")} | {
+        "ee": (pin.frame_position("ee"), mj.frame_position("ee")),
+        "jacobian": (pin.jacobian("ee"), mj.jacobian("ee"))}
+
+
+def test_an_arm_that_load_does_not_name_has_one_dynamics_in_both_readings() -> None:
+    arm = from_urdf(XARM, "link7", ee_offset=[0.0, 0.0, 0.1])
+    assert arm.dof == 7 and arm.name == "UF_ROBOT"
+    np.testing.assert_array_equal(arm.model.torque_limits, _efforts(XARM))
+    np.testing.assert_array_equal(pm.robots.actuator_limits(arm.mj_model), _efforts(XARM))
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        q, dq = rng.uniform(-1.5, 1.5, 7), rng.uniform(-2, 2, 7)
+        for what, (a, b) in _both(arm, q, dq).items():
+            np.testing.assert_allclose(a, b, atol=1e-9, err_msg=what)
+        assert np.abs(_both(arm, q, dq)["gravity"][0]).max() > 1.0  # gravity on: not trivial
+    # "ee" sits 0.1 m along link7's z axis
+    p7, r7 = arm.frame_pose(q, "link7")
+    np.testing.assert_allclose(arm.forward_kinematics(q), p7 + r7 @ [0, 0, 0.1], atol=1e-12)
+
+
+def test_the_panda_from_its_urdf_is_the_loaded_panda() -> None:
+    mine = from_urdf(PANDA, "panda_hand_tcp", locked=FINGERS,
+                     home=pm.robots.load("panda").home, name="my-panda")
+    ref = pm.robots.load("panda")
+    q = ref.home + 0.2
+    for f in ("mass_matrix", "gravity"):
+        for a in (mine, ref):
+            a.model.update(q, np.zeros(7))
+        np.testing.assert_allclose(getattr(mine.model, f)(), getattr(ref.model, f)(), atol=1e-12)
+    np.testing.assert_array_equal(mine.model.torque_limits, _efforts(PANDA, tuple(FINGERS)))
+
+
+def test_the_urdf_arm_holds_a_posture_against_gravity_on_every_engine() -> None:
+    arm = from_urdf(XARM, "link7", home=[0.0, -0.5, 0.0, 0.8, 0.0, 1.3, 0.0])
+    Z = pm.eda.JointImpedance(200.0, 20.0, arm.home) + pm.eda.GravityCompensation()
+    runs = [arm.simulation(control_model=cm).run(Z, 1.0)
+            for cm in ("auto", "pinocchio", "mujoco")]
+    runs.append(arm.simulation().run(Z, 1.0, engine="native"))
+    for run in runs:
+        assert np.abs(run.q - arm.home).max() < 1e-6  # gravity compensated: nothing moves
+        assert np.abs(run.tau).max() > 1.0  # while the motors carry the arm's weight
+    for run in runs[1:]:
+        np.testing.assert_allclose(run.tau, runs[0].tau, atol=1e-6)  # roundoff, fed back
+    # without compensation the same arm sags: the hold above is the compensation's
+    sag = arm.simulation().run(pm.eda.JointImpedance(200.0, 20.0, arm.home), 1.0)
+    assert np.abs(sag.q[-1] - arm.home).max() > 1e-3
+
+
+def test_continuous_joints_have_one_angle_each_and_given_limits_are_the_motors() -> None:
+    with pytest.raises(InvalidParameterError, match=r"no effort limit.*torque_limits"):
+        from_urdf(PENDULUM, "link2")
+    arm = from_urdf(PENDULUM, "link2", torque_limits=[3.0, 2.0])
+    lo, hi = arm.model.joint_limits
+    assert arm.dof == 2 and np.all(np.isinf(lo)) and np.all(np.isinf(hi))
+    q = np.array([4.0, -5.0])  # beyond pi: no wrapping, no cos/sin pair
+    for what, (a, b) in _both(arm, q, np.array([1.0, -2.0])).items():
+        np.testing.assert_allclose(a, b, atol=1e-9, err_msg=what)
+    # the motors apply the given limits, not the file's zero efforts
+    d = mujoco.MjData(arm.mj_model)
+    d.ctrl[:] = 1e6
+    mujoco.mj_forward(arm.mj_model, d)
+    np.testing.assert_allclose(d.qfrc_actuator, [3.0, 2.0])
+    np.testing.assert_array_equal(pm.robots.actuator_limits(arm.mj_model), [3.0, 2.0])
+    with pytest.raises(InvalidParameterError, match="torque_limits must be 2 positive"):
+        from_urdf(PENDULUM, "link2", torque_limits=[3.0])
+
+
+def test_mesh_paths_resolve_from_packages_folders_and_relative_paths(tmp_path: Path) -> None:
+    copy = tmp_path / "xarm7.urdf"
+    shutil.copy(XARM, copy)  # away from its package: package:// no longer resolves
+    with pytest.raises(MissingFileError, match=r"no package 'example-robot-data'.*package_dirs"):
+        from_urdf(copy, "link7")
+    arm = from_urdf(copy, "link7", package_dirs={"example-robot-data": ROBOTS.parent})
+    assert arm.mj_model.nmesh > 0
+    assert from_urdf(copy, "link7", package_dirs=[ROBOTS.parents[1]]).mj_model.nmesh > 0
+    # a relative mesh path is relative to the URDF
+    mesh = next((ROBOTS / "xarm_description").rglob("*.stl"))
+    shutil.copy(mesh, tmp_path / "part.stl")
+    box = '<collision><geometry><mesh filename="part.stl"/></geometry></collision>'
+    assert from_urdf(_two(tmp_path, box), "l2").mj_model.nmesh == 1
+    missing = '<collision><geometry><mesh filename="gone.stl"/></geometry></collision>'
+    with pytest.raises(MissingFileError, match=r"'gone.stl' of link 'l1'"):
+        from_urdf(_two(tmp_path, missing), "l2")
+
+
+def test_collision_meshes_mujoco_cannot_read_are_refused_unless_dropped() -> None:
+    with pytest.raises(FileFormatError, match=r"\.dae.*of link .*collisions=False"):
+        from_urdf(KINOVA, "j2s6s200_end_effector")
+    arm = from_urdf(KINOVA, "j2s6s200_end_effector", collisions=False)
+    assert arm.dof == 6 and arm.mj_model.ngeom == 0
+    lo, hi = arm.model.joint_limits  # the default home is zero inside the joint ranges
+    assert np.all((lo <= arm.home) & (arm.home <= hi)) and np.any(arm.home != 0.0)
+
+
+def test_names_and_joints_the_arm_cannot_have_are_refused_by_name(tmp_path: Path) -> None:
+    with pytest.raises(UnknownNameError, match=r"unknown link 'hand'.*'link7'"):
+        from_urdf(XARM, "hand")
+    with pytest.raises(UnknownNameError, match=r"unknown joint 'finger'.*'joint1'"):
+        from_urdf(XARM, "link7", locked=["finger"])
+    with pytest.raises(InvalidParameterError, match=r"'panda_finger_joint2' mimics"):
+        from_urdf(PANDA, "panda_hand_tcp")
+    with pytest.raises(InvalidParameterError, match=r"'j2' is 'floating'"):
+        from_urdf(_two(tmp_path, j2="floating"), "l2")
+    with pytest.raises(InvalidParameterError, match=r"'j2' mimics 'j1'"):
+        from_urdf(_two(tmp_path, mimic='<mimic joint="j1"/>'), "l2")
+    assert from_urdf(_two(tmp_path, mimic='<mimic joint="j1"/>'), "l1", locked=["j2"]).dof == 1
+    with pytest.raises(FileFormatError, match=r"l2.*needs an <inertial>"):
+        path = _two(tmp_path)
+        path.write_text(path.read_text().replace(
+            '<inertial><origin xyz="0.15 0 0"/><mass value="0.5"/>\n      <inertia '
+            'ixx="0.005" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>', ""))
+        from_urdf(path, "l2")
+
+
+def test_files_that_are_not_urdfs_are_refused(tmp_path: Path) -> None:
+    with pytest.raises(MissingFileError, match="does not exist"):
+        from_urdf(tmp_path / "none.urdf", "ee")
+    mjcf = tmp_path / "arm.xml"
+    mjcf.write_text("<mujoco/>")
+    with pytest.raises(FileFormatError, match="not a URDF"):
+        from_urdf(mjcf, "ee")
+    with pytest.raises(InvalidParameterError, match="path must be a file path"):
+        from_urdf(3, "ee")  # type: ignore[arg-type]
+
+
+def test_the_arm_pickles_whole_and_its_home_and_offset_are_checked(tmp_path: Path) -> None:
+    arm = from_urdf(_two(tmp_path), "l2", ee_offset=[0.3, 0.0, 0.0], home=[0.2, -0.4])
+    path = tmp_path / "two.urdf"
+    path.unlink()  # the copy needs no file: it travels by value
+    back = pickle.loads(pickle.dumps(arm))
+    np.testing.assert_array_equal(back.home, [0.2, -0.4])
+    np.testing.assert_allclose(back.forward_kinematics(back.home),
+                               arm.forward_kinematics(arm.home), atol=1e-15)
+    # the closed form of a 2-link arm about y: links of 0.4 and 0.3 m (the offset)
+    x = 0.4 * np.cos(0.2) + 0.3 * np.cos(0.2 - 0.4)
+    z = -(0.4 * np.sin(0.2) + 0.3 * np.sin(0.2 - 0.4))
+    np.testing.assert_allclose(arm.forward_kinematics(arm.home), [x, 0.0, z], atol=1e-12)
+    _two(tmp_path)
+    with pytest.raises(InvalidParameterError, match="home"):
+        from_urdf(path, "l2", home=[0.0])
+    with pytest.raises(InvalidParameterError, match="ee_offset"):
+        from_urdf(path, "l2", ee_offset=[0.0, np.nan, 0.0])
+    with pytest.raises(InvalidParameterError, match="timestep"):
+        from_urdf(path, "l2", timestep=-1e-3)
+    with pytest.raises(InvalidParameterError, match="home"):
+        from_urdf(path, "l2", home=[[0.0, 0.1]])  # one row is not a configuration
