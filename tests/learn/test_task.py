@@ -1,4 +1,4 @@
-"""Tasks: the robot travels by name, disturbances do what they say on the real arm."""
+"""Tasks: a loaded robot travels by name, others whole; disturbances do what they say."""
 
 from __future__ import annotations
 
@@ -19,6 +19,43 @@ def test_a_task_pickles_its_robot_by_name_and_evaluates_the_same_after() -> None
     assert back.robot.name == "planar2"
     th = task.policy.parameters
     assert back.evaluate(th, [1, 2]).cost == task.evaluate(th, [1, 2]).cost
+
+
+def test_an_arm_of_ones_own_travels_whole_even_under_a_loaded_name(tmp_path) -> None:
+    import copy
+
+    from primitives.learn.executors import ProcessExecutor
+
+    stock = small_task()
+    arm = stock.robot
+    heavy = copy.deepcopy(arm.mj_model)
+    heavy.body_mass[1:] *= 3.0  # the mj_model docstring's recipe: edit a copy, make an arm of it
+    heavy.body_inertia[1:] *= 3.0
+    own = pm.robots.RobotArm(arm.name, arm.model, heavy, arm.home)
+    task = pm.learn.Task(own, stock.policy, stock.cost, duration=stock.duration, q=stock.q)
+    th = task.policy.parameters
+    here = task.episode(th).cost
+    assert here != stock.episode(th).cost  # the heavier arm does differ
+    assert pickle.loads(pickle.dumps(task)).episode(th).cost == here
+    with ProcessExecutor(2) as ex:  # real worker processes: not the stock arm of that name
+        out = ex.map(task.episode, [th, th])
+    assert [o.value.cost for o in out] == [here, here]
+    urdf = pm.robots.example_robot_data_path() / "xarm_description/urdf/xarm7.urdf"
+    mine = pm.robots.from_urdf(urdf, "link7")
+    back = pickle.loads(pickle.dumps(pm.learn.Task(mine, _xarm_policy(mine), _cost, 0.05)))
+    assert back.robot.name == mine.name and back.robot.dof == 7
+    np.testing.assert_array_equal(back.robot.forward_kinematics(mine.home),
+                                  mine.forward_kinematics(mine.home))
+
+
+def _cost(run: pm.Record) -> float:
+    return float(np.abs(run.q[-1]).sum())
+
+
+def _xarm_policy(arm: pm.robots.RobotArm) -> pm.learn.ImpedancePolicy:
+    p = arm.forward_kinematics(arm.home)
+    return pm.learn.ImpedancePolicy(pm.dmp.DMP.discrete(n_dims=3, n_basis=3), p, p + 0.01,
+                                    duration=0.05)
 
 
 def _fresh_rollout(task: pm.learn.Task, theta: np.ndarray) -> pm.Record:

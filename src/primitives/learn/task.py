@@ -188,7 +188,9 @@ class Task:
     Parameters
     ----------
     robot : RobotArm
-        The arm (from :func:`primitives.robots.load`; it travels to workers by its name).
+        The arm. One from :func:`primitives.robots.load` travels to workers by its name
+        (each worker loads it once); any other (your own, or a loaded one with an edited
+        MuJoCo model) travels whole, so workers simulate the same arm.
     policy : ImpedancePolicy
         Maps parameters to the controller (``with_parameters``, ``action``).
     cost : callable
@@ -220,7 +222,7 @@ class Task:
 
         if not isinstance(robot, RobotArm):
             raise InvalidParameterError(
-                f"robot must be a RobotArm from primitives.robots.load; got {robot!r}")
+                f"robot must be a RobotArm (primitives.robots.load, from_urdf); got {robot!r}")
         for name in ("parameters", "with_parameters", "action"):
             if not hasattr(policy, name):
                 raise InvalidParameterError(f"policy must have .{name} (an ImpedancePolicy)")
@@ -246,18 +248,18 @@ class Task:
         self.times = readonly(np.arange(int(round(self.duration / dt))) * dt)
         self._local = threading.local()  # this thread's simulation of the robot
 
-    # --- travel to workers: the robot by name --------------------------------------------
+    # --- travel to workers: a loaded robot by name, any other whole ---------------------
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
-        state["robot"] = self.robot.name
-        del state["_local"]
+        del state["_local"]  # the robot pickles itself (RobotArm.__reduce__)
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         from ..robots.library import load
 
         state = dict(state)
-        state["robot"] = load(state["robot"])
+        if isinstance(state["robot"], str):  # a task pickled when only names travelled
+            state["robot"] = load(state["robot"])
         state.setdefault("engine", "python")  # a task pickled before engines existed
         state["_local"] = threading.local()
         self.__dict__.update(state)
