@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import primitives as pm
 from primitives import paper
 from primitives.plotting import COLORS, render_videos, save_figure
 
@@ -226,3 +227,26 @@ def test_offscreen_gl_is_only_named_when_its_library_exists(monkeypatch) -> None
     assert select_offscreen_gl() == "osmesa" and os.environ["MUJOCO_GL"] == "osmesa"
     monkeypatch.setenv("MUJOCO_GL", "glfw")        # the user's choice is kept
     assert select_offscreen_gl() == "glfw"
+
+
+def test_a_stick_figure_draws_the_arm_it_is_given_not_the_loaded_one_of_its_name() -> None:
+    import matplotlib.pyplot as plt
+
+    from primitives.errors import UnknownNameError
+    from primitives.plotting import stick_figure
+
+    stock = pm.robots.load("planar2")
+    mine = pm.robots.RobotArm("my-planar", stock.model, stock.mj_model, [0.4, 0.9])
+    run = mine.simulation().run(pm.eda.JointImpedance(50.0, 5.0, [0.6, 0.5]), 0.2)
+    fig, ax = plt.subplots()
+    try:
+        with pytest.raises(UnknownNameError, match="my-planar"):
+            stick_figure(ax, run, [0.1], "k")  # load() does not know the name: said so
+        stick_figure(ax, run, [0.0, float(run.t[-1])], "k", arm=mine)
+        k = len(run.t) - 1
+        tip = ax.lines[-1].get_xydata()[-1]
+        np.testing.assert_allclose(tip, mine.forward_kinematics(run.q[k])[:2], atol=1e-12)
+        with pytest.raises(pm.errors.InvalidParameterError, match="arm has 7 joints"):
+            stick_figure(ax, run, [0.1], "k", arm=pm.robots.load("panda"))
+    finally:
+        plt.close(fig)

@@ -22,6 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
     from .paper import PaperRun
+    from .robots.library import RobotArm
     from .simulation import Record
 
 __all__ = ["COLORS", "plot_record", "save_figure", "stick_figure", "legend",
@@ -41,18 +42,14 @@ def _pyplot() -> Any:
     return plt
 
 
-def _link_points(run: PaperRun | Record, q: np.ndarray) -> np.ndarray:
+def _link_points(arm: RobotArm, q: np.ndarray) -> np.ndarray:
     """Base, joint and tip positions of a planar arm at ``q``, shape (n + 1, 3)."""
-    from . import robots
-
-    record = run.record if hasattr(run, "record") else run
-    arm = robots.load(record.meta["robot"])
     names = [f"link{k}" for k in range(1, arm.dof + 1)] + ["ee"]
     return np.array([arm.forward_kinematics(q, frame=f) for f in names if f in arm.frames])
 
 
 def stick_figure(ax: Axes, run: PaperRun | Record, times: Sequence[float] | np.ndarray,
-                 color: str, label: str | None = None) -> None:
+                 color: str, label: str | None = None, arm: RobotArm | None = None) -> None:
     """Draw the planar arm at the given times, fading from light to dark.
 
     Parameters
@@ -67,15 +64,24 @@ def stick_figure(ax: Axes, run: PaperRun | Record, times: Sequence[float] | np.n
         Matplotlib colour.
     label : str, optional
         Legend entry shared by all the drawn postures (default "arm at t = a ... b s").
+    arm : RobotArm, optional
+        The arm the run simulated; by default the robot :func:`~primitives.robots.load` gives
+        for the name the record holds (pass your own arm, which ``load`` does not know).
     """
+    from . import robots
+
     record = run.record if hasattr(run, "record") else run
+    if arm is None:
+        arm = robots.load(record.meta["robot"])
+    elif arm.dof != record.q.shape[1]:
+        raise InvalidParameterError(f"arm has {arm.dof} joints, the run {record.q.shape[1]}")
     t = record.t
     times = [ti for ti in times if len(t) and ti <= t[-1]]
     if label is None and times:
         label = f"arm, t = {times[0]:g} ... {times[-1]:g} s"
     for i, ti in enumerate(times):
         k = min(int(np.searchsorted(t, ti)), len(t) - 1)
-        pts = _link_points(record, record.q[k])  # link1 starts at the base
+        pts = _link_points(arm, record.q[k])  # link1 starts at the base
         alpha = min(1.0, 0.2 + 0.8 * (i + 1) / len(times))
         ax.plot(pts[:, 0], pts[:, 1], "-o", color=color, alpha=alpha, ms=3, lw=1.5, label=label)
 
