@@ -296,3 +296,22 @@ def test_bundled_robot_frames_are_mujocos(name: str, rng: np.random.Generator) -
                 if R is not None:
                     np.testing.assert_allclose(model.frame_rotation(frame), R, atol=1e-9,
                                                err_msg=f"{name} {frame}")
+
+
+def test_a_one_joint_model_has_jacobians_of_one_column_as_mujoco(tmp_path: Path) -> None:
+    # the bindings hand a 6 x 1 Jacobian back as a vector: the model keeps it a matrix
+    path = tmp_path / "one.xml"
+    path.write_text("""<mujoco><worldbody><body name="l"><joint name="j" axis="0 1 0"/>
+      <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02" mass="1"/>
+      <site name="tip" pos="0.3 0 0"/></body></worldbody>
+      <actuator><motor joint="j"/></actuator></mujoco>""")
+    pin = PinocchioModel.from_file(path)
+    mj = pm.robots.MujocoModel(mujoco.MjModel.from_xml_path(str(path)))
+    for m in (pin, mj):
+        m.update([0.4], [1.0])
+    assert pin.jacobian("tip").shape == (6, 1)
+    np.testing.assert_allclose(pin.jacobian("tip"), mj.jacobian("tip"), atol=1e-12)
+    np.testing.assert_allclose(pin.frame_jacobian_at([0.4], "tip"), mj.jacobian("tip"),
+                               atol=1e-12)
+    np.testing.assert_allclose(pin.frame_velocity("tip"), mj.jacobian("tip") @ [1.0],
+                               atol=1e-12)

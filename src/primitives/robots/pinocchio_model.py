@@ -217,7 +217,8 @@ class PinocchioModel(BackendBase):
     def _jacobian(self, frame: str) -> np.ndarray:
         fid = check_frame(frame, self._frames)
         self._values["kin"]
-        return _ro(pin.getFrameJacobian(self._model, self._data, fid, _WORLD))
+        # (6, n) also for one joint, which the bindings hand back as a vector of 6
+        return _ro(pin.getFrameJacobian(self._model, self._data, fid, _WORLD).reshape(6, self._n))
 
     def _jacobian_dot_dq(self, frame: str) -> np.ndarray:
         fid = check_frame(frame, self._frames)
@@ -316,7 +317,8 @@ class PinocchioModel(BackendBase):
         fid = check_frame(frame, self._frames)
         q = as_vector(q, "q", self._n)
         with self._scratch_lock:
-            return pin.computeFrameJacobian(self._model, self._scratch, q, fid, _WORLD).copy()
+            return pin.computeFrameJacobian(self._model, self._scratch, q, fid,
+                                            _WORLD).reshape(6, self._n).copy()
 
     def __repr__(self) -> str:
         return f"PinocchioModel({self._model.name!r}, dof={self._n})"
