@@ -215,3 +215,142 @@ def test_the_arm_pickles_whole_and_its_home_and_offset_are_checked(tmp_path: Pat
         from_urdf(path, "l2", timestep=-1e-3)
     with pytest.raises(InvalidParameterError, match="home"):
         from_urdf(path, "l2", home=[[0.0, 0.1]])  # one row is not a configuration
+
+
+# --- what a review of URDFs found (each failed before its fix) ---------------------------------
+def _urdf(tmp_path: Path, body: str, name: str = "arm.urdf", encoding: str = "utf-8") -> Path:
+    path = tmp_path / name
+    path.write_bytes(body.encode(encoding))
+    return path
+
+
+def _link(name: str, mass: float = 1.0) -> str:
+    return (f'<link name="{name}"><inertial><origin xyz="0.1 0 0"/><mass value="{mass}"/>'
+            f'<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+            f'</link>')
+
+
+def _joint(name: str, parent: str, child: str, kind: str = "revolute",
+           limit: str = '<limit lower="-2" upper="2" effort="5" velocity="1"/>',
+           x: float = 0.3, quote: str = '"') -> str:
+    q = quote
+    return (f"<joint name={q}{name}{q} type={q}{kind}{q}><parent link={q}{parent}{q}/>"
+            f"<child link={q}{child}{q}/><origin xyz={q}{x} 0 0{q}/><axis xyz={q}0 1 0{q}/>"
+            f"{limit}</joint>")
+
+
+def test_position_limits_are_those_mujoco_simulates_in_both_models(tmp_path: Path) -> None:
+    zero = '<limit lower="0" upper="0" effort="5" velocity="1"/>'  # CAD exports write this
+    path = _urdf(tmp_path, f'<robot name="a"><link name="b"/>{_link("l1")}{_link("l2")}'
+                 f'{_joint("j1", "b", "l1", x=0.0)}{_joint("j2", "l1", "l2", limit=zero)}'
+                 f'</robot>')
+    arm = from_urdf(path, "l2")
+    lo, hi = arm.model.joint_limits
+    mlo, mhi = arm.mujoco_model().joint_limits
+    np.testing.assert_array_equal(lo, mlo)
+    np.testing.assert_array_equal(hi, mhi)
+    np.testing.assert_array_equal(lo, [-2.0, -np.inf])  # MuJoCo ignores the empty range
+    # a continuous joint needs no <limit> at all: valid URDF, read by both
+    free = _joint("j2", "l1", "l2", kind="continuous", limit="")
+    path = _urdf(tmp_path, f'<robot name="a"><link name="b"/>{_link("l1")}{_link("l2")}'
+                 f'{_joint("j1", "b", "l1", x=0.0)}{free}</robot>')
+    arm = from_urdf(path, "l2", torque_limits=[5.0, 1.0])
+    assert arm.model.joint_limits[1][1] == np.inf and arm.dof == 2
+    with pytest.raises(FileFormatError, match=r"'j1' is revolute without a <limit>"):
+        from_urdf(_urdf(tmp_path, path.read_text().replace(
+            '<limit lower="-2" upper="2" effort="5" velocity="1"/>', "")), "l2")
+
+
+def test_single_quotes_comments_and_a_mujoco_element_of_the_files_own(tmp_path: Path) -> None:
+    mesh = next((ROBOTS / "xarm_description").rglob("*.stl"))
+    (tmp_path / "meshes").mkdir()
+    shutil.copy(mesh, tmp_path / "meshes" / "part.stl")
+    col = "<collision><geometry><mesh filename='meshes/part.stl'/></geometry></collision>"
+    links = _link("l1").replace("</link>", col + "</link>") + _link("l2") + _link("tip", 0.1)
+    body = (f"<robot name='a'><!-- <mujoco> <robot --><mujoco><compiler balanceinertia='true'/>"
+            f"</mujoco><link name='b'/>{links}"
+            f"{_joint('j1', 'b', 'l1', x=0.0, quote=chr(39))}"
+            f"<!-- <joint name='j2' type='continuous'> -->"
+            f"{_joint('j2', 'l1', 'l2', kind='continuous', quote=chr(39))}"
+            f"<joint name='fix' type='fixed'><parent link='l2'/><child link='tip'/>"
+            f"<origin xyz='0.2 0 0'/></joint></robot>")
+    arm = from_urdf(_urdf(tmp_path, body), "l2")
+    assert arm.mj_model.nmesh == 1  # the single-quoted relative path, found
+    assert "tip" in arm.mujoco_model().frames  # a link on a fixed joint stays a body
+    np.testing.assert_allclose(arm.model.frame_pose(arm.home, "tip")[0],
+                               [0.5, 0.0, 0.0], atol=1e-12)
+    # a self-closing <mujoco/> of the file's own gets the settings as well
+    arm = from_urdf(_urdf(tmp_path, body.replace(
+        "<mujoco><compiler balanceinertia='true'/></mujoco>", "<mujoco/>")), "l2")
+    assert "tip" in arm.mujoco_model().frames
+
+
+def test_a_frame_name_means_the_link_in_both_models(tmp_path: Path) -> None:
+    # joint "l1" moves link l2, link "l1" is another place: the name is the link's, in both
+    path = _urdf(tmp_path, f'<robot name="a"><link name="b"/>{_link("l1")}{_link("l2")}'
+                 f'{_joint("l0", "b", "l1", x=0.0)}{_joint("l1", "l1", "l2")}</robot>')
+    arm = from_urdf(path, "l2")
+    q = np.array([0.4, 0.7])
+    np.testing.assert_allclose(arm.model.frame_pose(q, "l1")[0], [0, 0, 0], atol=1e-12)
+    pin, mj = arm.model.fresh(), arm.mujoco_model()
+    pin.update(q, np.zeros(2))
+    mj.update(q, np.zeros(2))
+    for f in set(pin.frames) & set(mj.frames):
+        np.testing.assert_allclose(pin.frame_position(f), mj.frame_position(f), atol=1e-12)
+
+
+def test_a_branching_tree_is_refused_with_what_to_lock(tmp_path: Path) -> None:
+    body = (f'<robot name="a"><link name="b"/>{_link("zarm")}{_link("yfore")}{_link("acam")}'
+            f'{_joint("zshoulder", "b", "zarm", x=0.0)}{_joint("yelbow", "zarm", "yfore")}'
+            f'{_joint("acam", "b", "acam", x=0.1)}</robot>')
+    path = _urdf(tmp_path, body)
+    with pytest.raises(InvalidParameterError, match=r"orders the joints.*lock the joints"):
+        from_urdf(path, "yfore")
+    assert from_urdf(path, "yfore", locked=["acam"]).dof == 2
+
+
+def test_a_one_joint_arm_runs_on_every_control_model(tmp_path: Path) -> None:
+    path = _urdf(tmp_path, f'<robot name="a"><link name="b"/>{_link("l1")}'
+                 f'{_joint("j1", "b", "l1", x=0.0)}</robot>')
+    arm = from_urdf(path, "l1", ee_offset=[0.2, 0.0, 0.0], home=[0.3])
+    assert arm.model.jacobian("ee").shape == (6, 1)
+    assert arm.model.frame_jacobian_at(arm.home, "ee").shape == (6, 1)
+    target = arm.forward_kinematics([0.5])
+    Z = pm.eda.TaskImpedance(200.0, 20.0, target) + pm.eda.GravityCompensation()
+    for cm in ("pinocchio", "mujoco", "auto"):
+        run = arm.simulation(control_model=cm).run(Z, 2.0)
+        assert abs(run.q[-1, 0] - 0.5) < 1e-3, cm
+
+
+def test_arguments_are_checked_by_name(tmp_path: Path) -> None:
+    path = _two(tmp_path)
+    with pytest.raises(InvalidParameterError, match=r"locked must be a list.*locked=\['j2'\]"):
+        from_urdf(path, "l2", locked="j2")
+    with pytest.raises(InvalidParameterError, match="no joint is left"):
+        from_urdf(path, "l2", locked=["j1", "j2"])
+    for bad in (["a", "b"], [[1.0, 2.0]], [1.0, -1.0]):
+        with pytest.raises(InvalidParameterError, match="torque_limits"):
+            from_urdf(path, "l2", torque_limits=bad)
+    with pytest.raises(InvalidParameterError, match=r"home puts joint 'j2' at 4.*\[-3, 3\]"):
+        from_urdf(path, "l2", home=[0.0, 4.0])
+    with pytest.raises(InvalidParameterError, match="collisions must be True or False"):
+        from_urdf(path, "l2", collisions="no")  # type: ignore[arg-type]
+    negative = path.read_text().replace('effort="5"', 'effort="-5"')
+    with pytest.raises(FileFormatError, match=r"'j2' has effort='-5'"):
+        from_urdf(_urdf(tmp_path, negative, "neg.urdf"), "l2")
+    planar = path.read_text().replace('type="revolute"><parent link="l1"',
+                                      'type="planar"><parent link="l1"')
+    with pytest.raises(InvalidParameterError, match=r"'j2' is 'planar'"):
+        from_urdf(_urdf(tmp_path, planar, "planar.urdf"), "l2", locked=["j2"])
+    # one folder as package_dirs, a str or a Path
+    copy = tmp_path / "xarm7.urdf"
+    shutil.copy(XARM, copy)
+    for folder in (str(ROBOTS.parent.parent), ROBOTS.parent.parent):
+        assert from_urdf(copy, "link7", package_dirs=folder).dof == 7
+
+
+def test_a_file_in_another_encoding_is_read_by_its_declaration(tmp_path: Path) -> None:
+    body = TWO.format(collision="", j2="revolute", mimic="").replace(
+        '<robot name="two">', '<?xml version="1.0" encoding="latin-1"?>\n<robot name="twö">')
+    arm = from_urdf(_urdf(tmp_path, body, encoding="latin-1"), "l2")
+    assert arm.name == "twö"

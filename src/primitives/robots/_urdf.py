@@ -41,25 +41,26 @@ class UrdfArm:
     own: bool = False                    # a user's file: inertia only from <inertial>
 
 
-def description(name: str, text: str, arm: UrdfArm
-                ) -> tuple[mujoco.MjModel, np.ndarray, Callable[[], PinocchioModel]]:
-    """Both readings of the URDF ``text`` (meshes resolved, visuals dropped).
+def inject_compiler(text: str) -> str:
+    """The URDF ``text`` with MuJoCo's compiler settings of the loaded arms (their own files)."""
+    return re.sub(r"(<robot\b[^>]*>)", rf"\1<mujoco>{_COMPILER.format('')}</mujoco>", text,
+                  count=1)
 
-    Returns the compiled MuJoCo model, the home, and what builds the Pinocchio model (called
-    once, later).
+
+def description(name: str, mjcf: str, urdf: str, arm: UrdfArm
+                ) -> tuple[mujoco.MjModel, np.ndarray, Callable[[], PinocchioModel]]:
+    """Both readings of a URDF, as one robot.
+
+    ``mjcf`` is the text for MuJoCo (compiler settings in), ``urdf`` the text for Pinocchio
+    (continuous joints as revolute ones). Returns the compiled MuJoCo model, the home, and
+    what builds the Pinocchio model (called once, later).
     """
     import mujoco
 
-    extra = ' inertiafromgeom="false"' if arm.own else ""
-    compiler = _COMPILER.format(extra)
-    if re.search(r"<mujoco\b[^>]*>", text):
-        mjcf = re.sub(r"(<mujoco\b[^>]*>)", rf"\1{compiler}", text, count=1)
-    else:
-        mjcf = re.sub(r"(<robot\b[^>]*>)", rf"\1<mujoco>{compiler}</mujoco>", text, count=1)
     try:
         spec = mujoco.MjSpec.from_string(mjcf)
     except ValueError as exc:
-        raise FileFormatError(f"{name}: MuJoCo cannot read the URDF: {exc}") from exc
+        raise FileFormatError(f"{name}: MuJoCo cannot read the URDF: {_one_line(exc)}") from exc
     spec.option.timestep = arm.timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     for j in list(spec.joints):
@@ -75,6 +76,8 @@ def description(name: str, text: str, arm: UrdfArm
     site = body.add_site()
     site.name, site.pos = "ee", list(arm.ee_offset)
     joints = list(spec.joints)
+    if not joints:
+        raise InvalidParameterError(f"{name}: no joint is left to move (all fixed or locked)")
     limits = _limits(name, joints, arm.torque_limits)
     for j, lim in zip(joints, limits):
         act = spec.add_actuator()
@@ -90,15 +93,29 @@ def description(name: str, text: str, arm: UrdfArm
     except ValueError as exc:
         hint = (" (a link that moves needs an <inertial> with a mass and an inertia)"
                 if "mass and inertia" in str(exc) else "")
-        why = " ".join(str(exc).split())
-        raise FileFormatError(f"{name}: MuJoCo cannot compile the URDF: {why}{hint}") from exc
+        raise FileFormatError(
+            f"{name}: MuJoCo cannot compile the URDF: {_one_line(exc)}{hint}") from exc
     names = [j.name for j in joints]
-    home = _default_home(mj) if arm.home is None else as_vector(arm.home, "home", mj.nv)
+    home = _default_home(mj) if arm.home is None else _home_within(mj, names, arm.home)
 
     def pinocchio() -> PinocchioModel:
-        return _pinocchio(name, text, arm, names, limits, mj.opt.gravity)
+        return _pinocchio(name, urdf, arm, names, limits, mj)
 
     return mj, home, pinocchio
+
+
+def _one_line(exc: Exception) -> str:
+    return " ".join(str(exc).split())
+
+
+def _home_within(mj: mujoco.MjModel, names: list[str], home: tuple[float, ...]) -> np.ndarray:
+    q = as_vector(home, "home", mj.nv)
+    for i, (name, x) in enumerate(zip(names, q.tolist())):
+        lo, hi = mj.jnt_range[i].tolist()
+        if mj.jnt_limited[i] and not lo - 1e-9 <= x <= hi + 1e-9:
+            raise InvalidParameterError(
+                f"home puts joint {name!r} at {x:g}, outside its range [{lo:g}, {hi:g}]")
+    return q
 
 
 def _limits(name: str, joints: list, given: tuple[float, ...] | None) -> np.ndarray:
@@ -125,35 +142,41 @@ def _default_home(mj: mujoco.MjModel) -> np.ndarray:
     return np.clip(np.zeros(mj.nv), lo, hi)
 
 
-def _pinocchio(name: str, text: str, arm: UrdfArm, names: list[str], limits: np.ndarray,
-               gravity: np.ndarray) -> PinocchioModel:
+def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.ndarray,
+               mj: mujoco.MjModel) -> PinocchioModel:
     import pinocchio as pin
 
     from .pinocchio_model import PinocchioModel
 
-    # continuous joints as revolute ones (one angle each, not Pinocchio's cos/sin pair)
-    continuous = re.findall(r'<joint\b[^>]*?name="([^"]*)"[^>]*?type="continuous"', text) \
-        + re.findall(r'<joint\b[^>]*?type="continuous"[^>]*?name="([^"]*)"', text)
-    text = re.sub(r'(<joint\b[^>]*?type=")continuous(")', r"\1revolute\2", text)
     try:
-        full = pin.buildModelFromXML(text)
+        full = pin.buildModelFromXML(urdf)
     except (ValueError, RuntimeError) as exc:
-        raise FileFormatError(f"{name}: Pinocchio cannot read the URDF: {exc}") from exc
-    for j in continuous:
-        if full.existJointName(j):
-            i = full.idx_qs[full.getJointId(j)]
-            full.lowerPositionLimit[i], full.upperPositionLimit[i] = -np.inf, np.inf
+        raise FileFormatError(f"{name}: Pinocchio cannot read the URDF: {_one_line(exc)} (its "
+                              f"parser printed the reason to standard error)") from exc
     lock = [full.getJointId(j) for j in arm.locked]
     model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
     if list(model.names[1:]) != names:
-        raise PrimitivesError(f"{name}: Pinocchio's joints {list(model.names[1:])} are not "
-                              f"MuJoCo's {names}")
+        ours = list(model.names[1:])
+        error = InvalidParameterError if arm.own else PrimitivesError
+        raise error(f"{name}: Pinocchio orders the joints {ours}, MuJoCo {names} (the tree "
+                    f"branches, and each walks it its own way); the library needs one order: "
+                    f"lock the joints of the side branches (locked=[...])")
+    if arm.own:  # the position limits MuJoCo simulates (it ignores a range of zero width)
+        lo, hi = np.full(mj.nv, -np.inf), np.full(mj.nv, np.inf)
+        on = np.flatnonzero(mj.jnt_limited)
+        lo[on], hi[on] = mj.jnt_range[on, 0], mj.jnt_range[on, 1]
+        model.lowerPositionLimit, model.upperPositionLimit = lo, hi
     parent = model.getFrameId(arm.ee_parent)
     if parent >= len(model.frames):
         raise PrimitivesError(f"{name}: the URDF has no frame {arm.ee_parent!r}")
     pf = model.frames[parent]
     placement = pf.placement * pin.SE3(np.eye(3), np.array(arm.ee_offset))
     model.addFrame(pin.Frame("ee", pf.parentJoint, parent, placement, pin.FrameType.OP_FRAME))
-    frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
-    model.gravity.linear = np.array(gravity)
+    if arm.own:  # a name is the link's where a joint has it too, as in MuJoCo (bodies, sites)
+        kinds = (pin.FrameType.OP_FRAME, pin.FrameType.BODY)
+        order = sorted(range(len(model.frames)), key=lambda i: model.frames[i].type in kinds)
+        frames = {model.frames[i].name: i for i in order if model.frames[i].name != "universe"}
+    else:
+        frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
+    model.gravity.linear = np.array(mj.opt.gravity)
     return PinocchioModel(model, torque_limits=limits, frames=frames)

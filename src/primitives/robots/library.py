@@ -141,8 +141,10 @@ def with_mujoco_model(arm: RobotArm, mj_model: mujoco.MjModel) -> RobotArm:
 def disagreement(arm: RobotArm, data: mujoco.MjData | None = None) -> str | None:
     """How ``arm``'s Pinocchio and MuJoCo models differ, or None when they describe one arm.
 
-    Compares the mass matrix, the gravity torque and the ``"ee"`` position at ``home`` and at
-    one other configuration (relative 1e-6), computing in ``data`` (its state is overwritten;
+    Compares the mass matrix, the gravity torque and the position of every frame both models
+    name (``"ee"`` first) at ``home`` and at one other configuration (relative 1e-6; a frame
+    whose name means another place in each model differs there), computing in ``data`` (its
+    state is overwritten;
     a new ``MjData`` by default). An arm from :func:`load` holds models that agree (a test
     checks every quantity): it is not computed again.
     """
@@ -154,7 +156,8 @@ def disagreement(arm: RobotArm, data: mujoco.MjData | None = None) -> str | None
     pin, mj = arm.model.fresh(), MujocoModel(arm.mj_model, data)
     if pin.dof != mj.dof:
         return f"{pin.dof} joints in Pinocchio, {mj.dof} in MuJoCo"
-    frames = ["ee"] if "ee" in pin.frames and "ee" in mj.frames else []
+    shared = set(mj.frames)
+    frames = sorted((f for f in pin.frames if f in shared), key=lambda f: f != "ee")
     zero = np.zeros(pin.dof)
     for q in (arm.home, arm.home + 0.3 * (-1.0) ** np.arange(pin.dof)):
         pin.update(q, zero)
@@ -334,10 +337,11 @@ def _urdf_text(root: Path, rel: str) -> str:
 
 def _from_urdf(name: str) -> _Description:
     # as robots.from_urdf reads a user's URDF (see robots/_urdf.py), with our constants
-    from ._urdf import UrdfArm, description
+    from ._urdf import UrdfArm, description, inject_compiler
 
     rel, (ee, offset, locked, home) = _URDF_ARMS[name]
-    return _Description(name, *description(name, _urdf_text(example_robot_data_path(), rel),
+    text = _urdf_text(example_robot_data_path(), rel)
+    return _Description(name, *description(name, inject_compiler(text), text,
                                            UrdfArm(ee, offset, locked, home)))
 
 

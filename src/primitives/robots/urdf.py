@@ -6,8 +6,8 @@ The file is checked here (its links and joints, its mesh paths) and read by both
 
 from __future__ import annotations
 
+import copy
 import os
-import re
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -35,7 +35,7 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
               ee_offset: npt.ArrayLike = (0.0, 0.0, 0.0), locked: Iterable[str] = (),
               home: npt.ArrayLike | None = None, torque_limits: npt.ArrayLike | None = None,
               package_dirs: Mapping[str, str | os.PathLike[str]]
-              | Sequence[str | os.PathLike[str]] | None = None,
+              | Sequence[str | os.PathLike[str]] | str | os.PathLike[str] | None = None,
               collisions: bool = True, timestep: float = 0.001,
               name: str | None = None) -> RobotArm:
     """An arm of one's own from its URDF, with both backends read from the same file.
@@ -56,10 +56,10 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
     torque_limits : array_like, shape (n,), optional
         Motor limits [N m or N], positive (``inf``: unlimited); by default the URDF's
         ``<limit effort>``, which every joint then needs.
-    package_dirs : mapping or sequence of path-like, optional
-        Where ``package://name/...`` mesh paths lead: ``{name: folder}``, or folders that hold
-        a folder ``name``. By default the URDF's own folders and their parents are searched
-        (a URDF inside its package, as ROS lays them out).
+    package_dirs : path-like, mapping or sequence of path-like, optional
+        Where ``package://name/...`` mesh paths lead: ``{name: folder}``, or a folder (or
+        folders) that holds a folder ``name``. By default the URDF's own folders and their
+        parents are searched (a URDF inside its package, as ROS lays them out).
     collisions : bool
         Keep the collision geometry (MuJoCo reads STL, OBJ and MSH meshes). ``False`` drops it
         (the arm then touches nothing), for a URDF whose collision meshes are in another format.
@@ -72,8 +72,8 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
     -------
     RobotArm
         With its Pinocchio model built, and MuJoCo's reading of the file checked against it
-        (mass matrix, gravity torque, ``"ee"``: see
-        :func:`~primitives.robots.library.disagreement`).
+        (see :func:`~primitives.robots.library.disagreement`). The joints' position limits are
+        those MuJoCo simulates (it ignores a range of zero width), in both models.
 
     Raises
     ------
@@ -86,30 +86,35 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
         ``ee`` is not a link, or a ``locked`` name is not a joint.
     InvalidParameterError
         A joint type the library does not control (floating, planar), a mimic joint left
-        unlocked, a joint without an effort limit and no ``torque_limits``, bad shapes or
-        values; or the two readings of the file differ.
+        unlocked, a joint without an effort limit and no ``torque_limits``, joints whose order
+        the two parsers do not agree on (a branching tree), a ``home`` outside the joint
+        ranges, bad shapes or values; or the two readings of the file differ (mass matrix,
+        gravity torque, the position of every frame both have).
     """
     from .library import _Description, disagreement
 
     if not isinstance(path, str | os.PathLike):
         raise InvalidParameterError(f"path must be a file path; got {type(path).__name__}")
+    if not isinstance(collisions, bool):
+        raise InvalidParameterError(f"collisions must be True or False; got {collisions!r}")
+    if isinstance(locked, str | bytes):
+        raise InvalidParameterError(f"locked must be a list of joint names; got the string "
+                                    f"{locked!r} (write locked=[{locked!r}])")
     file = Path(path)
     if not file.is_file():
         what = "is a folder, not a file" if file.is_dir() else "does not exist"
         raise MissingFileError(f"path {str(file)!r} {what}")
-    text = file.read_text()
-    root = _parse(text, file)
-    text = _resolve_meshes(text, root, file, package_dirs, collisions)
+    root = _parse(file)
     spec = UrdfArm(_name(ee, "ee"), tuple(as_vector(ee_offset, "ee_offset", 3).tolist()),
                    tuple(_name(j, "locked") for j in locked),
                    None if home is None else tuple(as_vector(home, "home").tolist()),
-                   None if torque_limits is None
-                   else tuple(np.asarray(torque_limits, dtype=float).ravel().tolist()),
+                   None if torque_limits is None else _torque_limits(torque_limits),
                    positive(timestep, "timestep"), own=True)
     _check_structure(root, spec)
-    label = name if name is not None else root.get("name") or file.stem
-    label = _name(label, "name")
-    desc = _Description(label, *description(label, text, spec))
+    _resolve_meshes(root, file, _folders(package_dirs), collisions)
+    label = _name(name if name is not None else root.get("name") or file.stem, "name")
+    desc = _Description(label, *description(label, _mujoco_text(root), _pinocchio_text(root),
+                                            spec))
     desc.base()  # Pinocchio's reading, now: its errors belong to this call
     arm = desc.arm()
     why = disagreement(arm)
@@ -125,9 +130,33 @@ def _name(x: object, what: str) -> str:
     return x
 
 
-def _parse(text: str, file: Path) -> ET.Element:
+def _torque_limits(x: npt.ArrayLike) -> tuple[float, ...]:
     try:
-        root = ET.fromstring(text)
+        lim = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        lim = np.array([np.nan])
+    if lim.ndim != 1 or np.isnan(lim).any() or (lim <= 0).any():
+        raise InvalidParameterError(
+            f"torque_limits must be positive numbers (inf for none), one per joint; got {x!r}")
+    return tuple(lim.tolist())
+
+
+def _folders(package_dirs: Mapping[str, str | os.PathLike[str]]
+             | Sequence[str | os.PathLike[str]] | str | os.PathLike[str] | None
+             ) -> Mapping[str, Path] | list[Path] | None:
+    """``package_dirs`` as a mapping of packages to folders or a list of folders."""
+    if package_dirs is None:
+        return None
+    if isinstance(package_dirs, str | os.PathLike):
+        return [Path(package_dirs)]  # one folder
+    if isinstance(package_dirs, Mapping):
+        return {str(k): Path(v) for k, v in package_dirs.items()}
+    return [Path(d) for d in package_dirs]
+
+
+def _parse(file: Path) -> ET.Element:
+    try:
+        root = ET.fromstring(file.read_bytes())  # bytes: the XML declaration's encoding holds
     except ET.ParseError as exc:
         raise FileFormatError(f"{file} is not XML: {exc}") from exc
     if root.tag != "robot":
@@ -147,55 +176,67 @@ def _check_structure(root: ET.Element, spec: UrdfArm) -> None:
             raise UnknownNameError("joint", n, movable)
     for n, j in joints.items():
         kind = j.get("type")
-        if kind not in _JOINT_TYPES and n not in spec.locked:
+        if kind not in _JOINT_TYPES:
             raise InvalidParameterError(
                 f"joint {n!r} is {kind!r}: the library controls revolute, continuous and "
-                f"prismatic joints (a moving base is not an arm; lock it or fix it)")
+                f"prismatic joints (a moving base is not an arm: make it fixed in the file)")
+        if kind == "fixed":
+            continue
         mimic = j.find("mimic")
-        if mimic is not None and kind != "fixed" and n not in spec.locked:
+        if mimic is not None and n not in spec.locked:
             raise InvalidParameterError(
                 f"joint {n!r} mimics {mimic.get('joint')!r}: the library controls independent "
                 f"joints; lock it (locked=[{n!r}, ...])")
+        limit = j.find("limit")
+        if limit is None and kind != "continuous":
+            raise FileFormatError(f"joint {n!r} is {kind} without a <limit> (which a URDF needs "
+                                  f"for revolute and prismatic joints)")
+        effort = None if limit is None else limit.get("effort")
+        try:
+            bad = effort is not None and not float(effort) >= 0.0
+        except ValueError:
+            bad = True
+        if bad:
+            raise FileFormatError(f"joint {n!r} has effort={effort!r}: a limit is a number >= 0")
 
 
-def _resolve_meshes(text: str, root: ET.Element, file: Path,
-                    package_dirs: Mapping[str, str | os.PathLike[str]]
-                    | Sequence[str | os.PathLike[str]] | None, collisions: bool) -> str:
-    """``text`` with the visual geometry dropped and every kept mesh an absolute path."""
-    text = re.sub(r"<visual\b.*?</visual>|<visual\b[^>]*/>", "", text, flags=re.S)
-    if not collisions:
-        text = re.sub(r"<collision\b.*?</collision>|<collision\b[^>]*/>", "", text, flags=re.S)
-    where: dict[str, str] = {}  # mesh filename: the link of its first collision geometry
+def _resolve_meshes(root: ET.Element, file: Path,
+                    folders: Mapping[str, Path] | list[Path] | None, collisions: bool) -> None:
+    """Drop the visual geometry, and the collision geometry unless ``collisions``.
+
+    Every kept mesh path becomes an absolute path of a file MuJoCo can read.
+    """
     for link in root.findall("link"):
-        for col in link.iter("collision") if collisions else ():
-            for mesh in col.iter("mesh"):
-                where.setdefault(mesh.get("filename", ""), link.get("name", ""))
-    resolved = {f: _resolve(f, file, package_dirs, link) for f, link in where.items()}
-    for f, p in resolved.items():
-        if p.suffix.lower() not in MESH_FORMATS:
-            raise FileFormatError(
-                f"MuJoCo cannot read the collision mesh {f!r} of link {where[f]!r} "
-                f"({p.suffix or 'no extension'}; it reads {', '.join(MESH_FORMATS)}): convert "
-                f"it, or pass collisions=False (the arm then touches nothing)")
-    return re.sub(r'filename="([^"]*)"',
-                  lambda m: f'filename="{resolved.get(m.group(1), m.group(1))}"', text)
+        for tag in ("visual",) if collisions else ("visual", "collision"):
+            for e in link.findall(tag):
+                link.remove(e)
+        for mesh in link.iter("mesh"):
+            uri = mesh.get("filename", "")
+            path = _resolve(uri, file, folders, link.get("name", ""))
+            if path.suffix.lower() not in MESH_FORMATS:
+                raise FileFormatError(
+                    f"MuJoCo cannot read the collision mesh {uri!r} of link "
+                    f"{link.get('name')!r} ({path.suffix or 'no extension'}; it reads "
+                    f"{', '.join(MESH_FORMATS)}): convert it, or pass collisions=False (the arm "
+                    f"then touches nothing)")
+            mesh.set("filename", str(path))
 
 
-def _resolve(uri: str, file: Path, package_dirs: Mapping[str, str | os.PathLike[str]]
-             | Sequence[str | os.PathLike[str]] | None, link: str) -> Path:
+def _resolve(uri: str, file: Path, folders: Mapping[str, Path] | list[Path] | None,
+             link: str) -> Path:
     """The file a URDF mesh path names (``package://``, ``file://`` or relative)."""
     if uri.startswith("file://"):
         path = Path(uri[len("file://"):])
     elif uri.startswith("package://"):
         package, _, rest = uri[len("package://"):].partition("/")
-        if isinstance(package_dirs, Mapping):
-            folders = [Path(package_dirs[package])] if package in package_dirs else []
+        if isinstance(folders, Mapping):
+            where = [folders[package]] if package in folders else []
         else:
-            bases = [Path(d) for d in package_dirs or ()] or list(file.resolve().parents)
-            folders = [b for b in bases if b.name == package] + [b / package for b in bases]
-        found = [f / rest for f in folders if (f / rest).is_file()]
+            bases = folders if folders is not None else list(file.resolve().parents)
+            where = [b for b in bases if b.name == package] + [b / package for b in bases]
+        found = [f / rest for f in where if (f / rest).is_file()]
         if not found:
-            looked = "the folders given in package_dirs" if package_dirs is not None \
+            looked = "the folders given in package_dirs" if folders is not None \
                 else f"the folders above {file}"
             raise MissingFileError(
                 f"mesh {uri!r} of link {link!r}: no package {package!r} with that file in "
@@ -208,3 +249,44 @@ def _resolve(uri: str, file: Path, package_dirs: Mapping[str, str | os.PathLike[
     return path
 
 
+def _mujoco_text(root: ET.Element) -> str:
+    """The URDF for MuJoCo: its compiler settings merged into the file's own ``<mujoco>``."""
+    tree = copy.deepcopy(root)
+    block = tree.find("mujoco")
+    if block is None:
+        block = ET.Element("mujoco")
+        tree.insert(0, block)
+    compiler = block.find("compiler")
+    if compiler is None:
+        compiler = ET.SubElement(block, "compiler")
+    # each link its own body (a frame), paths as given, radians, inertia from <inertial> only
+    for k, v in (("discardvisual", "true"), ("fusestatic", "false"), ("strippath", "false"),
+                 ("angle", "radian"), ("inertiafromgeom", "false")):
+        compiler.set(k, v)
+    return ET.tostring(tree, encoding="unicode")
+
+
+def _pinocchio_text(root: ET.Element) -> str:
+    """The URDF for Pinocchio: continuous joints as revolute ones.
+
+    One angle each, not a cos/sin pair, with the limit element such a joint needs (the ranges
+    come from MuJoCo).
+    """
+    tree = copy.deepcopy(root)
+    for j in tree.findall("joint"):
+        if j.get("type") == "continuous":
+            j.set("type", "revolute")
+            limit = j.find("limit")
+            if limit is None:
+                limit = ET.SubElement(j, "limit")
+            for k, v in (("lower", "-1e10"), ("upper", "1e10"), ("effort", "0"),
+                         ("velocity", "0")):
+                if limit.get(k) is None or k in ("lower", "upper"):
+                    limit.set(k, v)
+    for j in tree.findall("joint"):  # an effort is optional in the URDF, needed by its parser
+        limit = j.find("limit")
+        if limit is not None:
+            for k in ("effort", "velocity"):
+                if limit.get(k) is None:
+                    limit.set(k, "0")
+    return ET.tostring(tree, encoding="unicode")

@@ -63,7 +63,7 @@ class Simulation:
         a Pinocchio model of the arm; ``"mujoco"`` everything in MuJoCo. The backends agree to
         rounding (a test checks every quantity). For an arm whose models were not loaded
         together, ``"auto"`` first checks that they describe the same arm (mass matrix, gravity
-        and ``"ee"`` at two configurations) and refuses a pair that does not: choose
+        and every frame both name, at two configurations) and refuses a pair that does not: choose
         ``"mujoco"`` or ``"pinocchio"`` (a controller's model error on purpose) then.
     max_velocity : float
         A joint speed above this [rad/s] counts as divergence.
