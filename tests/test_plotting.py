@@ -248,5 +248,11 @@ def test_a_stick_figure_draws_the_arm_it_is_given_not_the_loaded_one_of_its_name
         np.testing.assert_allclose(tip, mine.forward_kinematics(run.q[k])[:2], atol=1e-12)
         with pytest.raises(pm.errors.InvalidParameterError, match="arm has 7 joints"):
             stick_figure(ax, run, [0.1], "k", arm=pm.robots.load("panda"))
+        with pytest.raises(pm.errors.InvalidParameterError, match="arm must be a RobotArm"):
+            stick_figure(ax, run, [0.1], "k", arm="planar2")  # type: ignore[arg-type]
+        urdf = pm.robots.example_robot_data_path() / "asr_twodof_description/urdf/TwoDofs.urdf"
+        other = pm.robots.from_urdf(urdf, "Link2", torque_limits=[1.0, 1.0])
+        with pytest.raises(pm.errors.InvalidParameterError, match=r"has no \['link1'"):
+            stick_figure(ax, run, [0.1], "k", arm=other)  # not one point, silently
     finally:
         plt.close(fig)

@@ -45,7 +45,7 @@ def _pyplot() -> Any:
 def _link_points(arm: RobotArm, q: np.ndarray) -> np.ndarray:
     """Base, joint and tip positions of a planar arm at ``q``, shape (n + 1, 3)."""
     names = [f"link{k}" for k in range(1, arm.dof + 1)] + ["ee"]
-    return np.array([arm.forward_kinematics(q, frame=f) for f in names if f in arm.frames])
+    return np.array([arm.forward_kinematics(q, frame=f) for f in names])
 
 
 def stick_figure(ax: Axes, run: PaperRun | Record, times: Sequence[float] | np.ndarray,
@@ -73,8 +73,16 @@ def stick_figure(ax: Axes, run: PaperRun | Record, times: Sequence[float] | np.n
     record = run.record if hasattr(run, "record") else run
     if arm is None:
         arm = robots.load(record.meta["robot"])
+    elif not isinstance(arm, robots.RobotArm):
+        raise InvalidParameterError(f"arm must be a RobotArm; got {arm!r}")
     elif arm.dof != record.q.shape[1]:
         raise InvalidParameterError(f"arm has {arm.dof} joints, the run {record.q.shape[1]}")
+    missing = [f for f in [f"link{k}" for k in range(1, arm.dof + 1)] + ["ee"]
+               if f not in arm.frames]
+    if missing:
+        raise InvalidParameterError(
+            f"stick_figure draws a planar arm whose links are frames link1 ... link{arm.dof} "
+            f"and whose hand is 'ee' (as the bundled planar arms); {arm!r} has no {missing}")
     t = record.t
     times = [ti for ti in times if len(t) and ti <= t[-1]]
     if label is None and times:

@@ -166,3 +166,45 @@ def test_a_diverging_rollout_costs_inf_and_is_reported_with_its_parameters() -> 
     assert f.update == 0 and f.sample == 0
     assert np.array_equal(f.parameters, r.samples[0, 0])
     assert "ZeroDivisionError" in f.message
+
+
+class _Heavy:
+    """A function carrying 4 MB, as a task on an arm of one's own carries its models."""
+
+    def __init__(self) -> None:
+        self.data = np.arange(500_000, dtype=float)
+
+    def __call__(self, x: int) -> float:
+        return float(self.data[x])
+
+
+def test_a_heavy_function_is_shipped_about_once_per_worker_not_per_batch(tmp_path) -> None:
+    fn = _Heavy()
+    with ProcessExecutor(2) as ex:
+        ex._pool = ex._new_pool()
+        sent = []
+        submit = ex._pool.submit
+
+        def spy(f, digest, payload, items):  # what goes down the pipes, per batch
+            sent.append(payload is not None)
+            return submit(f, digest, payload, items)
+
+        ex._pool.submit = spy
+        out = ex.map(fn, list(range(40)), batch=2)  # 20 batches
+        assert [o.value for o in out] == [float(x) for x in range(40)]
+        first = sum(sent)
+        assert len(sent) >= 20 and first <= 4  # the first batch of each worker, and a resend
+        sent.clear()
+        out = ex.map(fn, list(range(40, 60)), batch=2)  # held by both workers now: never sent
+        assert [o.value for o in out] == [float(x) for x in range(40, 60)]
+        assert sum(sent) == 0
+        # a worker replaced after a death gets the function when it asks (the map completes)
+        marker = str(tmp_path / "died")
+        ex.map(_die_once, [(marker, x) for x in range(6)], batch=2)
+        assert [o.value for o in ex.map(fn, [7, 8, 9], batch=1)] == [7.0, 8.0, 9.0]
+        # a function the workers evicted (they keep the last few) is sent again when asked for
+        others = [_Heavy() for _ in range(5)]
+        for k, g in enumerate(others):
+            g.data = g.data + k + 1  # five other functions, each its own bytes
+            ex.map(g, [0, 1], batch=1)
+        assert [o.value for o in ex.map(fn, [3, 4], batch=1)] == [3.0, 4.0]

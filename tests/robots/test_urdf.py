@@ -354,3 +354,30 @@ def test_a_file_in_another_encoding_is_read_by_its_declaration(tmp_path: Path) -
         '<robot name="two">', '<?xml version="1.0" encoding="latin-1"?>\n<robot name="twö">')
     arm = from_urdf(_urdf(tmp_path, body, encoding="latin-1"), "l2")
     assert arm.name == "twö"
+
+
+def test_what_a_second_review_found(tmp_path: Path) -> None:
+    # the ee link named like a joint: the link is meant
+    body = (f'<robot name="a"><link name="b"/>{_link("l1")}{_link("l2")}'
+            f'{_joint("j1", "b", "l1", x=0.0)}{_joint("l2", "l1", "l2")}</robot>')
+    arm = from_urdf(_urdf(tmp_path, body), "l2", ee_offset=[0.1, 0.0, 0.0])
+    np.testing.assert_allclose(arm.forward_kinematics([0.0, 0.0]), [0.4, 0.0, 0.0], atol=1e-12)
+    # the frames are the links and "ee", as MuJoCo's; no joint names
+    assert set(arm.frames) == {"b", "l1", "l2", "ee"}
+    # the file's own <option> is kept, and timestep= still wins
+    opt = body.replace('<robot name="a">', '<robot name="a"><mujoco><option timestep="0.005" '
+                       'integrator="implicitfast"/></mujoco>')
+    arm = from_urdf(_urdf(tmp_path, opt, "opt.urdf"), "l2")
+    assert arm.mj_model.opt.timestep == 0.005
+    assert arm.mj_model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    assert from_urdf(_urdf(tmp_path, opt, "opt.urdf"), "l2", timestep=0.002) \
+        .mj_model.opt.timestep == 0.002
+    arm = from_urdf(_urdf(tmp_path, body, "plain.urdf"), "l2")
+    assert arm.mj_model.opt.timestep == 0.001
+    assert arm.mj_model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    # arguments of the wrong kind are named
+    for bad in (5, [5], {"x": 5}):
+        with pytest.raises(InvalidParameterError, match="package_dirs must be"):
+            from_urdf(XARM, "link7", package_dirs=bad)  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameterError, match="locked must be a list"):
+        from_urdf(XARM, "link7", locked=None)  # type: ignore[arg-type]

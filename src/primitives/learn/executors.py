@@ -13,11 +13,13 @@ each worker's share, 1.2 % to 4.1 % with these, over every full run of two days)
 machine, a worker that is descheduled for a while takes fewer batches.
 
 The function and its items travel by value (cloudpickle), so a lambda or a function defined in
-a notebook works; a :class:`~primitives.learn.Task` sends its robot by name. The pickled
-function is keyed by a hash of its bytes: each worker unpickles it once and keeps it across
-batches and maps until the function changes (Ray keeps its object reference too, so an
-unchanged function is not even sent again). Nothing a worker does depends on which
-worker it is, so every executor returns the numbers the sequential one returns, bit for bit.
+a notebook works; a :class:`~primitives.learn.Task` sends a loaded robot by its name and an
+arm of one's own whole. The pickled function is keyed by a hash of its bytes: each worker
+unpickles it once and keeps it across batches and maps until the function changes; the process
+pool sends it with about one batch per worker, and not again while its workers hold it (Ray
+keeps its object reference, so an unchanged function is not even sent again). Nothing a
+worker does depends on which worker it is, so every executor returns the numbers the
+sequential one returns, bit for bit.
 
 * :class:`SequentialExecutor`: in this process, one after another.
 * :class:`ProcessExecutor`: local processes (:mod:`concurrent.futures`; forked on Linux, so
@@ -90,9 +92,21 @@ def _function(digest: str, payload: bytes) -> Callable[[Any], Any]:
     return function
 
 
-def _run_batch(digest: str, payload: bytes, items: Sequence[Any]) -> list[Outcome]:
-    """Run in a worker: call the function on each item, catching each item's error."""
-    return _call_each(_function(digest, payload), items)
+#: What a worker returns for a batch sent without the function it does not hold.
+_MISSING = "the worker does not hold this function"
+
+
+def _run_batch(digest: str, payload: bytes | None, items: Sequence[Any]
+               ) -> list[Outcome] | str:
+    """Run in a worker: call the function on each item, catching each item's error.
+
+    ``payload`` None: the function of ``digest`` is already held here; :data:`_MISSING` is
+    returned when it is not (a worker that replaced one that died, or one that never took a
+    batch of this function), and the batch is sent again with the payload.
+    """
+    if payload is None and digest not in _FUNCTIONS:
+        return _MISSING
+    return _call_each(_function(digest, payload), items)  # type: ignore[arg-type]
 
 
 def _call_each(function: Callable[[Any], Any], items: Sequence[Any]) -> list[Outcome]:
@@ -211,6 +225,7 @@ class ProcessExecutor(Executor):
             raise InvalidParameterError(f"workers must be a positive integer; got {workers!r}")
         self.workers = n
         self._pool: Any = None
+        self._held: set[str] = set()  # digests of functions every worker has been sent
 
     def _new_pool(self) -> Any:
         import multiprocessing
@@ -225,33 +240,65 @@ class ProcessExecutor(Executor):
 
     def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
             batch: int | None = None) -> list[Outcome]:
-        """Send batches to the pool; a batch whose worker died is retried once."""
+        """Send batches to the pool; a batch whose worker died is retried once.
+
+        The pickled function goes with the first batch each worker takes (the others are sent
+        once the first result is in, without it); a function this pool's workers have held
+        since an earlier map goes with none. A worker that turns out not to hold it gets it
+        then. So an arm of one's own (megabytes of compiled models and meshes) is shipped
+        about once per worker, not once per batch.
+        """
+        from concurrent.futures import FIRST_COMPLETED, wait
         from concurrent.futures.process import BrokenProcessPool
 
         items = list(items)
-        digest, payload = _dumps(function)  # a few kB: sent with every batch, unpickled once
+        digest, payload = _dumps(function)
         slices = _batches(len(items), self.workers, batch)
         results: dict[int, list[Outcome]] = {}
         tries = dict.fromkeys(range(len(slices)), 0)
         while len(results) < len(slices):
             if self._pool is None:
                 self._pool = self._new_pool()
+                self._held = set()
+            pool = self._pool
             todo = [i for i in range(len(slices)) if i not in results]
-            futures = {i: self._pool.submit(_run_batch, digest, payload,
-                                                 items[slices[i]]) for i in todo}
+            held = digest in self._held
+            first, rest = (todo, []) if held else (todo[:self.workers], todo[self.workers:])
+
+            def send(i: int, with_payload: bool, pool: Any = pool) -> Any:
+                return pool.submit(_run_batch, digest, payload if with_payload else None,
+                                   items[slices[i]])
+
+            pending = {send(i, not held): i for i in first}
             broken = False
-            for i, fut in futures.items():
-                try:
-                    results[i] = fut.result()
-                except BrokenProcessPool:
-                    broken = True
-                    tries[i] += 1
-                    if tries[i] > 1:
-                        n = slices[i].stop - slices[i].start
-                        results[i] = [Outcome(None, "the worker process died twice")] * n
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    i = pending.pop(fut)
+                    try:
+                        out = fut.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        tries[i] += 1
+                        if tries[i] > 1:
+                            n = slices[i].stop - slices[i].start
+                            results[i] = [Outcome(None, "the worker process died twice")] * n
+                        continue
+                    if isinstance(out, str):  # _MISSING: this worker needs the function
+                        if not broken:
+                            pending[send(i, True)] = i
+                        continue
+                    results[i] = out
+                if rest and not broken:  # every worker holds the function or is taking it
+                    pending.update({send(i, False): i for i in rest})
+                    rest = []
             if broken:
-                self._pool.shutdown(wait=False, cancel_futures=True)
+                pool.shutdown(wait=False, cancel_futures=True)
                 self._pool = None
+        if self._pool is not None:
+            if len(self._held) >= 4 * _CACHE_SIZE:
+                self._held.clear()
+            self._held.add(digest)
         return [o for i in range(len(slices)) for o in results[i]]
 
     def close(self) -> None:

@@ -24,8 +24,11 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .pinocchio_model import PinocchioModel
 
-_COMPILER = ('<compiler discardvisual="true" fusestatic="false" strippath="false" '
-             'angle="radian"{}/>')
+#: MuJoCo's compiler settings for a URDF: each link its own body (a frame), the mesh paths as
+#: given, radians. A user's file also takes inertia from ``<inertial>`` only, as Pinocchio.
+COMPILER = {"discardvisual": "true", "fusestatic": "false", "strippath": "false",
+            "angle": "radian"}
+OWN_COMPILER = {**COMPILER, "inertiafromgeom": "false"}
 
 
 @dataclass(frozen=True)
@@ -37,13 +40,15 @@ class UrdfArm:
     locked: tuple[str, ...]              # joints removed (at 0)
     home: tuple[float, ...] | None       # None: 0, clipped into the joint ranges
     torque_limits: tuple[float, ...] | None = None  # None: the URDF's efforts
-    timestep: float = 0.001
-    own: bool = False                    # a user's file: inertia only from <inertial>
+    timestep: float | None = 0.001       # None: the file's own <option timestep>
+    euler: bool = True                   # False: the file's own <option integrator>
+    own: bool = False                    # a user's file: its own frames and limits rules
 
 
 def inject_compiler(text: str) -> str:
     """The URDF ``text`` with MuJoCo's compiler settings of the loaded arms (their own files)."""
-    return re.sub(r"(<robot\b[^>]*>)", rf"\1<mujoco>{_COMPILER.format('')}</mujoco>", text,
+    settings = " ".join(f'{k}="{v}"' for k, v in COMPILER.items())
+    return re.sub(r"(<robot\b[^>]*>)", rf"\1<mujoco><compiler {settings}/></mujoco>", text,
                   count=1)
 
 
@@ -61,8 +66,10 @@ def description(name: str, mjcf: str, urdf: str, arm: UrdfArm
         spec = mujoco.MjSpec.from_string(mjcf)
     except ValueError as exc:
         raise FileFormatError(f"{name}: MuJoCo cannot read the URDF: {_one_line(exc)}") from exc
-    spec.option.timestep = arm.timestep
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    if arm.timestep is not None:
+        spec.option.timestep = arm.timestep
+    if arm.euler:
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     for j in list(spec.joints):
         if j.name in arm.locked:
             spec.delete(j)
@@ -119,6 +126,7 @@ def _home_within(mj: mujoco.MjModel, names: list[str], home: tuple[float, ...]) 
 
 
 def _limits(name: str, joints: list, given: tuple[float, ...] | None) -> np.ndarray:
+    """The motors' limits [N m or N], (n,): the URDF's efforts, or ``given`` (checked)."""
     if given is None:
         lim = np.array([float(j.actfrcrange[1]) for j in joints])  # the URDF's effort
         bad = [j.name for j, x in zip(joints, lim) if not x > 0]
@@ -127,19 +135,24 @@ def _limits(name: str, joints: list, given: tuple[float, ...] | None) -> np.ndar
                 f"{name}: the URDF gives joints {bad} no effort limit; pass torque_limits")
         return lim
     lim = np.array(given, dtype=float)
-    if lim.shape != (len(joints),) or np.isnan(lim).any() or (lim <= 0).any():
+    if lim.shape != (len(joints),):
         raise InvalidParameterError(f"torque_limits must be {len(joints)} positive numbers (inf "
                                     f"for none), one per joint {[j.name for j in joints]}; "
                                     f"got {list(given)}")
     return lim
 
 
+def _ranges(mj: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """The joints' position ranges MuJoCo simulates, (nv,) each, infinite where unlimited."""
+    lo, hi = np.full(mj.nv, -np.inf), np.full(mj.nv, np.inf)  # one joint per dof (checked)
+    on = np.flatnonzero(mj.jnt_limited)
+    lo[on], hi[on] = mj.jnt_range[on, 0], mj.jnt_range[on, 1]
+    return lo, hi
+
+
 def _default_home(mj: mujoco.MjModel) -> np.ndarray:
-    """Zero, clipped into the joints' ranges (one joint per dof: hinges and slides)."""
-    lo, hi = np.full(mj.nv, -np.inf), np.full(mj.nv, np.inf)
-    limited = np.flatnonzero(mj.jnt_limited)
-    lo[limited], hi[limited] = mj.jnt_range[limited, 0], mj.jnt_range[limited, 1]
-    return np.clip(np.zeros(mj.nv), lo, hi)
+    """Zero, clipped into the joints' ranges."""
+    return np.clip(np.zeros(mj.nv), *_ranges(mj))
 
 
 def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.ndarray,
@@ -162,20 +175,17 @@ def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.
                     f"branches, and each walks it its own way); the library needs one order: "
                     f"lock the joints of the side branches (locked=[...])")
     if arm.own:  # the position limits MuJoCo simulates (it ignores a range of zero width)
-        lo, hi = np.full(mj.nv, -np.inf), np.full(mj.nv, np.inf)
-        on = np.flatnonzero(mj.jnt_limited)
-        lo[on], hi[on] = mj.jnt_range[on, 0], mj.jnt_range[on, 1]
-        model.lowerPositionLimit, model.upperPositionLimit = lo, hi
-    parent = model.getFrameId(arm.ee_parent)
+        model.lowerPositionLimit, model.upperPositionLimit = _ranges(mj)
+    parent = model.getFrameId(arm.ee_parent, pin.FrameType.BODY)  # the link, not a joint
     if parent >= len(model.frames):
         raise PrimitivesError(f"{name}: the URDF has no frame {arm.ee_parent!r}")
     pf = model.frames[parent]
     placement = pf.placement * pin.SE3(np.eye(3), np.array(arm.ee_offset))
     model.addFrame(pin.Frame("ee", pf.parentJoint, parent, placement, pin.FrameType.OP_FRAME))
-    if arm.own:  # a name is the link's where a joint has it too, as in MuJoCo (bodies, sites)
+    if arm.own:  # the links and "ee", as MuJoCo has them (bodies and sites); not the joints
         kinds = (pin.FrameType.OP_FRAME, pin.FrameType.BODY)
-        order = sorted(range(len(model.frames)), key=lambda i: model.frames[i].type in kinds)
-        frames = {model.frames[i].name: i for i in order if model.frames[i].name != "universe"}
+        frames = {f.name: i for i, f in enumerate(model.frames)
+                  if f.type in kinds and f.name != "universe"}
     else:
         frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
     model.gravity.linear = np.array(mj.opt.gravity)

@@ -29,6 +29,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import numpy.typing as npt
 
     from ..simulation import Simulation
+    from ._urdf import UrdfArm
     from .mujoco_model import MujocoModel
     from .pinocchio_model import PinocchioModel
 
@@ -144,9 +145,8 @@ def disagreement(arm: RobotArm, data: mujoco.MjData | None = None) -> str | None
     Compares the mass matrix, the gravity torque and the position of every frame both models
     name (``"ee"`` first) at ``home`` and at one other configuration (relative 1e-6; a frame
     whose name means another place in each model differs there), computing in ``data`` (its
-    state is overwritten;
-    a new ``MjData`` by default). An arm from :func:`load` holds models that agree (a test
-    checks every quantity): it is not computed again.
+    state is overwritten; a new ``MjData`` by default). An arm from :func:`load` holds models
+    that agree (a test checks every quantity): it is not computed again.
     """
     source = _DESCRIPTIONS.get(arm.name)
     if source is not None and source.made(arm):
@@ -316,13 +316,18 @@ def _files_naming(dist: importlib.metadata.Distribution, *words: str) -> Iterato
     yield from (str(importlib.metadata.PackagePath(row[0])) for row in csv.reader(lines) if row)
 
 
-_URDF_ARMS = {  # the file under example-robot-data's robots folder, and the arm of it
-    "panda": ("panda_description/urdf/panda.urdf", (
-        "panda_hand_tcp", (0.0, 0.0, 0.0), ("panda_finger_joint1", "panda_finger_joint2"),
-        (0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4))),
-    "ur5": ("ur_description/urdf/ur5_robot.urdf", (
-        "tool0", (0.0, 0.0, 0.0), (), (0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0))),
-}
+def _urdf_arms() -> dict[str, tuple[str, UrdfArm]]:
+    """The file under example-robot-data's robots folder, and the arm made of it."""
+    from ._urdf import UrdfArm
+
+    return {
+        "panda": ("panda_description/urdf/panda.urdf", UrdfArm(
+            "panda_hand_tcp", (0.0, 0.0, 0.0), ("panda_finger_joint1", "panda_finger_joint2"),
+            (0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4))),
+        "ur5": ("ur_description/urdf/ur5_robot.urdf", UrdfArm(
+            "tool0", (0.0, 0.0, 0.0), (),
+            (0.0, -np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, 0.0))),
+    }
 
 
 def _urdf_text(root: Path, rel: str) -> str:
@@ -337,12 +342,11 @@ def _urdf_text(root: Path, rel: str) -> str:
 
 def _from_urdf(name: str) -> _Description:
     # as robots.from_urdf reads a user's URDF (see robots/_urdf.py), with our constants
-    from ._urdf import UrdfArm, description, inject_compiler
+    from ._urdf import description, inject_compiler
 
-    rel, (ee, offset, locked, home) = _URDF_ARMS[name]
+    rel, arm = _urdf_arms()[name]
     text = _urdf_text(example_robot_data_path(), rel)
-    return _Description(name, *description(name, inject_compiler(text), text,
-                                           UrdfArm(ee, offset, locked, home)))
+    return _Description(name, *description(name, inject_compiler(text), text, arm))
 
 
 _LOADERS: dict[str, tuple[Callable[[], _Description], str]] = {

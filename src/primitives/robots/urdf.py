@@ -17,7 +17,7 @@ import numpy as np
 
 from .._validation import as_vector, positive
 from ..errors import FileFormatError, InvalidParameterError, MissingFileError, UnknownNameError
-from ._urdf import UrdfArm, description
+from ._urdf import OWN_COMPILER, UrdfArm, description
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy.typing as npt
@@ -36,7 +36,7 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
               home: npt.ArrayLike | None = None, torque_limits: npt.ArrayLike | None = None,
               package_dirs: Mapping[str, str | os.PathLike[str]]
               | Sequence[str | os.PathLike[str]] | str | os.PathLike[str] | None = None,
-              collisions: bool = True, timestep: float = 0.001,
+              collisions: bool = True, timestep: float | None = None,
               name: str | None = None) -> RobotArm:
     """An arm of one's own from its URDF, with both backends read from the same file.
 
@@ -63,8 +63,10 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
     collisions : bool
         Keep the collision geometry (MuJoCo reads STL, OBJ and MSH meshes). ``False`` drops it
         (the arm then touches nothing), for a URDF whose collision meshes are in another format.
-    timestep : float
-        MuJoCo's physics step [s].
+    timestep : float, optional
+        MuJoCo's physics step [s]: the file's own ``<mujoco><option timestep>`` if it has one,
+        else 0.001. The integrator is the file's ``<option integrator>`` if it names one, else
+        Euler.
     name : str, optional
         The arm's name; the URDF's ``<robot name>`` by default.
 
@@ -100,16 +102,23 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
     if isinstance(locked, str | bytes):
         raise InvalidParameterError(f"locked must be a list of joint names; got the string "
                                     f"{locked!r} (write locked=[{locked!r}])")
+    if not isinstance(locked, Iterable):
+        raise InvalidParameterError(f"locked must be a list of joint names; got {locked!r}")
     file = Path(path)
     if not file.is_file():
         what = "is a folder, not a file" if file.is_dir() else "does not exist"
         raise MissingFileError(f"path {str(file)!r} {what}")
     root = _parse(file)
+    option = root.find("mujoco/option")
+    own = {} if option is None else option.attrib
+    if timestep is None and "timestep" not in own:
+        timestep = 0.001
     spec = UrdfArm(_name(ee, "ee"), tuple(as_vector(ee_offset, "ee_offset", 3).tolist()),
                    tuple(_name(j, "locked") for j in locked),
                    None if home is None else tuple(as_vector(home, "home").tolist()),
                    None if torque_limits is None else _torque_limits(torque_limits),
-                   positive(timestep, "timestep"), own=True)
+                   None if timestep is None else positive(timestep, "timestep"),
+                   euler="integrator" not in own, own=True)
     _check_structure(root, spec)
     _resolve_meshes(root, file, _folders(package_dirs), collisions)
     label = _name(name if name is not None else root.get("name") or file.stem, "name")
@@ -131,6 +140,7 @@ def _name(x: object, what: str) -> str:
 
 
 def _torque_limits(x: npt.ArrayLike) -> tuple[float, ...]:
+    """Positive numbers, inf allowed (their count is checked once the joints are known)."""
     try:
         lim = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
@@ -147,11 +157,21 @@ def _folders(package_dirs: Mapping[str, str | os.PathLike[str]]
     """``package_dirs`` as a mapping of packages to folders or a list of folders."""
     if package_dirs is None:
         return None
+    what = ("package_dirs must be a folder, folders, or a mapping of package names to "
+            "folders; got ")
     if isinstance(package_dirs, str | os.PathLike):
         return [Path(package_dirs)]  # one folder
     if isinstance(package_dirs, Mapping):
-        return {str(k): Path(v) for k, v in package_dirs.items()}
-    return [Path(d) for d in package_dirs]
+        if not all(isinstance(k, str) and isinstance(v, str | os.PathLike)
+                   for k, v in package_dirs.items()):
+            raise InvalidParameterError(f"{what}{package_dirs!r}")
+        return {k: Path(v) for k, v in package_dirs.items()}
+    if not isinstance(package_dirs, Iterable):
+        raise InvalidParameterError(f"{what}{package_dirs!r}")
+    folders = list(package_dirs)
+    if not all(isinstance(d, str | os.PathLike) for d in folders):
+        raise InvalidParameterError(f"{what}{package_dirs!r}")
+    return [Path(d) for d in folders]
 
 
 def _parse(file: Path) -> ET.Element:
@@ -259,9 +279,7 @@ def _mujoco_text(root: ET.Element) -> str:
     compiler = block.find("compiler")
     if compiler is None:
         compiler = ET.SubElement(block, "compiler")
-    # each link its own body (a frame), paths as given, radians, inertia from <inertial> only
-    for k, v in (("discardvisual", "true"), ("fusestatic", "false"), ("strippath", "false"),
-                 ("angle", "radian"), ("inertiafromgeom", "false")):
+    for k, v in OWN_COMPILER.items():
         compiler.set(k, v)
     return ET.tostring(tree, encoding="unicode")
 
