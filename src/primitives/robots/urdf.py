@@ -74,7 +74,7 @@ def from_urdf(path: str | os.PathLike[str], ee: str, *,
     -------
     RobotArm
         With its Pinocchio model built, and MuJoCo's reading of the file checked against it
-        (see :func:`~primitives.robots.library.disagreement`). The joints' position limits are
+        (``primitives.robots.library.disagreement``). The joints' position limits are
         those MuJoCo simulates (it ignores a range of zero width), in both models.
 
     Raises
