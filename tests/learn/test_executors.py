@@ -208,3 +208,19 @@ def test_a_heavy_function_is_shipped_about_once_per_worker_not_per_batch(tmp_pat
             g.data = g.data + k + 1  # five other functions, each its own bytes
             ex.map(g, [0, 1], batch=1)
         assert [o.value for o in ex.map(fn, [3, 4], batch=1)] == [3.0, 4.0]
+
+
+def _die_on_one(x: int) -> int:
+    if x == 1:
+        os._exit(1)
+    return x
+
+
+def test_a_worker_death_is_reported_on_its_own_batch_only_and_the_pool_recovers() -> None:
+    with ProcessExecutor(2) as ex:
+        for _ in range(5):  # a death while other batches are under way, or being sent
+            out = ex.map(_die_on_one, list(range(8)), batch=1)
+            assert [i for i, o in enumerate(out) if o.error] == [1]
+            assert out[1].error == "the worker process died twice"
+            assert [o.value for i, o in enumerate(out) if i != 1] == [0, 2, 3, 4, 5, 6, 7]
+        assert [o.value for o in ex.map(abs, [-1, -2])] == [1, 2]  # the executor still works

@@ -381,3 +381,19 @@ def test_what_a_second_review_found(tmp_path: Path) -> None:
             from_urdf(XARM, "link7", package_dirs=bad)  # type: ignore[arg-type]
     with pytest.raises(InvalidParameterError, match="locked must be a list"):
         from_urdf(XARM, "link7", locked=None)  # type: ignore[arg-type]
+
+
+def test_what_the_files_own_mujoco_element_cannot_do_is_refused_up_front(tmp_path: Path) -> None:
+    body = (f'<robot name="a"><mujoco>{{}}</mujoco><link name="b"/>{_link("l1")}{_link("l2")}'
+            f'{_joint("j1", "b", "l1", x=0.0)}{_joint("j2", "l1", "l2")}</robot>')
+    with pytest.raises(InvalidParameterError, match="RK4"):
+        from_urdf(_urdf(tmp_path, body.format('<option integrator="RK4"/>')), "l2")
+    with pytest.raises(InvalidParameterError, match=r"<option timestep> must be a positive"):
+        from_urdf(_urdf(tmp_path, body.format('<option timestep="0"/>')), "l2")
+    # gravity off in the file: off in both models (the check would refuse a mismatch)
+    arm = from_urdf(_urdf(tmp_path, body.format('<option><flag gravity="disable"/></option>')),
+                    "l2")
+    arm.model.update([0.3, 0.2], [0.0, 0.0])
+    np.testing.assert_array_equal(arm.model.gravity(), [0.0, 0.0])
+    with pytest.raises(InvalidParameterError, match="link named 'ee'"):
+        from_urdf(_urdf(tmp_path, body.format("").replace('"l2"', '"ee"')), "l1")

@@ -24,8 +24,8 @@ sequential one returns, bit for bit.
 * :class:`SequentialExecutor`: in this process, one after another.
 * :class:`ProcessExecutor`: local processes (:mod:`concurrent.futures`; forked on Linux, so
   they start with everything imported; spawned elsewhere, where a script needs the
-  ``if __name__ == "__main__":`` guard). A worker that dies is replaced and its batch retried
-  once.
+  ``if __name__ == "__main__":`` guard). A worker that dies is replaced and the batches under
+  way are retried; a batch that kills its worker again is reported, the others are not.
 * :class:`RayExecutor`: Ray tasks (``pip install primitives[ray]``). Call ``ray.init`` yourself
   (``ray.init(address="auto")`` on a cluster), or set ``RAY_ADDRESS``; otherwise a local Ray is
   started. Ray retries a task whose worker died once (``max_retries=1``).
@@ -240,7 +240,12 @@ class ProcessExecutor(Executor):
 
     def map(self, function: Callable[[Any], Any], items: Sequence[Any], *,
             batch: int | None = None) -> list[Outcome]:
-        """Send batches to the pool; a batch whose worker died is retried once.
+        """Send batches to the pool; the batches of a pool whose worker died are retried.
+
+        A worker that dies breaks the whole pool, so every batch still under way is sent again
+        to a new one. If the pool breaks a second time, the remaining batches run one at a
+        time, and a batch that kills its worker alone is reported as "the worker process died
+        twice" (the other batches' items are not: they were only under way when it died).
 
         The pickled function goes with the first batch each worker takes (the others are sent
         once the first result is in, without it); a function this pool's workers have held
@@ -248,58 +253,83 @@ class ProcessExecutor(Executor):
         then. So an arm of one's own (megabytes of compiled models and meshes) is shipped
         about once per worker, not once per batch.
         """
-        from concurrent.futures import FIRST_COMPLETED, wait
-        from concurrent.futures.process import BrokenProcessPool
-
         items = list(items)
         digest, payload = _dumps(function)
         slices = _batches(len(items), self.workers, batch)
         results: dict[int, list[Outcome]] = {}
-        tries = dict.fromkeys(range(len(slices)), 0)
+        breaks = 0
         while len(results) < len(slices):
-            if self._pool is None:
-                self._pool = self._new_pool()
-                self._held = set()
-            pool = self._pool
             todo = [i for i in range(len(slices)) if i not in results]
-            held = digest in self._held
-            first, rest = (todo, []) if held else (todo[:self.workers], todo[self.workers:])
-
-            def send(i: int, with_payload: bool, pool: Any = pool) -> Any:
-                return pool.submit(_run_batch, digest, payload if with_payload else None,
-                                   items[slices[i]])
-
-            pending = {send(i, not held): i for i in first}
-            broken = False
-            while pending:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    i = pending.pop(fut)
-                    try:
-                        out = fut.result()
-                    except BrokenProcessPool:
-                        broken = True
-                        tries[i] += 1
-                        if tries[i] > 1:
-                            n = slices[i].stop - slices[i].start
-                            results[i] = [Outcome(None, "the worker process died twice")] * n
-                        continue
-                    if isinstance(out, str):  # _MISSING: this worker needs the function
-                        if not broken:
-                            pending[send(i, True)] = i
-                        continue
-                    results[i] = out
-                if rest and not broken:  # every worker holds the function or is taking it
-                    pending.update({send(i, False): i for i in rest})
-                    rest = []
-            if broken:
-                pool.shutdown(wait=False, cancel_futures=True)
-                self._pool = None
+            if breaks >= 2:  # find the batch that kills its worker: one at a time
+                for i in todo:
+                    out = self._round(digest, payload, items, slices, [i], alone=True)
+                    results[i] = out.get(i) or [Outcome(None, "the worker process died twice")] \
+                        * (slices[i].stop - slices[i].start)
+                break
+            done = self._round(digest, payload, items, slices, todo)
+            results.update(done)
+            if len(done) < len(todo):
+                breaks += 1
         if self._pool is not None:
             if len(self._held) >= 4 * _CACHE_SIZE:
                 self._held.clear()
             self._held.add(digest)
         return [o for i in range(len(slices)) for o in results[i]]
+
+    def _round(self, digest: str, payload: bytes, items: list[Any], slices: list[slice],
+               todo: list[int], alone: bool = False) -> dict[int, list[Outcome]]:
+        """Run the batches ``todo`` on the pool (a new one if none); those that finished.
+
+        A batch missing from the result was under way when a worker died: the pool is then
+        shut down, to be replaced by the next round.
+        """
+        from concurrent.futures import FIRST_COMPLETED, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        if self._pool is None:
+            self._pool = self._new_pool()
+            self._held = set()
+        pool = self._pool
+        held = digest in self._held and not alone
+        first, rest = (todo, []) if held else (todo[:self.workers], todo[self.workers:])
+        done: dict[int, list[Outcome]] = {}
+        pending: dict[Any, int] = {}
+        broken = False
+
+        def send(batches: list[int], with_payload: bool) -> None:
+            nonlocal broken
+            for i in batches:
+                if broken:
+                    return
+                try:
+                    fut = pool.submit(_run_batch, digest, payload if with_payload else None,
+                                      items[slices[i]])
+                except (BrokenProcessPool, RuntimeError):  # died since: the pool refuses
+                    broken = True
+                    return
+                pending[fut] = i
+
+        send(first, not held)
+        while pending:
+            ready, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in ready:
+                i = pending.pop(fut)
+                try:
+                    out = fut.result()
+                except BrokenProcessPool:
+                    broken = True
+                    continue
+                if isinstance(out, str):  # _MISSING: this worker needs the function
+                    send([i], True)
+                    continue
+                done[i] = out
+            if rest:  # every worker holds the function or is taking it
+                send(rest, False)
+                rest = []
+        if broken:
+            pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+        return done
 
     def close(self) -> None:
         """Shut the pool down."""

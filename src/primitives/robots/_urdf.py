@@ -102,6 +102,13 @@ def description(name: str, mjcf: str, urdf: str, arm: UrdfArm
                 if "mass and inertia" in str(exc) else "")
         raise FileFormatError(
             f"{name}: MuJoCo cannot compile the URDF: {_one_line(exc)}{hint}") from exc
+    if arm.own:  # what the file's own <option> may have set, refused here by name
+        from .mujoco_model import check_simulable
+
+        if not (np.isfinite(mj.opt.timestep) and mj.opt.timestep > 0.0):
+            raise InvalidParameterError(f"{name}: the file's <option timestep> must be a "
+                                        f"positive number of seconds; got {mj.opt.timestep}")
+        check_simulable(mj)
     names = [j.name for j in joints]
     home = _default_home(mj) if arm.home is None else _home_within(mj, names, arm.home)
 
@@ -157,6 +164,7 @@ def _default_home(mj: mujoco.MjModel) -> np.ndarray:
 
 def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.ndarray,
                mj: mujoco.MjModel) -> PinocchioModel:
+    import mujoco
     import pinocchio as pin
 
     from .pinocchio_model import PinocchioModel
@@ -188,5 +196,6 @@ def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.
                   if f.type in kinds and f.name != "universe"}
     else:
         frames = {f.name: i for i, f in enumerate(model.frames) if f.name != "universe"}
-    model.gravity.linear = np.array(mj.opt.gravity)
+    off = mj.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_GRAVITY  # <flag gravity="disable">
+    model.gravity.linear = np.zeros(3) if off else np.array(mj.opt.gravity)
     return PinocchioModel(model, torque_limits=limits, frames=frames)

@@ -189,6 +189,9 @@ def _check_structure(root: ET.Element, spec: UrdfArm) -> None:
     links = [link.get("name", "") for link in root.findall("link")]
     if spec.ee_parent not in links:
         raise UnknownNameError("link", spec.ee_parent, links)
+    if "ee" in links:
+        raise InvalidParameterError("the URDF has a link named 'ee', the name of the end "
+                                    "effector's frame in both models: rename the link")
     joints = {j.get("name", ""): j for j in root.findall("joint")}  # not those of transmissions
     movable = [n for n, j in joints.items() if j.get("type") != "fixed"]
     for n in spec.locked:
