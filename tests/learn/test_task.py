@@ -147,3 +147,25 @@ def test_task_refuses_bad_arguments() -> None:
         pm.learn.Task(task.robot, task.policy, 3.0, 1.0)  # type: ignore[arg-type]
     with pytest.raises(InvalidParameterError, match="unknown option"):
         pm.learn.optimize(task, "pibb", updates=1, samples=3, bogus=1)
+
+
+def test_a_disturbance_frame_is_checked_when_the_task_is_made_and_may_be_a_body() -> None:
+    from primitives.learn.task import _with_payload
+
+    stock = small_task()
+    arm = stock.robot
+    bad = pm.learn.Disturbance(payload=0.5, frame="hand")
+    with pytest.raises(pm.errors.UnknownNameError, match=r"hand.*'ee'.*'link2'"):
+        pm.learn.Task(arm, stock.policy, stock.cost, 0.3, disturbance=bad)
+    # a body: the mass sits at its origin (the inertia about the body's new centre of mass)
+    heavy = _with_payload(arm, "link2", 0.5).mj_model
+    b = heavy.body("link2").id
+    m0, c0 = arm.mj_model.body_mass[b], arm.mj_model.body_ipos[b]
+    assert heavy.body_mass[b] == pytest.approx(m0 + 0.5)
+    np.testing.assert_allclose(heavy.body_ipos[b], m0 * c0 / (m0 + 0.5), atol=1e-12)
+    # and a task on it runs, natively as on the Python path, to the same cost
+    dist = pm.learn.Disturbance(payload=0.5, frame="link2")
+    costs = [pm.learn.Task(arm, stock.policy, stock.cost, 0.3, q=stock.q, disturbance=dist,
+                           engine=e).evaluate(stock.policy.parameters, [3]).cost
+             for e in ("python", "native")]
+    assert np.isfinite(costs[0]) and costs[0] == pytest.approx(costs[1], abs=1e-9)

@@ -26,7 +26,7 @@ import numpy.typing as npt
 
 from .._validation import as_name, as_vector, nonnegative, positive, readonly
 from ..actions import Action, BoundAction
-from ..errors import InvalidParameterError, PrimitivesError
+from ..errors import InvalidParameterError, PrimitivesError, UnknownNameError
 from ..robots.protocol import Robot
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -129,19 +129,36 @@ class _BoundNoisy(BoundAction):
         return self.inner.torque(k, t)
 
 
-def _with_payload(arm: RobotArm, site: str, mass: float) -> RobotArm:
-    """The arm with a point mass at ``site`` in its MuJoCo model only (a copy)."""
+def _frame_check(arm: RobotArm, frame: str) -> None:
+    """Refuse, at the boundary, a disturbance frame that is neither a site nor a body."""
+    import mujoco
+
+    m = arm.mj_model
+    as_name(frame, "frame", "frame")  # mj_name2id crashes on None
+    if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame) < 0 and \
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame) < 0:
+        names = [m.site(i).name for i in range(m.nsite)] + [m.body(i).name
+                                                            for i in range(1, m.nbody)]
+        raise UnknownNameError("disturbance frame (a MuJoCo site or body)", frame, names)
+
+
+def _with_payload(arm: RobotArm, frame: str, mass: float) -> RobotArm:
+    """The arm with a point mass at ``frame`` in its MuJoCo model only (a copy).
+
+    ``frame`` is a site, or a body (the mass then sits at the body's origin).
+    """
     import mujoco
 
     from ..robots.library import with_mujoco_model
 
     m = copy.copy(arm.mj_model)
-    as_name(site, "payload frame", "site")  # mj_name2id crashes on None
-    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site)
-    if sid < 0:
-        raise InvalidParameterError(f"payload frame {site!r} is not a MuJoCo site")
-    b = int(m.site_bodyid[sid])
-    m0, c0, r = float(m.body_mass[b]), m.body_ipos[b].copy(), m.site_pos[sid].copy()
+    _frame_check(arm, frame)
+    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame)
+    if sid >= 0:  # a site wins a name it shares with a body, as everywhere
+        b, r = int(m.site_bodyid[sid]), m.site_pos[sid].copy()
+    else:
+        b, r = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame), np.zeros(3)
+    m0, c0 = float(m.body_mass[b]), m.body_ipos[b].copy()
     flat = np.zeros(9)
     mujoco.mju_quat2Mat(flat, m.body_iquat[b])
     R = flat.reshape(3, 3)
@@ -230,6 +247,8 @@ class Task:
             raise InvalidParameterError("cost must be a callable cost(record) -> float")
         if disturbance is not None and not isinstance(disturbance, Disturbance):
             raise InvalidParameterError(f"disturbance must be a Disturbance; got {disturbance!r}")
+        if disturbance is not None and (disturbance.force > 0 or disturbance.payload > 0):
+            _frame_check(robot, disturbance.frame)  # here, not as every episode's error
         if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
             raise InvalidParameterError(f"repeats must be a positive integer; got {repeats!r}")
         if control_model not in ("pinocchio", "mujoco"):
