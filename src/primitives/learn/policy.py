@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._validation import _check_finite, as_vector, positive, readonly, unchecked
+from ..actions import Action, as_action
 from ..dmp import DMP
 from ..eda.variable import Schedule, VariableTaskImpedance
 from ..errors import InvalidParameterError, ShapeError
@@ -67,6 +68,12 @@ class ImpedancePolicy:
     exploration : (float, float), optional
         Initial exploration (standard deviations) of the DMP parameters as a fraction of the
         reach ``|goal - start|`` (at least 0.1 m), and of the log-stiffness; ``(0.1, 0.3)``.
+    extra : Action, optional
+        Fixed terms added to the learned impedance in every episode, not learned. The task
+        impedance holds the hand only: on an arm with gravity add
+        :class:`~primitives.eda.GravityCompensation`, on a redundant arm
+        :class:`~primitives.eda.JointDamping` (``GravityCompensation() + JointDamping(2.0)``,
+        say); the planar arms of the paper need neither.
     """
 
     virtual: DMP
@@ -80,12 +87,14 @@ class ImpedancePolicy:
     frame: str
     learn_goal: bool
     exploration_scales: tuple[float, float]
+    extra: Action | None
 
     def __init__(self, virtual: DMP, start: npt.ArrayLike, goal: npt.ArrayLike,
                  duration: float = 1.0, *, t0: float = 0.0,
                  stiffness: Schedule | float = 200.0, damping_ratio: float = 1.0,
                  mass: float | None = None, frame: str = "ee", learn_goal: bool = False,
-                 exploration: tuple[float, float] = (0.1, 0.3)) -> None:
+                 exploration: tuple[float, float] = (0.1, 0.3),
+                 extra: Action | None = None) -> None:
         if not isinstance(virtual, DMP) or virtual.kind != "discrete" or virtual.n_dims != 3:
             raise InvalidParameterError(
                 f"virtual must be a discrete DMP with 3 dimensions; got {virtual!r}")
@@ -106,8 +115,9 @@ class ImpedancePolicy:
                         ("damping_ratio", positive(damping_ratio, "damping_ratio",
                                                    allow_zero=True)),
                         ("mass", None if mass is None else positive(mass, "mass")),
-                        ("frame", str(frame)), ("learn_goal", bool(learn_goal)),
-                        ("exploration_scales", ex)):
+                        ("frame", _frame_name(frame)), ("learn_goal", bool(learn_goal)),
+                        ("exploration_scales", ex),
+                        ("extra", None if extra is None else as_action(extra))):
             object.__setattr__(self, name, v)
 
     # --- the parameter vector -------------------------------------------------------------
@@ -187,11 +197,12 @@ class ImpedancePolicy:
             return self.stiffness(t)
         return np.full(np.shape(t), float(self.stiffness))
 
-    def action(self, times: npt.ArrayLike) -> VariableTaskImpedance:
-        """The impedance this policy commands, its virtual trajectory sampled on ``times``."""
-        return VariableTaskImpedance(self.stiffness, self.virtual_trajectory(times),
-                                     damping_ratio=self.damping_ratio, mass=self.mass,
-                                     frame=self.frame)
+    def action(self, times: npt.ArrayLike) -> Action:
+        """The impedance this policy commands, plus ``extra``, sampled on ``times`` [s]."""
+        imp = VariableTaskImpedance(self.stiffness, self.virtual_trajectory(times),
+                                    damping_ratio=self.damping_ratio, mass=self.mass,
+                                    frame=self.frame)
+        return imp if self.extra is None else imp + self.extra
 
     def activations(self, times: npt.ArrayLike) -> np.ndarray:
         """How much each parameter acts at each time, shape (m, n_parameters), in [0, 1].
@@ -222,6 +233,12 @@ class ImpedancePolicy:
 
 #: The fields of a policy, in order (what :meth:`ImpedancePolicy._copy_with` copies).
 _FIELDS = tuple(f.name for f in dataclasses.fields(ImpedancePolicy))
+
+
+def _frame_name(frame: object) -> str:
+    if not isinstance(frame, str) or not frame:
+        raise InvalidParameterError(f"frame must be a frame's name; got {frame!r}")
+    return frame
 
 
 def _log_bounds(schedule: Schedule) -> tuple[float, float]:

@@ -57,7 +57,8 @@ class Disturbance:
         controller reads (the simulated arm moves with its true state).
     payload : float
         Largest extra mass [kg] at ``frame`` (uniform in ``[0, payload]``) that the simulated
-        arm carries and the controller's model does not know.
+        arm carries. A controller on ``control_model="pinocchio"`` does not know it (its model
+        is the arm's); one on ``"mujoco"`` reads the simulated model, the payload included.
     frame : str
         Where forces push and the payload sits (a MuJoCo site or body).
     """
@@ -139,7 +140,7 @@ def _frame_check(arm: RobotArm, frame: str) -> None:
             mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame) < 0:
         names = [m.site(i).name for i in range(m.nsite)] + [m.body(i).name
                                                             for i in range(1, m.nbody)]
-        raise UnknownNameError("disturbance frame (a MuJoCo site or body)", frame, names)
+        raise UnknownNameError("frame (a MuJoCo site or body)", frame, names)
 
 
 def _with_payload(arm: RobotArm, frame: str, mass: float) -> RobotArm:
@@ -173,6 +174,7 @@ def _with_payload(arm: RobotArm, frame: str, mass: float) -> RobotArm:
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, V.ravel())
     m.body_mass[b], m.body_ipos[b], m.body_inertia[b], m.body_iquat[b] = m1, c1, w, q
+    mujoco.mj_setConst(m, mujoco.MjData(m))  # the constants derived from the masses, anew
     return with_mujoco_model(arm, m)
 
 
@@ -249,6 +251,10 @@ class Task:
             raise InvalidParameterError(f"disturbance must be a Disturbance; got {disturbance!r}")
         if disturbance is not None and (disturbance.force > 0 or disturbance.payload > 0):
             _frame_check(robot, disturbance.frame)  # here, not as every episode's error
+        _frame_check(robot, "ee")  # every episode records the hand
+        frame = getattr(policy, "frame", None)
+        if isinstance(frame, str) and frame not in robot.frames:
+            raise UnknownNameError("policy frame", frame, robot.frames)
         if isinstance(repeats, bool) or not isinstance(repeats, int) or repeats < 1:
             raise InvalidParameterError(f"repeats must be a positive integer; got {repeats!r}")
         if control_model not in ("pinocchio", "mujoco"):
@@ -271,6 +277,7 @@ class Task:
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
         del state["_local"]  # the robot pickles itself (RobotArm.__reduce__)
+        state.pop("_pinocchio_reason", None)  # worked out again where needed: the bytes stay
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -329,6 +336,15 @@ class Task:
         from ..native._program import Push
         from ..simulation.checks import step_count
 
+        if self.control_model == "pinocchio":
+            if "_pinocchio_reason" not in self.__dict__:  # once per task (and per worker)
+                from ..native._engine import pinocchio_reason
+
+                self._pinocchio_reason = pinocchio_reason(self.robot)
+            if self._pinocchio_reason is not None:
+                warnings.warn(f"running on the Python path: {self._pinocchio_reason}",
+                              NativeFallbackWarning, stacklevel=3)
+                return None
         pushes: list[Push] = []
         noise, controller = None, None
         if draw is not None:
@@ -357,6 +373,9 @@ class Task:
             return Episode(math.inf, None, f"{type(exc).__name__}: {exc}")
         except Exception as exc:  # noqa: BLE001 - a user's cost function: report, do not stop
             return Episode(math.inf, None, f"{type(exc).__name__}: {exc}")
+        if c.ndim == 1 and c.shape[0] != run.t.shape[0]:
+            return Episode(math.inf, None, f"the cost returned {c.shape[0]} per-tick values for "
+                           f"an episode of {run.t.shape[0]} ticks (one per tick, or one number)")
         steps = c if c.ndim == 1 else None
         total = float(c.sum()) if c.ndim == 1 else float(c) if c.ndim == 0 else math.nan
         if c.ndim > 1 or not math.isfinite(total):

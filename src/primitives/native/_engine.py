@@ -52,6 +52,22 @@ def model_reason(m: mujoco.MjModel) -> str | None:
     return None
 
 
+def pinocchio_reason(arm: RobotArm) -> str | None:
+    """Why a controller on ``control_model="pinocchio"`` cannot run natively on ``arm``.
+
+    The native engine computes with MuJoCo's model; that is the Pinocchio controller's only
+    where the arm's two models describe one arm (always, for an arm from ``load``). Otherwise
+    (a controller's model error on purpose, say) the run stays on the Python path.
+    """
+    from ..robots.library import disagreement
+
+    why = disagreement(arm)
+    if why is None:
+        return None
+    return (f"the native engine computes with the MuJoCo model, and this arm's Pinocchio model, "
+            f"which control_model='pinocchio' computes with, differs from it ({why})")
+
+
 def _native(arm: RobotArm, acts: Sequence[Action], steps: int, q0: np.ndarray, dq0: np.ndarray,
             frames: tuple[str, ...], threads: int, vmax: float,
             pushes: Sequence[Sequence[Push]] | None = None,

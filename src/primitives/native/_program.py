@@ -317,7 +317,23 @@ def _grid_force(virtual: Trajectory, K: np.ndarray, B: np.ndarray, times: np.nda
     return virtual._evaluate(times, 0) @ K.T + virtual._evaluate(times, 1) @ B.T
 
 
+def _subtree_masses(model: mujoco.MjModel) -> list[float]:
+    """Each body's subtree mass summed from ``body_mass`` (children come after parents)."""
+    sub = model.body_mass.tolist()
+    parent = model.body_parentid.tolist()
+    for b in range(model.nbody - 1, 0, -1):
+        sub[parent[b]] += sub[b]
+    return sub
+
+
 def _gravity_params(model: mujoco.MjModel, w: float) -> np.ndarray:
+    # the callback reads MuJoCo's subtree masses and centres of mass, which MuJoCo derives from
+    # body_mass when the model is compiled (mj_setConst): after masses were edited without it,
+    # they are stale and the gravity torque wrong, so such a model runs on the Python path
+    sub, stale = _subtree_masses(model), model.body_subtreemass.tolist()
+    if any(abs(a - b) > 1e-9 * max(1.0, abs(a)) for a, b in zip(sub, stale)):
+        raise Unsupported("the model's subtree masses are stale (body masses edited without "
+                          "mujoco.mj_setConst(model, mujoco.MjData(model)))")
     # MuJoCo's own gravity torque (mj_rne, the Python path) is zero when gravity is disabled
     off = model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_GRAVITY
     rows = [[w, *(np.zeros(3) if off else model.opt.gravity)]]

@@ -79,9 +79,11 @@ class RobotArm:
         """The compiled MuJoCo model (shared; simulations copy what they change).
 
         An arm from :func:`load` shares it with every arm of its name: do not edit it in place.
-        For other masses or options, edit a copy (``copy.deepcopy``) and make an arm of it,
-        ``RobotArm(arm.name, arm.model, copy, arm.home)``, which ``control_model="auto"``
-        then checks against the Pinocchio model.
+        For other masses or options, edit a copy (``copy.deepcopy``), derive its constants
+        again (``mujoco.mj_setConst(copy, mujoco.MjData(copy))``: MuJoCo's subtree masses,
+        which the native engine's gravity compensation reads, follow the masses only then)
+        and make an arm of it, ``RobotArm(arm.name, arm.model, copy, arm.home)``, which
+        ``control_model="auto"`` then checks against the Pinocchio model.
         """
         return self._mj_model
 

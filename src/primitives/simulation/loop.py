@@ -214,7 +214,9 @@ class Simulation:
             joint and task impedances (constant or variable), damping, repellers and gravity
             compensation, in a torque limit or not, and this simulation's pushes. It computes
             from MuJoCo's own kinematics, so its record equals this run's with
-            ``control_model="mujoco"`` to rounding (``meta["engine"]`` is ``"native"``); the
+            ``control_model="mujoco"`` to rounding (``meta["engine"]`` is ``"native"``), and
+            the ``"pinocchio"`` run's wherever the arm's two models agree (an arm whose
+            Pinocchio model differs on purpose runs here); the
             simulation's data is left at the run's end state, as here. A run it cannot take
             (another controller, scripted events, ``record_every > 1``, numba missing) runs
             here instead, with a
@@ -284,10 +286,16 @@ class Simulation:
         from ..native._engine import NativeFallbackWarning, _native
         from ..native._program import Push as NativePush
 
+        if self.control_model == "pinocchio" and not hasattr(self, "_pinocchio_reason"):
+            from ..native._engine import pinocchio_reason
+
+            self._pinocchio_reason = pinocchio_reason(self.arm)  # once per simulation
         if self._events:
             reason = "scripted events run on the Python path only"
         elif every != 1:
             reason = "the native engine records every step (record_every=1)"
+        elif self.control_model == "pinocchio" and self._pinocchio_reason is not None:
+            reason = self._pinocchio_reason
         else:
             pushes = [NativePush(p.frame, p.force, p.t0, p.t1, p.torque) for p in self._pushes]
             final: list[np.ndarray] = []
