@@ -130,3 +130,10 @@ def test_a_per_tick_cost_of_the_wrong_length_is_said_so() -> None:
     assert ep.cost == np.inf and "10 per-tick values for an episode of 200 ticks" in ep.error
     right = pm.learn.Task(task.robot, task.policy, lambda r: np.ones(len(r.t)), 0.2)
     assert right.episode(task.policy.parameters).cost == 200.0
+
+
+def test_a_pulse_window_after_the_episode_is_refused() -> None:
+    task = make_task("reach").task
+    late = pm.learn.Disturbance(force=5.0, window=(2.0, 3.0))
+    with pytest.raises(pm.errors.InvalidParameterError, match=r"window \(2.0, 3.0\) starts after"):
+        pm.learn.Task(task.robot, task.policy, task.cost, 1.5, disturbance=late)

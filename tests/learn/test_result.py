@@ -69,3 +69,17 @@ def test_a_result_file_is_plain_npz_and_other_files_are_refused(tmp_path: Path) 
     with pytest.raises(FileFormatError):
         pm.learn.LearningResult.load(other)
     assert r.plot() is not None
+
+
+def test_resuming_onto_another_task_is_refused(tmp_path: Path) -> None:
+    base = small_task()
+    path = tmp_path / "run.learn.npz"
+    pm.learn.optimize(base, "pibb", updates=2, samples=4, seed=3, resume=path)
+    other = pm.learn.Task(base.robot, base.policy, lambda run: 2.0 * base.cost(run),
+                          base.duration, q=base.q)  # another cost, same policy and samples
+    with pytest.raises(pm.errors.InvalidParameterError, match="resume: the initial mean costs"):
+        pm.learn.optimize(other, "pibb", updates=4, samples=4, seed=3, resume=path)
+    native = pm.learn.Task(base.robot, base.policy, base.cost, base.duration, q=base.q,
+                           engine="native")  # the same task on the other engine: accepted
+    done = pm.learn.optimize(native, "pibb", updates=3, samples=4, seed=3, resume=path)
+    assert done.updates == 3

@@ -109,11 +109,13 @@ def optimize(task: Task, method: str = "pibb", *, updates: int = 40, samples: in
     state.params.append(updater.mean.copy())
     state.sigmas.append(updater.sigma.copy())
     path = None if resume is None else Path(resume)
-    if path is not None and path.exists():
-        _replay(state, updater, LearningResult.load(path), updates)
-    runner, owned = as_executor(executor)
     evaluate = _Evaluate(task, stride)
     keys_eval = [_key(seed, 2, 0, r) for r in range(task.repeats)]
+    if path is not None and path.exists():
+        _replay(state, updater, LearningResult.load(path), updates)
+        if state.costs:  # the same samples; the same task? its first cost, once more
+            _same_task(evaluate((state.params[0], keys_eval)).cost, state.costs[0])
+    runner, owned = as_executor(executor)
     bar = _bar(progress, updates, state.u)
     try:
         while state.u < updates:
@@ -217,6 +219,21 @@ def _replay(state: _State, updater: Any, saved: LearningResult, updates: int) ->
     state.costs = [float(c) for c in saved.costs[:saved.updates]]
     state.failures = list(saved.failures)
     state.failures = [f for f in state.failures if f.update < saved.updates]
+
+
+def _same_task(now: float, saved: float) -> None:
+    """Refuse to resume a run whose task costs another than the checkpoint's.
+
+    The cost of the initial mean, evaluated again, must be the saved one (to rounding: the
+    engines agree to about 1e-12); another cost function, disturbance or arm would continue a
+    curve that is not this task's.
+    """
+    same = (now == saved) or (math.isfinite(now) and math.isfinite(saved)
+                              and math.isclose(now, saved, rel_tol=1e-6, abs_tol=1e-12))
+    if not same:
+        raise InvalidParameterError(
+            f"resume: the initial mean costs {now:.6g} on this task, {saved:.6g} in the "
+            "checkpoint: another cost, disturbance or arm (resume only the task that made it)")
 
 
 def _bar(progress: bool | None, total: int, done: int) -> Any:

@@ -264,6 +264,11 @@ class Task:
             raise InvalidParameterError(f"engine must be 'python' or 'native'; got {engine!r}")
         self.robot, self.policy, self.cost, self.engine = robot, policy, cost, engine
         self.duration = positive(duration, "duration")
+        if disturbance is not None and disturbance.force > 0 and disturbance.window is not None \
+                and disturbance.window[0] >= self.duration:
+            raise InvalidParameterError(
+                f"the disturbance's window {disturbance.window} starts after the episode "
+                f"({self.duration:g} s): no pulse would act")
         n = robot.dof
         self.q = readonly(robot.home.copy() if q is None else as_vector(q, "q", n))
         self.dq = readonly(np.zeros(n) if dq is None else as_vector(dq, "dq", n))
