@@ -12,6 +12,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
 
 __all__ = [
+    "JointLimitWarning",
     "PrimitivesError",
     "InvalidParameterError",
     "ShapeError",
@@ -95,6 +96,17 @@ class ControllerError(_RunError):
 
 class FileFormatError(PrimitivesError, ValueError):
     """A file is not a `primitives` file, is truncated, or has another format version."""
+
+
+class JointLimitWarning(UserWarning):
+    """A joint reference holds a joint at its limit where the task asks for more.
+
+    Raised through :func:`warnings.warn` by the inverse kinematics of a task trajectory
+    (:func:`primitives.control.joint_reference`,
+    :class:`~primitives.control.TaskSpaceInverseDynamics`) when a target is not reached because
+    joints sit at their position limits; the message says from when, which joints and how far
+    the hand stays off.
+    """
 
 
 class FitWarning(UserWarning):

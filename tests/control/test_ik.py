@@ -168,3 +168,55 @@ def test_bad_input_names_the_argument(planar2, planar5, p_i):
     with pytest.raises(pm.InvalidParameterError, match="ik"):
         planar5.simulation().run(TaskSpaceInverseDynamics(task, ik="planar2", inverse="damped"),
                                  0.01)
+
+
+_LIMITED = """<robot name="limited">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.5 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.5 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="50" velocity="5"/></joint>
+  <joint name="elbow" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="0.2" upper="2.5" effort="50" velocity="5"/></joint>
+</robot>"""
+
+
+def _limited(tmp_path):
+    path = tmp_path / "limited.urdf"
+    path.write_text(_LIMITED)
+    return pm.robots.from_urdf(path, "l2", ee_offset=[1.0, 0.0, 0.0], home=[0.0, 1.0])
+
+
+def test_numerical_ik_keeps_the_joints_within_their_limits(tmp_path):
+    import warnings
+
+    from primitives.errors import InvalidParameterError, JointLimitWarning
+
+    arm = _limited(tmp_path)
+    model = arm.model
+    # a target of an almost straight arm (elbow 0.1 or -0.1: both beyond the lower limit 0.2)
+    target = model.forward_kinematics([0.5, 0.1])
+    with pytest.raises(InvalidParameterError, match=r"joints \[1\] are at their limits"):
+        numerical_ik(model, target[:2], [0.5, 0.5], axes="xy")
+    free = numerical_ik(model, target[:2], [0.5, 0.5], axes="xy", limits=False)
+    assert abs(free[1]) < 0.2  # what the solver finds without them: a posture the arm cannot take
+    # a target inside the limits: the same answer as without them
+    inside = model.forward_kinematics([0.3, 1.2])
+    np.testing.assert_array_equal(numerical_ik(model, inside[:2], [0.2, 1.0], axes="xy"),
+                                  numerical_ik(model, inside[:2], [0.2, 1.0], axes="xy",
+                                               limits=False))
+    # a task path that stretches the arm straight needs the elbow below 0.2: the reference
+    # holds the limit and says from when
+    p0, p1 = model.forward_kinematics([0.0, 1.0]), np.array([1.999, 0.0, 0.0])
+    path = pm.eda.Submovement(start=p0, goal=p1, duration=1.0)
+    t = np.arange(0.0, 1.0, 1e-2)
+    with pytest.warns(JointLimitWarning, match=r"at t = 0\.\d+ s: joints \[1\] hold their"):
+        ref = pm.control.joint_reference(model, path, t, [0.0, 1.0], axes="xy",
+                                         inverse="damped")
+    assert ref.position(t)[:, 1].min() >= 0.2 - 1e-12
+    with warnings.catch_warnings():  # a path inside the limits: no warning
+        warnings.simplefilter("error", JointLimitWarning)
+        short = pm.eda.Submovement(start=p0, goal=p0 + [0.1, 0.1, 0.0], duration=1.0)
+        pm.control.joint_reference(model, short, t, [0.0, 1.0], axes="xy")

@@ -158,3 +158,15 @@ def check_dof(trajectory: Trajectory, robot: Robot, name: str = "trajectory") ->
     if trajectory.n_dims != robot.dof:
         raise ShapeError(
             f"{name} must have one dimension per joint ({robot.dof}); got {trajectory.n_dims}")
+
+
+def limits_of(robot: Robot) -> tuple[np.ndarray, np.ndarray] | None:
+    """The robot's joint position limits, or None when no joint has any."""
+    lo, hi = (np.asarray(x, dtype=float) for x in robot.joint_limits)
+    return None if np.all(np.isinf(lo)) and np.all(np.isinf(hi)) else (lo, hi)
+
+
+def at_limits(q: np.ndarray, limits: tuple[np.ndarray, np.ndarray]) -> list[int]:
+    """Indices of the joints of ``q`` at a limit (to 1e-9)."""
+    lo, hi = limits
+    return [int(i) for i in np.flatnonzero((q <= lo + 1e-9) | (q >= hi - 1e-9))]

@@ -15,6 +15,7 @@ damped least-squares inverse is asked for.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -24,16 +25,18 @@ import numpy.typing as npt
 
 from .._validation import as_real_array, as_times, as_vector, integer, name_string, positive
 from ..actions import Action, BoundAction
-from ..errors import InvalidParameterError, ShapeError, SingularityError
+from ..errors import InvalidParameterError, JointLimitWarning, ShapeError, SingularityError
 from ..robots.protocol import Robot
 from ..trajectory import SampledTrajectory, Trajectory
 from ._common import (
     Gain,
     JacobianInverse,
+    at_limits,
     check_inverse,
     check_robot,
     check_trajectory,
     jacobian_dot_dq_at,
+    limits_of,
     task_axes,
     task_columns,
 )
@@ -89,7 +92,7 @@ def planar2_ik(position: npt.ArrayLike, lengths: tuple[float, float] = (1.0, 1.0
 def numerical_ik(robot: Robot, position: npt.ArrayLike, q_guess: npt.ArrayLike,
                  frame: str = "ee", axes: str | Sequence[int] = "auto", *,
                  damping: float = 1e-6, tol: float = 1e-12, max_iter: int = 100,
-                 max_step: float = 0.5, strict: bool = True) -> np.ndarray:
+                 max_step: float = 0.5, strict: bool = True, limits: bool = True) -> np.ndarray:
     """Joint angles that put ``frame`` at ``position``: damped least squares from a warm start.
 
     Levenberg-Marquardt iterations ``q += J^T (J J^T + (l^2 + |e|^2) I)^-1 e`` on the task rows
@@ -120,6 +123,10 @@ def numerical_ik(robot: Robot, position: npt.ArrayLike, q_guess: npt.ArrayLike,
         Largest joint step per iteration [rad].
     strict : bool
         Raise when not converged (out of reach); otherwise return the closest configuration.
+    limits : bool
+        Keep every iterate within the robot's joint position limits (``robot.joint_limits``),
+        so the answer is one the arm can take; a target reachable only beyond them is not
+        reached (``strict`` then raises, naming the joints at their limits).
 
     Returns
     -------
@@ -143,11 +150,13 @@ def numerical_ik(robot: Robot, position: npt.ArrayLike, q_guess: npt.ArrayLike,
     lam2 = check_inverse("damped", damping, 1.0)[1] ** 2
     return _solve(robot, p, q, frame, rows, lam2, positive(tol, "tol"),
                   integer(max_iter, "max_iter", minimum=1),
-                  positive(max_step, "max_step"), strict)
+                  positive(max_step, "max_step"), strict, limits_of(robot) if limits else None)
 
 
 def _solve(robot: Robot, p: np.ndarray, q: np.ndarray, frame: str, rows: np.ndarray,
-           lam2: float, tol: float, max_iter: int, max_step: float, strict: bool) -> np.ndarray:
+           lam2: float, tol: float, max_iter: int, max_step: float, strict: bool,
+           limits: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    # every iterate inside ``limits`` (a projected step): the arm cannot go beyond them
     eye = np.eye(rows.size)
     err = np.inf
     for _ in range(max_iter + 1):
@@ -159,11 +168,16 @@ def _solve(robot: Robot, p: np.ndarray, q: np.ndarray, frame: str, rows: np.ndar
         step = J.T @ np.linalg.solve(J @ J.T + (lam2 + err * err) * eye, e)
         size = float(np.linalg.norm(step))
         q = q + (step if size <= max_step else step * (max_step / size))
+        if limits is not None:
+            q = np.clip(q, limits[0], limits[1])
     if strict:
+        at = [] if limits is None else at_limits(q, limits)
+        why = (f"; joints {at} are at their limits" if at else "; is it out of reach?")
         raise InvalidParameterError(
             f"position {p.tolist()} not reached by frame {frame!r} within {max_iter} iterations "
-            f"(residual {err:.3g} m, closest q = {q.tolist()}); is it out of reach?")
+            f"(residual {err:.3g} m, closest q = {q.tolist()}){why}")
     return q
+
 
 
 def _planar2_solver(robot: Robot, frame: str) -> IKSolver:
@@ -220,9 +234,12 @@ def _resolve(robot: Robot, trajectory: Trajectory, times: np.ndarray, q_start: n
     if ik == "planar2":
         solver = _planar2_solver(robot, frame)
     elif ik == "numerical":
+        bounds = limits_of(robot)
+
         def solver(p: np.ndarray, q_guess: np.ndarray) -> np.ndarray:
             return _solve(robot, p, q_guess, frame, rows, 1e-12, 1e-12, 100, 0.5,
-                          strict=False)  # out of reach: the singularity check speaks
+                          strict=False, limits=bounds)  # out of reach: the singularity check
+            # speaks; beyond the joint limits: the warning below
     elif callable(ik):
         solver = ik
     else:
@@ -232,8 +249,20 @@ def _resolve(robot: Robot, trajectory: Trajectory, times: np.ndarray, q_start: n
     Q, DQ, DDQ = np.zeros((m, n)), np.zeros((m, n)), np.zeros((m, n))
     ratio = np.full(m, np.nan)
     guess, stop = q_start, None
+    held = ik == "numerical" and bounds is not None
     for k in range(m):
         q = as_real_array(solver(P[k], guess), "the joint angles returned by ik", finite=False)
+        if held:  # the first target the limits keep the hand from: said once
+            at = at_limits(q, bounds)  # type: ignore[arg-type]
+            gap = float(np.linalg.norm(P[k] - robot.forward_kinematics(q, frame)[rows])) \
+                if at else 0.0
+            if gap > 1e-6:
+                warnings.warn(
+                    f"the task trajectory leaves what the arm reaches within its joint limits "
+                    f"at t = {times[k]:.4f} s: joints {at} hold their limits, the hand "
+                    f"{gap:.3g} m off the target there (a start or path inside the limits "
+                    f"avoids it)", JointLimitWarning, stacklevel=4)
+                held = False
         Jinv, ratio[k] = inverse(robot.frame_jacobian_at(q, frame)[rows])
         if Jinv is None:
             Q[k], stop = q, k
@@ -270,6 +299,12 @@ def joint_reference(robot: Robot, trajectory: Trajectory, times: npt.ArrayLike,
     ------
     SingularityError
         With the exact inverse, at the first time ``sigma_min / sigma_max < threshold``.
+
+    Warns
+    -----
+    primitives.errors.JointLimitWarning
+        The numerical IK keeps the joints within the robot's limits; where the task would take
+        them beyond, the reference holds the limit, and this says from when (once).
     """
     check_robot(robot)
     check_trajectory(trajectory)
@@ -302,7 +337,9 @@ class TaskSpaceInverseDynamics(Action):
     frame : str
         The controlled frame.
     ik : {"numerical", "planar2"} or callable
-        ``"numerical"``: :func:`numerical_ik` (any robot); ``"planar2"``: :func:`planar2_ik`
+        ``"numerical"``: :func:`numerical_ik` (any robot; within its joint limits, a
+        ``primitives.errors.JointLimitWarning`` where the task leaves them); ``"planar2"``:
+        :func:`planar2_ik`
         with the link lengths of the model (the paper's elbow convention); or a callable
         ``ik(p, q_guess) -> q``.
     inverse : {"exact", "damped"}

@@ -10,7 +10,7 @@ import numpy as np
 from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, SingularityError
 from ..robots.protocol import Robot
-from ._common import JacobianInverse, check_inverse, jacobian_dot_dq_at, task_axes
+from ._common import JacobianInverse, check_inverse, jacobian_dot_dq_at, limits_of, task_axes
 from .ik import IKSolver, _planar2_solver, _solve
 
 __all__ = ["OnlineTaskInverseDynamics"]
@@ -112,10 +112,11 @@ class _BoundOnline(BoundAction):
         if a.ik == "planar2":
             self.solve = _planar2_solver(robot, a.frame)
         elif a.ik == "numerical":
-            rows, frame = self.rows, a.frame
+            rows, frame, bounds = self.rows, a.frame, limits_of(robot)
 
-            def solve(p: np.ndarray, q_guess: np.ndarray) -> np.ndarray:
-                return _solve(robot, p, q_guess, frame, rows, 1e-12, 1e-12, 100, 0.5, False)
+            def solve(p: np.ndarray, q_guess: np.ndarray) -> np.ndarray:  # within the limits
+                return _solve(robot, p, q_guess, frame, rows, 1e-12, 1e-12, 100, 0.5, False,
+                              bounds)
 
             self.solve = solve
         else:

@@ -158,6 +158,13 @@ class _BoundJointImpedance(BoundAction):
 class JointDamping(Action):
     """Joint damping, the ``K = 0`` joint impedance used for redundancy: ``tau = -B dq``.
 
+    The damping acts between physics steps, as any controller's torque: with MuJoCo's step
+    ``dt`` it is stable only while each joint's ``B_jj < 2 M_jj / dt`` (``M_jj`` the joint's
+    inertia in the mass matrix). The paper's planar arms are far from it; a light wrist is not
+    (about 1 N m s/rad at 1 ms on a UR10's last joint, under 0.1 on a small hobby arm), and
+    above it the joint chatters at its torque limit. Scale the gains to the mass matrix or
+    take a shorter step.
+
     Parameters
     ----------
     damping : float or array_like, shape (n,) or (n, n), [N m s/rad]
