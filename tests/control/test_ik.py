@@ -179,7 +179,8 @@ _LIMITED = """<robot name="limited">
   <joint name="shoulder" type="revolute"><parent link="base"/><child link="l1"/>
     <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="50" velocity="5"/></joint>
   <joint name="elbow" type="revolute"><parent link="l1"/><child link="l2"/>
-    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="0.2" upper="2.5" effort="50" velocity="5"/></joint>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="0.2" upper="2.5" effort="50" velocity="5"/></joint>
 </robot>"""
 
 
