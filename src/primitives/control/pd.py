@@ -27,12 +27,9 @@ class JointPD(Action):
     Added to :class:`InverseDynamics` of the same trajectory it gives the controller of the
     paper's unexpected-contact example (``K = 50``, ``B = 30``).
 
-    The damping acts between physics steps, as any controller's torque: with MuJoCo's step
-    ``dt`` it is stable only while each joint's ``B_jj < 2 M_jj / dt`` (``M_jj`` the joint's
-    inertia in the mass matrix). The paper's planar arms are far from it; a light wrist is not
-    (about 1 N m s/rad at 1 ms on a UR10's last joint, under 0.1 on a small hobby arm), and
-    above it the joint chatters at its torque limit. Scale the gains to the mass matrix or
-    take a shorter step.
+    Its damping ``B`` is bounded as :class:`~primitives.eda.JointDamping`'s is (stable only
+    while each joint's ``B_jj < 2 M_jj / dt``): the paper's gains suit its planar arms, not
+    the light wrist of a real arm.
 
     Parameters
     ----------
