@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from .._validation import as_name, as_vector, nonnegative, positive, readonly
+from .._validation import as_vector, nonnegative, positive, readonly
 from ..actions import Action, BoundAction
 from ..errors import InvalidParameterError, PrimitivesError, UnknownNameError
 from ..robots.protocol import Robot
@@ -130,17 +130,11 @@ class _BoundNoisy(BoundAction):
         return self.inner.torque(k, t)
 
 
-def _frame_check(arm: RobotArm, frame: str) -> None:
-    """Refuse, at the boundary, a disturbance frame that is neither a site nor a body."""
-    import mujoco
+def _frame_check(arm: RobotArm, frame: str) -> tuple[str, int]:
+    """The frame's ``(kind, id)``, refused at the boundary unless it is a site or a body."""
+    from ..robots.mujoco_model import site_or_body
 
-    m = arm.mj_model
-    as_name(frame, "frame", "frame")  # mj_name2id crashes on None
-    if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame) < 0 and \
-            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame) < 0:
-        names = [m.site(i).name for i in range(m.nsite)] + [m.body(i).name
-                                                            for i in range(1, m.nbody)]
-        raise UnknownNameError("frame (a MuJoCo site or body)", frame, names)
+    return site_or_body(arm.mj_model, frame)
 
 
 def _with_payload(arm: RobotArm, frame: str, mass: float) -> RobotArm:
@@ -153,12 +147,11 @@ def _with_payload(arm: RobotArm, frame: str, mass: float) -> RobotArm:
     from ..robots.library import with_mujoco_model
 
     m = copy.copy(arm.mj_model)
-    _frame_check(arm, frame)
-    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, frame)
-    if sid >= 0:  # a site wins a name it shares with a body, as everywhere
-        b, r = int(m.site_bodyid[sid]), m.site_pos[sid].copy()
+    kind, i = _frame_check(arm, frame)
+    if kind == "site":
+        b, r = int(m.site_bodyid[i]), m.site_pos[i].copy()
     else:
-        b, r = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame), np.zeros(3)
+        b, r = i, np.zeros(3)
     m0, c0 = float(m.body_mass[b]), m.body_ipos[b].copy()
     flat = np.zeros(9)
     mujoco.mju_quat2Mat(flat, m.body_iquat[b])

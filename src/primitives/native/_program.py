@@ -19,7 +19,6 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from .._validation import as_name
 from ..actions import Action, Superposition
 from ..eda import (
     GravityCompensation,
@@ -31,7 +30,7 @@ from ..eda import (
     TorqueLimit,
 )
 from ..eda.variable import VariableTaskImpedance
-from ..errors import ShapeError, UnknownNameError
+from ..errors import ShapeError
 from ..trajectory import Trajectory
 from . import _layout as K
 
@@ -63,16 +62,10 @@ class Program:
 
 def frame_id(model: mujoco.MjModel, name: str) -> tuple[int, int]:
     """``(SITE or BODY, id)`` of a frame name, sites first (as the MuJoCo backend does)."""
-    as_name(name, "frames", "frame")  # mj_name2id crashes on None
-    sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
-    if sid >= 0:
-        return K.SITE, sid
-    bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
-    if bid >= 0:
-        return K.BODY, bid
-    names = [model.site(i).name for i in range(model.nsite)]
-    names += [model.body(i).name for i in range(model.nbody)]
-    raise UnknownNameError("frame", name, [x for x in names if x])
+    from ..robots.mujoco_model import site_or_body
+
+    kind, i = site_or_body(model, name, "frames")
+    return (K.SITE if kind == "site" else K.BODY), i
 
 
 def _gain(g: np.ndarray, n: int, what: str) -> np.ndarray:

@@ -123,10 +123,11 @@ def _one_line(exc: Exception) -> str:
 
 
 def _home_within(mj: mujoco.MjModel, names: list[str], home: tuple[float, ...]) -> np.ndarray:
+    from .mujoco_model import joint_ranges
+
     q = as_vector(home, "home", mj.nv)
-    for i, (name, x) in enumerate(zip(names, q.tolist())):
-        lo, hi = mj.jnt_range[i].tolist()
-        if mj.jnt_limited[i] and not lo - 1e-9 <= x <= hi + 1e-9:
+    for name, x, lo, hi in zip(names, q.tolist(), *(r.tolist() for r in joint_ranges(mj))):
+        if not lo - 1e-9 <= x <= hi + 1e-9:
             raise InvalidParameterError(
                 f"home puts joint {name!r} at {x:g}, outside its range [{lo:g}, {hi:g}]")
     return q
@@ -149,17 +150,11 @@ def _limits(name: str, joints: list, given: tuple[float, ...] | None) -> np.ndar
     return lim
 
 
-def _ranges(mj: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
-    """The joints' position ranges MuJoCo simulates, (nv,) each, infinite where unlimited."""
-    lo, hi = np.full(mj.nv, -np.inf), np.full(mj.nv, np.inf)  # one joint per dof (checked)
-    on = np.flatnonzero(mj.jnt_limited)
-    lo[on], hi[on] = mj.jnt_range[on, 0], mj.jnt_range[on, 1]
-    return lo, hi
-
-
 def _default_home(mj: mujoco.MjModel) -> np.ndarray:
     """Zero, clipped into the joints' ranges."""
-    return np.clip(np.zeros(mj.nv), *_ranges(mj))
+    from .mujoco_model import joint_ranges
+
+    return np.clip(np.zeros(mj.nv), *joint_ranges(mj))
 
 
 def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.ndarray,
@@ -183,7 +178,9 @@ def _pinocchio(name: str, urdf: str, arm: UrdfArm, names: list[str], limits: np.
                     f"branches, and each walks it its own way); the library needs one order: "
                     f"lock the joints of the side branches (locked=[...])")
     if arm.own:  # the position limits MuJoCo simulates (it ignores a range of zero width)
-        model.lowerPositionLimit, model.upperPositionLimit = _ranges(mj)
+        from .mujoco_model import joint_ranges
+
+        model.lowerPositionLimit, model.upperPositionLimit = joint_ranges(mj)
     parent = model.getFrameId(arm.ee_parent, pin.FrameType.BODY)  # the link, not a joint
     if parent >= len(model.frames):
         raise PrimitivesError(f"{name}: the URDF has no frame {arm.ee_parent!r}")

@@ -37,6 +37,38 @@ def _names(model: mujoco.MjModel) -> tuple[dict[str, int], dict[str, int], tuple
     return sites, bodies, joints
 
 
+def site_or_body(model: mujoco.MjModel, name: str, argument: str = "frame") -> tuple[str, int]:
+    """``("site" | "body", id)`` of a frame name of ``model``, a site first (as everywhere).
+
+    Raises UnknownNameError listing the sites and bodies for a name that is neither.
+    """
+    from .._validation import as_name
+    from ..errors import UnknownNameError
+
+    as_name(name, argument, "frame")  # mj_name2id crashes on None
+    sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
+    if sid >= 0:
+        return "site", sid
+    bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+    if bid >= 0:
+        return "body", bid
+    sites, bodies, _ = _names(model)
+    raise UnknownNameError("frame", name, [*sites, *bodies])
+
+
+def joint_ranges(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper position limits of each dof MuJoCo simulates, shape (nv,) each.
+
+    Infinite where the dof's joint is not limited (hinge and slide joints: one dof each).
+    """
+    lo, hi = np.full(model.nv, -np.inf), np.full(model.nv, np.inf)
+    for i in range(model.nv):
+        j = model.dof_jntid[i]
+        if model.jnt_limited[j]:
+            lo[i], hi[i] = model.jnt_range[j]
+    return lo, hi
+
+
 def check_simulable(model: mujoco.MjModel) -> None:
     """Refuse a model whose simulation the library's controllers would misread.
 
@@ -223,13 +255,7 @@ class MujocoModel(BackendBase):
     @property
     def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper position limits, shape (n,) each [rad]."""
-        m = self._m
-        lo, hi = np.full(self._n, -np.inf), np.full(self._n, np.inf)
-        for i in range(self._n):
-            j = m.dof_jntid[i]
-            if m.jnt_limited[j]:
-                lo[i], hi[i] = m.jnt_range[j]
-        return lo, hi
+        return joint_ranges(self._m)
 
     def update(self, q: npt.ArrayLike, dq: npt.ArrayLike) -> None:
         """Set the state and run MuJoCo's position and velocity stages."""

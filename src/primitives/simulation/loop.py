@@ -318,16 +318,9 @@ class Simulation:
 
     # --- helpers --------------------------------------------------------------------------------
     def _frame_id(self, name: str, argument: str) -> tuple[str, tuple[str, int]]:
-        m = self.mj_model
-        as_name(name, argument, "frame")  # mj_name2id crashes on None
-        sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, name)
-        if sid >= 0:
-            return name, ("site", sid)
-        bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-        if bid >= 0:
-            return name, ("body", bid)
-        names = [m.site(i).name for i in range(m.nsite)] + [m.body(i).name for i in range(m.nbody)]
-        raise UnknownNameError("frame", name, [x for x in names if x])
+        from ..robots.mujoco_model import site_or_body
+
+        return name, site_or_body(self.mj_model, name, argument)
 
     def _progress(self, steps: int) -> Any:
         show = self.progress
